@@ -1,0 +1,47 @@
+#pragma once
+// Footprints of a drone's buffer profile (paper Sec. V: Tile^∂_i and Tile^ξ_i): for every cell, the
+// runs of steps in which the safety buffer or the wind buffer overlaps it at ANY instant of the step
+// (conservative: continuous motion within a step is covered). Steps are local to the flight: step 0
+// starts when the drone leaves its start; the hover before it and after arrival are open-ended runs.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "windres/geometry/drone_profile.hpp"
+#include "windres/grid/grid_spec.hpp"
+#include "windres/motion/straight_line_motion.hpp"
+
+namespace windres {
+
+enum class BufferKind : std::uint8_t { Safety = 0, Wind = 1 };
+
+struct StepRun {
+  static constexpr std::int64_t kBeforeStart = std::numeric_limits<std::int32_t>::min();  // hovering at start
+  static constexpr std::int64_t kAfterArrival = std::numeric_limits<std::int32_t>::max();  // hovering at goal
+  PackedCell cell = 0;
+  std::int64_t first = 0;  // first local step (kBeforeStart: since forever)
+  std::int64_t last = 0;   // last local step (kAfterArrival: forever)
+};
+
+struct Footprint {
+  std::int64_t flight_steps = 0;  // K = ceil(|Traj| / dt); the drone is at its goal from step K on
+  std::vector<StepRun> safety;    // sorted by cell, then first
+  std::vector<StepRun> wind;      // empty when computed without wind
+  const std::vector<StepRun>& runs(BufferKind k) const { return k == BufferKind::Safety ? safety : wind; }
+};
+
+// Cells overlapped by `solid` swept along the segment a -> b (exact for cylinders; frusta are
+// covered by circumscribing cylinders of at most half a cell in height), appended to `out`.
+void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b, std::vector<PackedCell>& out);
+
+// Exact test: does the vertical cylinder (radius r, z in [z_lo, z_hi] relative to the moving centre)
+// swept with its centre along a -> b overlap the axis-aligned box [lo, hi]?
+bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double z_lo, double z_hi,
+                                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
+// The safety and (if with_wind) wind footprint of a straight-line flight.
+Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotion& motion, const GridSpec& grid,
+                            bool with_wind);
+
+}  // namespace windres

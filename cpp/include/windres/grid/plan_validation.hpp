@@ -1,0 +1,36 @@
+#pragma once
+// validate(plan, mode): reserve every drone's footprint tiles at its start time in one reservation
+// grid and report the pairs whose buffer profiles are not compatible (paper Sec. V: "we can check
+// the validity of a timed formation plan by making reservations for the drones' footprints").
+#include <Eigen/Core>
+#include <vector>
+
+#include "windres/grid/compatibility.hpp"
+#include "windres/grid/footprint.hpp"
+
+namespace windres {
+
+struct Violation {
+  int drone_a = -1;  // for wind clashes: the drone whose safety buffer is in the wind
+  int drone_b = -1;  // for wind clashes: the drone whose wind it is
+  double time = 0.0;  // start of the first clashing step (s)
+  Eigen::Vector3d place = Eigen::Vector3d::Zero();  // centre of the clashing cell
+  bool wind = false;  // true: safety-in-wind; false: safety-safety
+};
+
+struct ValidationReport {
+  bool valid = true;
+  Compatibility mode = Compatibility::Full;
+  std::vector<Violation> violations;    // one per pair (its earliest clash), sorted by time
+  std::vector<Violation> wind_entries;  // partial mode: safety tiles inside another's wind tiles
+  std::size_t reservations = 0;
+  std::size_t cells = 0;
+};
+
+ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
+                                     const GridSpec& grid, Compatibility mode);
+
+ValidationReport validate_plan(const DroneProfile& profile, const std::vector<StraightLineMotion>& motions,
+                               const std::vector<double>& start_times, const GridSpec& grid, Compatibility mode);
+
+}  // namespace windres

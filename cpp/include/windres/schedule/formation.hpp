@@ -1,0 +1,43 @@
+#pragma once
+// A formation plan under construction: the straight-line motions of every drone and their
+// footprints, computed once and shared by the delay computation, the schedule search and validation.
+#include <Eigen/Core>
+#include <vector>
+
+#include "windres/grid/plan_validation.hpp"
+#include "windres/schedule/pairwise_delays.hpp"
+#include "windres/schedule/schedule_search.hpp"
+
+namespace windres {
+
+class Formation {
+ public:
+  using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+  // starts and goals: (n, 3), drone i flies from starts[i] to goals[i].
+  Formation(DroneProfile profile, const Points& starts, const Points& goals, GridSpec grid, int threads = 0);
+
+  int size() const { return static_cast<int>(motions_.size()); }
+  const DroneProfile& profile() const { return profile_; }
+  const GridSpec& grid() const { return grid_; }
+  const std::vector<StraightLineMotion>& motions() const { return motions_; }
+  const std::vector<Footprint>& footprints() const { return footprints_; }
+  std::vector<double> durations() const;
+
+  DelayMatrix delays(Compatibility mode) const { return pairwise_delays(footprints_, mode); }
+  std::optional<std::int64_t> brute_force_delay(int i, int j, Compatibility mode) const;
+  ValidationReport validate(const std::vector<double>& start_times, Compatibility mode) const {
+    return validate_footprints(footprints_, start_times, grid_, mode);
+  }
+  Schedule schedule(Compatibility mode, const ScheduleOptions& options) const {
+    return optimize_schedule(delays(mode), durations(), grid_.step(), options);
+  }
+
+ private:
+  DroneProfile profile_;
+  GridSpec grid_;
+  std::vector<StraightLineMotion> motions_;
+  std::vector<Footprint> footprints_;
+};
+
+}  // namespace windres

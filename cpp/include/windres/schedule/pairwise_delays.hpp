@@ -1,0 +1,55 @@
+#pragma once
+// Pairwise minimum delays delta_ij (paper Sec. VII-A, DESIGN.md section 2): with t_i = 0, the least
+// delay (in grid steps) such that drone j starting at ANY delay >= delta_ij is compatible with i.
+//
+// Instead of the paper's brute force (raise the delay and re-reserve every tile), the delay follows
+// from the footprints directly: j shifted by m steps clashes with i in a cell c iff their step runs
+// overlap, and the largest clashing shift in c is last_i(c) - first_j(c). So
+//   delta_ij = max(0, 1 + max over clashing cells of (last_i(c) - first_j(c))),
+// which does not exist when i parks on a cell j needs later or j waits on a cell i crosses.
+// Only pairs whose footprints share cells are visited (an inverted index over cells).
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "windres/grid/compatibility.hpp"
+#include "windres/grid/footprint.hpp"
+
+namespace windres {
+
+class DelayMatrix {
+ public:
+  static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();  // delta does not exist
+
+  DelayMatrix() = default;
+  explicit DelayMatrix(int n) : n_(n), d_(static_cast<std::size_t>(n) * n, 0), neighbours_(n) {}
+
+  int size() const { return n_; }
+  std::int64_t at(int i, int j) const { return d_[static_cast<std::size_t>(i) * n_ + j]; }
+  bool exists(int i, int j) const { return at(i, j) != kNone; }
+  void raise(int i, int j, std::int64_t v) {
+    auto& x = d_[static_cast<std::size_t>(i) * n_ + j];
+    if (v > x) x = v;
+  }
+  void set(int i, int j, std::int64_t v) { d_[static_cast<std::size_t>(i) * n_ + j] = v; }
+  // A pair is constrained unless both delays are 0 (then any relative start offset is compatible).
+  bool constrained(int i, int j) const { return at(i, j) != 0 || at(j, i) != 0; }
+  const std::vector<int>& neighbours(int i) const { return neighbours_[i]; }  // constrained partners
+  void finalize();  // builds the neighbour lists
+  std::size_t constrained_pairs() const;
+
+ private:
+  int n_ = 0;
+  std::vector<std::int64_t> d_;
+  std::vector<std::vector<int>> neighbours_;
+};
+
+DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, Compatibility mode);
+
+// The paper's method, kept as a reference: for delay m = 0, 1, ..., flight_steps_i + 1 reserve every
+// tile of both profiles in a fresh reservation grid. Returns nullopt when delta does not exist.
+std::optional<std::int64_t> brute_force_delay(const Footprint& fi, const Footprint& fj, const GridSpec& grid,
+                                              Compatibility mode);
+
+}  // namespace windres

@@ -1,0 +1,70 @@
+// Scheduling bindings: the Formation (motions + footprints), delays, Algorithm 1.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "windres/schedule/formation.hpp"
+
+namespace py = pybind11;
+
+namespace windres::bindings {
+
+void bind_schedule(py::module_& m) {
+  py::class_<ScheduleOptions>(m, "ScheduleOptions")
+      .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs) {
+             return ScheduleOptions{k_max, restarts, seed, independent_pairs};
+           }),
+           py::arg("k_max") = 200, py::arg("restarts") = 8, py::arg("seed") = 0, py::arg("independent_pairs") = true)
+      .def_readonly("k_max", &ScheduleOptions::k_max)
+      .def_readonly("restarts", &ScheduleOptions::restarts)
+      .def_readonly("seed", &ScheduleOptions::seed)
+      .def_readonly("independent_pairs", &ScheduleOptions::independent_pairs);
+
+  py::class_<Schedule>(m, "Schedule")
+      .def_readonly("start_steps", &Schedule::start_steps)
+      .def_readonly("order", &Schedule::order)
+      .def_readonly("makespan", &Schedule::makespan)
+      .def_readonly("lower_bound", &Schedule::lower_bound)
+      .def_readonly("evaluations", &Schedule::evaluations)
+      .def_readonly("improvements", &Schedule::improvements);
+
+  py::class_<DelayMatrix>(m, "DelayMatrix", "delta_ij in grid steps; -1 where it does not exist")
+      .def_property_readonly("size", &DelayMatrix::size)
+      .def_property_readonly("constrained_pairs", &DelayMatrix::constrained_pairs)
+      .def("to_numpy", [](const DelayMatrix& d) {
+        const py::ssize_t n = d.size();
+        py::array_t<std::int64_t> out({n, n});
+        auto a = out.mutable_unchecked<2>();
+        for (py::ssize_t i = 0; i < n; ++i)
+          for (py::ssize_t j = 0; j < n; ++j) a(i, j) = d.exists(i, j) ? d.at(i, j) : -1;
+        return out;
+      });
+
+  m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"), py::arg("independent_pairs") = true);
+
+  py::class_<Formation>(m, "Formation", "Straight-line motions and footprints of a formation plan")
+      .def(py::init<DroneProfile, const Formation::Points&, const Formation::Points&, GridSpec, int>(), py::arg("profile"),
+           py::arg("starts"), py::arg("goals"), py::arg("grid"), py::arg("threads") = 0,
+           py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("size", &Formation::size)
+      .def_property_readonly("durations", &Formation::durations)
+      .def_property_readonly("grid", &Formation::grid)
+      .def("motion", [](const Formation& f, int i) { return f.motions().at(i); }, py::arg("i"))
+      .def("footprint", [](const Formation& f, int i) { return f.footprints().at(i); }, py::arg("i"))
+      .def("delays", &Formation::delays, py::arg("mode"), py::call_guard<py::gil_scoped_release>())
+      .def("brute_force_delay", &Formation::brute_force_delay, py::arg("i"), py::arg("j"), py::arg("mode"),
+           py::call_guard<py::gil_scoped_release>())
+      .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::call_guard<py::gil_scoped_release>())
+      .def("schedule", &Formation::schedule, py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
+      .def("footprint_runs", [](const Formation& f) {
+        std::size_t s = 0, w = 0;
+        for (const auto& fp : f.footprints()) {
+          s += fp.safety.size();
+          w += fp.wind.size();
+        }
+        return std::make_pair(s, w);
+      });
+}
+
+}  // namespace windres::bindings

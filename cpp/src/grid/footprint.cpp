@@ -1,0 +1,193 @@
+#include "windres/grid/footprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace windres {
+
+namespace {
+
+double dist_point_rect(const Eigen::Vector2d& p, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return std::hypot(dx, dy);
+}
+
+double dist_point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * d - p).norm();
+}
+
+// Liang-Barsky: does segment a->b cross the rectangle?
+bool segment_hits_rect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (int ax = 0; ax < 2; ++ax) {
+    if (std::abs(d[ax]) < 1e-15) {
+      if (a[ax] < lo[ax] || a[ax] > hi[ax]) return false;
+      continue;
+    }
+    double u0 = (lo[ax] - a[ax]) / d[ax], u1 = (hi[ax] - a[ax]) / d[ax];
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double z_lo, double z_hi,
+                                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  // The swept cylinder meets the box iff the centre path meets box ⊕ (-cylinder), which is the
+  // product of a rounded rectangle (xy) and an interval (z): clip the path in z, then test in 2D.
+  const double zmin = lo.z() - z_hi, zmax = hi.z() - z_lo;
+  double s0 = 0.0, s1 = 1.0;
+  const double dz = b.z() - a.z();
+  if (std::abs(dz) < 1e-15) {
+    if (a.z() < zmin || a.z() > zmax) return false;
+  } else {
+    double u0 = (zmin - a.z()) / dz, u1 = (zmax - a.z()) / dz;
+    if (u0 > u1) std::swap(u0, u1);
+    s0 = std::max(s0, u0);
+    s1 = std::min(s1, u1);
+    if (s0 > s1) return false;
+  }
+  const Eigen::Vector2d p0 = (a + s0 * (b - a)).head<2>();
+  const Eigen::Vector2d p1 = (a + s1 * (b - a)).head<2>();
+  const Eigen::Vector2d rlo = lo.head<2>(), rhi = hi.head<2>();
+  if (segment_hits_rect(p0, p1, rlo, rhi)) return true;
+  double d = std::min(dist_point_rect(p0, rlo, rhi), dist_point_rect(p1, rlo, rhi));
+  const Eigen::Vector2d corners[4] = {rlo, {rhi.x(), rlo.y()}, rhi, {rlo.x(), rhi.y()}};
+  for (const auto& c : corners) d = std::min(d, dist_point_segment(c, p0, p1));
+  return d <= r;
+}
+
+void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b, std::vector<PackedCell>& out) {
+  const double cell = grid.cell_size();
+  for (const Frustum& cyl : solid.circumscribing_cylinders(0.5 * cell)) {
+    const double r = cyl.r_top;
+    const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r, std::min(a.z(), b.z()) + cyl.z_bottom);
+    const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r, std::max(a.z(), b.z()) + cyl.z_top);
+    const octomap::OcTreeKey k0 = grid.key_of(lo), k1 = grid.key_of(hi);
+    for (unsigned x = k0[0]; x <= k1[0]; ++x) {
+      for (unsigned y = k0[1]; y <= k1[1]; ++y) {
+        for (unsigned z = k0[2]; z <= k1[2]; ++z) {
+          const octomap::OcTreeKey k(x, y, z);
+          const Eigen::Vector3d cmin = grid.cell_min(k);
+          if (swept_cylinder_overlaps_box(a, b, r, cyl.z_bottom, cyl.z_top, cmin, cmin + Eigen::Vector3d::Constant(cell)))
+            out.push_back(pack(k));
+        }
+      }
+    }
+  }
+}
+
+namespace {
+
+// Merges per-step cell sets into runs of consecutive steps.
+class RunBuilder {
+ public:
+  void add_step(std::int64_t step, std::vector<PackedCell>& cells) {
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    for (PackedCell c : cells) {
+      auto it = active_.find(c);
+      if (it != active_.end() && it->second.last == step - 1) {
+        it->second.last = step;
+      } else {
+        if (it != active_.end()) done_.push_back(it->second);
+        active_[c] = StepRun{c, step, step};
+      }
+    }
+  }
+  // Open the runs of the start cells into the past and the goal cells into the future.
+  std::vector<StepRun> finish(const std::vector<PackedCell>& start_cells, const std::vector<PackedCell>& goal_cells,
+                              std::int64_t flight_steps) {
+    std::unordered_set<PackedCell> goal(goal_cells.begin(), goal_cells.end());
+    for (auto& [c, run] : active_) {
+      if (goal.count(c) && run.last == flight_steps - 1) {
+        run.last = StepRun::kAfterArrival;
+        goal.erase(c);
+      }
+      done_.push_back(run);
+    }
+    for (PackedCell c : goal) done_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
+    std::unordered_set<PackedCell> start(start_cells.begin(), start_cells.end());
+    for (auto& run : done_)
+      if (run.first == 0 && start.count(run.cell)) run.first = StepRun::kBeforeStart;
+    std::sort(done_.begin(), done_.end(), [](const StepRun& x, const StepRun& y) {
+      return x.cell != y.cell ? x.cell < y.cell : x.first < y.first;
+    });
+    return std::move(done_);
+  }
+
+ private:
+  std::unordered_map<PackedCell, StepRun> active_;
+  std::vector<StepRun> done_;
+};
+
+std::vector<PackedCell> cells_at_rest(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& p) {
+  std::vector<PackedCell> cells;
+  cells_of_swept_solid(grid, solid, p, p, cells);
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
+}  // namespace
+
+Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotion& motion, const GridSpec& grid,
+                            bool with_wind) {
+  Footprint fp;
+  const double dt = grid.step();
+  const double T = motion.duration();
+  fp.flight_steps = T > 0.0 ? grid.step_ceil(T) : 0;
+  const Eigen::Vector3d& u = motion.direction();
+  const double elevation = std::asin(std::clamp(u.z(), -1.0, 1.0));
+
+  RunBuilder safety, wind;
+  std::vector<PackedCell> cells;
+  for (std::int64_t k = 0; k < fp.flight_steps; ++k) {
+    const double t0 = k * dt, t1 = std::min((k + 1) * dt, T);
+    // Over the step the buffers stay on the flight line: the centre moves from s(t0) to s(t1) and
+    // the stopping segment reaches at most s(t1) + s_stop(max speed) (stopping distance is
+    // non-decreasing in speed); the wind shape is largest at the highest speed (star-shaped).
+    const double v_max = motion.profile().max_speed_in(t0, t1);
+    const Eigen::Vector3d a = motion.start() + u * motion.along(t0);
+    const Eigen::Vector3d b = motion.start() + u * (motion.along(t1) + profile.stopping_distance(v_max, elevation));
+    cells.clear();
+    cells_of_swept_solid(grid, profile.safety_shape(), a, b, cells);
+    safety.add_step(k, cells);
+    if (with_wind) {
+      cells.clear();
+      cells_of_swept_solid(grid, profile.wind_shape(v_max), a, b, cells);
+      wind.add_step(k, cells);
+    }
+  }
+  const auto s_start = cells_at_rest(grid, profile.safety_shape(), motion.start());
+  const auto s_goal = cells_at_rest(grid, profile.safety_shape(), motion.goal());
+  if (fp.flight_steps == 0) {
+    for (PackedCell c : s_start) fp.safety.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
+  } else {
+    fp.safety = safety.finish(s_start, s_goal, fp.flight_steps);
+  }
+  if (with_wind) {
+    const auto w_start = cells_at_rest(grid, profile.hover_wind_shape(), motion.start());
+    const auto w_goal = cells_at_rest(grid, profile.hover_wind_shape(), motion.goal());
+    if (fp.flight_steps == 0) {
+      for (PackedCell c : w_start) fp.wind.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
+    } else {
+      fp.wind = wind.finish(w_start, w_goal, fp.flight_steps);
+    }
+  }
+  return fp;
+}
+
+}  // namespace windres

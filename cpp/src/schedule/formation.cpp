@@ -1,0 +1,36 @@
+#include "windres/schedule/formation.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "windres/grid/formation_footprints.hpp"
+
+namespace windres {
+
+Formation::Formation(DroneProfile profile, const Points& starts, const Points& goals, GridSpec grid, int threads)
+    : profile_(std::move(profile)), grid_(grid) {
+  if (starts.rows() != goals.rows())
+    throw std::invalid_argument("formation: " + std::to_string(starts.rows()) + " starts but " + std::to_string(goals.rows()) + " goals");
+  motions_.reserve(starts.rows());
+  for (Eigen::Index i = 0; i < starts.rows(); ++i) {
+    if (!starts.row(i).allFinite() || !goals.row(i).allFinite())
+      throw std::invalid_argument("formation: drone " + std::to_string(i) + " has a non-finite start or goal coordinate");
+    motions_.emplace_back(starts.row(i).transpose(), goals.row(i).transpose(), profile_.limits());
+  }
+  footprints_ = compute_footprints(profile_, motions_, grid_, true, threads);
+}
+
+std::vector<double> Formation::durations() const {
+  std::vector<double> d;
+  d.reserve(motions_.size());
+  for (const auto& m : motions_) d.push_back(m.duration());
+  return d;
+}
+
+std::optional<std::int64_t> Formation::brute_force_delay(int i, int j, Compatibility mode) const {
+  if (i < 0 || j < 0 || i >= size() || j >= size() || i == j)
+    throw std::invalid_argument("formation: brute_force_delay needs two different drone indices in [0, " + std::to_string(size()) + ")");
+  return windres::brute_force_delay(footprints_[i], footprints_[j], grid_, mode);
+}
+
+}  // namespace windres

@@ -1,0 +1,5 @@
+import sys
+
+from windres.cli import main
+
+sys.exit(main())

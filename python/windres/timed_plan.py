@@ -1,0 +1,207 @@
+"""TimedPlan: a formation plan (straight-line flights as polynomial pieces) plus start times, and
+its JSON file format (docs/plan-format.md)."""
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from windres.errors import InputError
+
+FORMAT = "windres.plan"
+VERSION = 1
+DEGREE = 7  # Crazyflie Poly4D / Crazyswarm CSV: 8 coefficients per axis
+
+
+@dataclass
+class Piece:
+    """One polynomial piece: coefficients (4, 8) for x, y, z, yaw in ascending powers of local time."""
+
+    duration: float
+    coeffs: np.ndarray
+
+    def to_json(self) -> dict:
+        x, y, z, yaw = (self.coeffs[a].tolist() for a in range(4))
+        return {"duration": self.duration, "x": x, "y": y, "z": z, "yaw": yaw}
+
+    @staticmethod
+    def from_json(obj: dict, where: str) -> "Piece":
+        try:
+            duration = float(obj["duration"])
+            rows = []
+            for axis in ("x", "y", "z", "yaw"):
+                c = [float(v) for v in obj.get(axis, [0.0])]
+                if len(c) > DEGREE + 1:
+                    raise InputError(f"{where}: axis {axis} has {len(c)} coefficients, at most {DEGREE + 1} allowed")
+                rows.append(c + [0.0] * (DEGREE + 1 - len(c)))
+        except (KeyError, TypeError, ValueError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(f"{where}: malformed piece ({exc})") from None
+        coeffs = np.array(rows, dtype=float)
+        if not (math.isfinite(duration) and duration >= 0) or not np.all(np.isfinite(coeffs)):
+            raise InputError(f"{where}: piece duration and coefficients must be finite, duration >= 0")
+        return Piece(duration, coeffs)
+
+
+@dataclass
+class TimedPlan:
+    """Assignment + start times + polynomial trajectories (DESIGN.md section 4)."""
+
+    starts: np.ndarray  # (n, 3)
+    goals: np.ndarray  # (n, 3) assigned goals
+    start_times: np.ndarray  # (n,)
+    pieces: list[list[Piece]]  # per drone
+    profile: dict = field(default_factory=dict)
+    grid: dict = field(default_factory=lambda: {"cell": 0.1, "dt": 0.1})
+    arena: dict | None = None
+    mode: str = "full"
+    method: str = "schedule"
+    assign: str = "hungarian"
+    seed: int = 0
+    goal_index: np.ndarray | None = None  # goal row assigned to each drone, when known
+    extra: dict = field(default_factory=dict)
+
+    # ---- derived quantities -------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        return len(self.starts)
+
+    @property
+    def durations(self) -> np.ndarray:
+        return np.array([sum(p.duration for p in ps) for ps in self.pieces], dtype=float)
+
+    @property
+    def makespan(self) -> float:
+        if self.n == 0:
+            return 0.0
+        return float(np.max(self.start_times + self.durations))
+
+    def _evaluate(self, times, derivative: int) -> np.ndarray:
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        out = np.zeros((len(times), self.n, 3))
+        powers = np.arange(DEGREE + 1)
+        for i in range(self.n):
+            local = times - self.start_times[i]
+            if derivative == 0:
+                out[:, i, :] = self.starts[i]
+                out[local >= self.durations[i], i, :] = self.goals[i]
+            t0 = 0.0
+            for piece in self.pieces[i]:
+                mask = (local >= t0) & (local < t0 + piece.duration)
+                if np.any(mask):
+                    tau = local[mask] - t0
+                    c = piece.coeffs[:3]  # (3, 8)
+                    if derivative == 0:
+                        basis = tau[:, None] ** powers[None, :]
+                        out[mask, i, :] = basis @ c.T
+                    else:
+                        dc = c[:, 1:] * powers[1:][None, :]
+                        basis = tau[:, None] ** powers[:-1][None, :]
+                        out[mask, i, :] = basis @ dc.T
+                t0 += piece.duration
+        return out
+
+    def positions(self, times) -> np.ndarray:
+        """Positions of every drone at the given times: array (len(times), n, 3)."""
+        return self._evaluate(times, 0)
+
+    def velocities(self, times) -> np.ndarray:
+        """Velocities of every drone at the given times: array (len(times), n, 3)."""
+        return self._evaluate(times, 1)
+
+    # ---- file format ----------------------------------------------------------------------
+    def to_json(self) -> dict:
+        drones = []
+        for i in range(self.n):
+            d = {
+                "id": i,
+                "start": self.starts[i].tolist(),
+                "goal": self.goals[i].tolist(),
+                "start_time": float(self.start_times[i]),
+                "duration": float(self.durations[i]),
+                "pieces": [p.to_json() for p in self.pieces[i]],
+            }
+            if self.goal_index is not None:
+                d["goal_index"] = int(self.goal_index[i])
+            drones.append(d)
+        obj = {
+            "format": FORMAT,
+            "version": VERSION,
+            "profile": self.profile,
+            "grid": self.grid,
+            "arena": self.arena,
+            "mode": self.mode,
+            "method": self.method,
+            "assign": self.assign,
+            "seed": self.seed,
+            "makespan": self.makespan,
+            "drones": drones,
+        }
+        obj.update(self.extra)
+        return obj
+
+    def save(self, path, overwrite: bool = True) -> None:
+        """Write the plan JSON atomically (a failed write never leaves a half-written file)."""
+        path = Path(path)
+        if path.exists() and not overwrite:
+            raise InputError(f"{path} exists; refusing to overwrite it")
+        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+        with open(tmp, "w") as f:
+            json.dump(self.to_json(), f, indent=1)
+        os.replace(tmp, path)
+
+    @staticmethod
+    def from_json(obj: dict, source: str = "plan") -> "TimedPlan":
+        if not isinstance(obj, dict) or obj.get("format") != FORMAT:
+            raise InputError(f"{source}: not a windres plan (expected \"format\": \"{FORMAT}\")")
+        if obj.get("version") != VERSION:
+            raise InputError(f"{source}: unsupported plan version {obj.get('version')!r} (this windres reads {VERSION})")
+        drones = obj.get("drones")
+        if not isinstance(drones, list) or not drones:
+            raise InputError(f"{source}: \"drones\" must be a non-empty list")
+        starts, goals, times, pieces, goal_index = [], [], [], [], []
+        for i, d in enumerate(drones):
+            where = f"{source}: drone {i}"
+            try:
+                s = [float(v) for v in d["start"]]
+                g = [float(v) for v in d["goal"]]
+                t = float(d["start_time"])
+            except (KeyError, TypeError, ValueError) as exc:
+                raise InputError(f"{where}: missing or malformed start/goal/start_time ({exc})") from None
+            if len(s) != 3 or len(g) != 3 or not all(map(math.isfinite, s + g + [t])) or t < 0:
+                raise InputError(f"{where}: start and goal need 3 finite coordinates and start_time must be finite and >= 0")
+            ps = [Piece.from_json(p, f"{where} piece {k}") for k, p in enumerate(d.get("pieces", []))]
+            starts.append(s)
+            goals.append(g)
+            times.append(t)
+            pieces.append(ps)
+            goal_index.append(d.get("goal_index", i))
+        return TimedPlan(
+            starts=np.array(starts),
+            goals=np.array(goals),
+            start_times=np.array(times),
+            pieces=pieces,
+            profile=obj.get("profile") or {},
+            grid=obj.get("grid") or {"cell": 0.1, "dt": 0.1},
+            arena=obj.get("arena"),
+            mode=obj.get("mode", "full"),
+            method=obj.get("method", "schedule"),
+            assign=obj.get("assign", "hungarian"),
+            seed=int(obj.get("seed", 0)),
+            goal_index=np.array(goal_index, dtype=int),
+        )
+
+    @staticmethod
+    def load(path) -> "TimedPlan":
+        path = Path(path)
+        try:
+            with open(path) as f:
+                obj = json.load(f)
+        except json.JSONDecodeError as exc:
+            raise InputError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+        return TimedPlan.from_json(obj, str(path))
