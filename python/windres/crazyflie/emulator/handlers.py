@@ -263,8 +263,9 @@ class Firmware:
             _, group, height, yaw, use_current, duration = struct.unpack("<BBff?f", d[:15])
             yaw_arg = None if use_current else yaw
             takeoff = cmd == HL_TAKEOFF_2
+            at = p.position.tolist()
             ok = p.takeoff(now, height, yaw_arg, duration) if takeoff else p.land(now, height, yaw_arg, duration)
-            self._event(now, "takeoff" if takeoff else "land", height=height, duration=duration, ok=ok)
+            self._event(now, "takeoff" if takeoff else "land", height=height, duration=duration, ok=ok, position=at)
         elif cmd == HL_STOP:
             p.stop()
             self._event(now, "stop")
@@ -273,8 +274,10 @@ class Firmware:
                 _, group, relative, linear, x, y, z, yaw, duration = struct.unpack("<BBBBfffff", d[:24])
             else:
                 _, group, relative, x, y, z, yaw, duration = struct.unpack("<BBBfffff", d[:23])
+            at = p.position.tolist()
             ok = p.go_to(now, (x, y, z), yaw, duration, bool(relative))
-            self._event(now, "go_to", target=[x, y, z], yaw=yaw, duration=duration, relative=bool(relative), ok=ok)
+            self._event(now, "go_to", target=[x, y, z], yaw=yaw, duration=duration, relative=bool(relative), ok=ok,
+                        position=at)
         elif cmd == HL_DEFINE_TRAJECTORY:
             _, traj_id, location, ttype, offset, n = struct.unpack("<BBBBIB", d[:10])
             self.trajectories[traj_id] = (ttype, offset, n)
@@ -285,9 +288,10 @@ class Firmware:
             else:
                 _, group, relative, reverse, traj_id, scale = struct.unpack("<BBBBBf", d[:9])
             pieces = self.trajectory_pieces(traj_id)
+            at = p.position.tolist()
             ok = pieces is not None and p.start_trajectory(now, pieces, scale, bool(relative), bool(reverse))
             self._event(now, "start_trajectory", id=traj_id, time_scale=scale, relative=bool(relative),
-                        reversed=bool(reverse), ok=ok)
+                        reversed=bool(reverse), ok=ok, position=at)
         return []
 
     def trajectory_pieces(self, traj_id: int):

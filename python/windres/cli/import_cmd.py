@@ -1,0 +1,28 @@
+"""`windres import DIR -o PLAN`: a directory of Crazyswarm CSV trajectories as a windres plan."""
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "import", help="import a directory of Crazyswarm CSV trajectories as a plan",
+        description="Drone i is the i-th *.csv of DIR in natural name order. Start times: --start-time options, "
+                    "else DIR/start_times.yaml (written by windres export), else 0.",
+    )
+    p.add_argument("dir", help="directory of uav_trajectories CSV files")
+    p.add_argument("-o", "--output", required=True, help="plan JSON to write")
+    p.add_argument("--start-time", action="append", default=[], metavar="FILE=SECONDS",
+                   help="start time of one file (repeatable), e.g. --start-time cf3.csv=2.5")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from windres.crazyflie.importer import import_dir, parse_start_time_option
+
+    times = dict(parse_start_time_option(s) for s in args.start_time)
+    plan = import_dir(args.dir, times)
+    plan.save(args.output, overwrite=args.force)
+    print(f"imported {plan.n} trajectories, makespan {plan.makespan:.3f} s -> {args.output}")
+    return 0
