@@ -1,0 +1,114 @@
+"""windres.plan: assignment, straight-line motions, pairwise delays and schedule search (Algorithm 1)."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from windres import _core
+from windres.errors import InputError
+from windres.problem import Problem
+from windres.timed_plan import Piece, TimedPlan
+
+METHODS = ("schedule",)
+ASSIGNMENTS = ("hungarian", "identity")
+MODES = ("full", "partial")
+
+
+def assign_goals(starts: np.ndarray, goals: np.ndarray, assign: str) -> np.ndarray:
+    """Goal row for each drone: min sum of squared distances (Hungarian; CAPT's assignment) or identity."""
+    if assign == "identity":
+        return np.arange(len(starts))
+    if assign == "hungarian":
+        from scipy.optimize import linear_sum_assignment
+
+        cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
+        rows, cols = linear_sum_assignment(cost)
+        out = np.empty(len(starts), dtype=int)
+        out[rows] = cols
+        return out
+    raise InputError(f"assignment must be one of {', '.join(ASSIGNMENTS)}, got {assign!r}")
+
+
+def compatibility(mode: str):
+    if mode not in MODES:
+        raise InputError(f"mode must be 'full' or 'partial', got {mode!r}")
+    return _core.Compatibility.FULL if mode == "full" else _core.Compatibility.PARTIAL
+
+
+def grid_spec(cell: float, dt: float):
+    for name, v in (("cell", cell), ("dt", dt)):
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+            raise InputError(f"{name} must be a positive number of {'metres' if name == 'cell' else 'seconds'}, got {v!r}")
+    return _core.GridSpec(float(cell), float(dt))
+
+
+def pieces_of(motion) -> list[Piece]:
+    return [Piece(float(d), np.array(c, dtype=float)) for d, c in motion.to_polynomial().pieces]
+
+
+def plan(
+    problem: Problem,
+    method: str = "schedule",
+    seed: int = 0,
+    *,
+    mode: str = "full",
+    assign: str = "hungarian",
+    cell: float = 0.1,
+    dt: float = 0.1,
+    k_max: int = 200,
+    restarts: int = 8,
+    independent_pairs: bool = True,
+    threads: int = 0,
+) -> TimedPlan:
+    """A valid timed formation plan that only delays the start times of straight-line flights.
+
+    mode: 'full' (no safety buffer ever enters another drone's wind buffer) or 'partial'.
+    assign: 'hungarian' (drones are interchangeable) or 'identity' (drone i to goal i).
+    Raises InputError for bad options and RuntimeError naming the blocking drones when no valid
+    ordering exists.
+    """
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"seed must be a non-negative integer, got {seed!r}")
+    for name, v in (("k_max", k_max), ("restarts", restarts)):
+        if not isinstance(v, (int, np.integer)) or v < 1:
+            raise InputError(f"{name} must be a positive integer, got {v!r}")
+    compat = compatibility(mode)
+    grid = grid_spec(cell, dt)
+    goal_index = assign_goals(problem.starts, problem.goals, assign)
+    goals = problem.goals[goal_index]
+
+    t0 = time.perf_counter()
+    formation = _core.Formation(problem.profile, problem.starts, goals, grid, threads)
+    t1 = time.perf_counter()
+    schedule = formation.schedule(compat, _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs))
+    t2 = time.perf_counter()
+
+    start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
+    pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
+    result = TimedPlan(
+        starts=problem.starts.copy(),
+        goals=goals.copy(),
+        start_times=start_times,
+        pieces=pieces,
+        profile=problem.profile_data,
+        grid={"cell": grid.cell, "dt": grid.dt},
+        arena=problem.arena.to_json() if problem.arena else None,
+        mode=mode,
+        method=method,
+        assign=assign,
+        seed=int(seed),
+        goal_index=goal_index,
+    )
+    result.extra["planner"] = {
+        "lower_bound": schedule.lower_bound,
+        "evaluations": schedule.evaluations,
+        "k_max": k_max,
+        "restarts": restarts,
+        "independent_pairs": independent_pairs,
+        "seconds_footprints": t1 - t0,
+        "seconds_delays_and_search": t2 - t1,
+    }
+    return result
