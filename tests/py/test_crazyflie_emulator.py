@@ -219,3 +219,42 @@ def test_physics_land_turns_motors_off_and_emergency_stop_locks():
     p.takeoff(2.0, 1.0, None, 1.0)
     p.emergency_stop()
     assert p.locked and not p.armed and p.position[2] == 0.0 and not p.arm(True)
+
+
+def test_windres_emulate_serves_n_drones(tmp_path):
+    import os
+    import random
+    import subprocess
+    import sys
+
+    import windres.crazyflie
+    from windres.crazyflie.swarm_file import load_swarm
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(windres.crazyflie.__file__)))
+    env = {**os.environ, "PYTHONPATH": os.path.dirname(root) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    base = random.randint(30000, 60000)
+    swarm_file, record = tmp_path / "swarm.yaml", tmp_path / "record.json"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from windres.cli import main; sys.exit(main(sys.argv[1:]))", "emulate",
+         "--drones", "3", "--base-port", str(base), "--swarm-out", str(swarm_file), "--duration", "4",
+         "--record", str(record)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _when(lambda: swarm_file.exists() or proc.poll() is not None, 15, "swarm file")
+        uris = load_swarm(swarm_file).uris
+        assert uris == {i: f"udp://127.0.0.1:{base + i}" for i in range(3)}
+        scf = _connect(uris[2])
+        scf.cf.supervisor.send_arming_request(True)
+        _when(lambda: scf.cf.supervisor.is_armed, what="armed")
+        scf.close_link()
+        out, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0, err
+    assert "drone 2: udp://127.0.0.1:" in out
+    import json
+
+    drones = json.loads(record.read_text())["drones"]
+    assert [e["kind"] for e in drones[2]["events"]] == ["arm"] and drones[0]["events"] == []
+    assert drones[1]["position"] == [0.5, 0.0, 0.0]

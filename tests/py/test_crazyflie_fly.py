@@ -297,3 +297,27 @@ def test_embedded_hold_starts_everyone_at_show_time_zero(flight_factory):
         (start,) = d.events("start_trajectory")
         assert -0.002 <= start.t - t0 <= START_TOLERANCE_S
         np.testing.assert_allclose(d.events("land")[0].details["position"], f.plan.goals[i], atol=0.01)
+
+
+def test_drone_pushed_off_its_plan_lands_the_swarm(flight_factory):
+    f = flight_factory(3)
+    threading.Thread(
+        target=lambda: (_when(lambda: f.emu.drones[2].events("start_trajectory"), 60, "show start"),
+                        f.emu.drones[0].push((0.0, 0.8, 0.0))), daemon=True).start()
+    code = f.run("--max-deviation", "0.4")
+    assert code == 3, f.stderr[-3000:]
+    violation = next(e for e in f.events() if e["kind"] == "violation")
+    assert violation["drone"] == 0 and violation["rule"] == "deviation" and violation["deviation"] > 0.4
+    for d in f.emu.drones:
+        assert d.events("land") and d.position()[2] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_a_drone_that_never_answers_times_out_the_connection(flight_factory):
+    f = flight_factory(2)
+    f.emu.drones[1].stop_answering()
+    t = time.monotonic()
+    code = f.run("--connect-timeout", "2")
+    assert code == 3 and time.monotonic() - t < 30
+    abort = next(e for e in f.events() if e["kind"] == "abort")
+    assert abort["rule"] == "timeout" and abort["drone"] == 1 and "connect" in abort["reason"]
+    assert not f.emu.drones[0].events("arm")

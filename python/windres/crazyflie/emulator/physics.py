@@ -87,6 +87,7 @@ class DronePhysics:
         self.flying = False
         self.plan: _Move | _TrajectoryRun | None = None
         self.trajectory_finished = False
+        self.offset = np.zeros(3)  # fault hook: a displacement the controller does not correct (a gust)
 
     # ---- commands ----------------------------------------------------------------------
     def arm(self, on: bool) -> bool:
@@ -98,19 +99,21 @@ class DronePhysics:
         return True
 
     def takeoff(self, now: float, height: float, yaw: float | None, duration: float) -> bool:
-        return self._move(now, np.array([self.position[0], self.position[1], height]), yaw, duration, "takeoff")
+        sp = self.position - self.offset
+        return self._move(now, np.array([sp[0], sp[1], height]), yaw, duration, "takeoff")
 
     def land(self, now: float, height: float, yaw: float | None, duration: float) -> bool:
         if not self.flying:
             return False
-        return self._move(now, np.array([self.position[0], self.position[1], height]), yaw, duration, "land")
+        sp = self.position - self.offset
+        return self._move(now, np.array([sp[0], sp[1], height]), yaw, duration, "land")
 
     def go_to(self, now: float, target, yaw: float, duration: float, relative: bool) -> bool:
         if not self.flying:
             return False
         target = np.array(target, dtype=float)
         if relative:
-            target = self.position + target
+            target = self.position - self.offset + target
         return self._move(now, target, yaw, duration, "go_to")
 
     def start_trajectory(self, now: float, pieces: list[Piece], time_scale: float, relative: bool, reverse: bool) -> bool:
@@ -118,7 +121,7 @@ class DronePhysics:
             return False
         run = _TrajectoryRun(pieces, now, time_scale, np.zeros(3), reverse)
         if relative:
-            run.shift = self.position - run.at(now)[0]
+            run.shift = self.position - self.offset - run.at(now)[0]
         self.plan = run
         self.trajectory_finished = False
         return True
@@ -138,7 +141,7 @@ class DronePhysics:
             self.velocity = np.zeros(3)
             return
         p, v, yaw = self.plan.at(now)
-        self.position = np.array(p, dtype=float)
+        self.position = np.array(p, dtype=float) + self.offset
         self.velocity = np.array(v, dtype=float)
         self.yaw = yaw
         if self.plan.finished(now):
@@ -148,7 +151,8 @@ class DronePhysics:
                 self._motors_off()
                 return
             # hold the end point (the planner keeps its last setpoint)
-            self.plan = _Move(self.position.copy(), self.position.copy(), self.yaw, self.yaw, now, 0.0, "hold")
+            sp = self.position - self.offset
+            self.plan = _Move(sp, sp.copy(), self.yaw, self.yaw, now, 0.0, "hold")
 
     @property
     def hl_active(self) -> bool:
@@ -160,7 +164,7 @@ class DronePhysics:
             return False
         self.step(now)
         target[2] = max(target[2], 0.0)
-        self.plan = _Move(self.position.copy(), target, self.yaw, self.yaw if yaw is None else float(yaw), now, float(duration), kind)
+        self.plan = _Move(self.position - self.offset, target, self.yaw, self.yaw if yaw is None else float(yaw), now, float(duration), kind)
         self.flying = True
         return True
 
@@ -168,4 +172,5 @@ class DronePhysics:
         self.plan = None
         self.flying = False
         self.velocity = np.zeros(3)
+        self.offset = np.zeros(3)
         self.position[2] = 0.0  # no lift: it is on the floor (a fall is not simulated)

@@ -46,6 +46,11 @@ class EmulatedCrazyflie:
         with self.lock:
             self.faults.silent = silent
 
+    def push(self, offset) -> None:
+        """Displace the flying drone by `offset` (m) from its setpoint, e.g. to trip the deviation rule."""
+        with self.lock:
+            self.physics.offset = np.asarray(offset, dtype=float).copy()
+
     def set_battery(self, volts: float | None = LOW_BATTERY_V) -> None:
         with self.lock:
             self.faults.battery_v = volts
