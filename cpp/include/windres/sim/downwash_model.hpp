@@ -1,0 +1,67 @@
+#pragma once
+// Downwash (rotor wake) of a drone as an axisymmetric turbulent jet (docs/simulator.md):
+//  - momentum theory (Leishman, "Principles of Helicopter Aerodynamics", ch. 2): hover induced
+//    velocity v_h = sqrt(T / (2 rho A)) per rotor, fully contracted wake velocity 2 v_h, and the
+//    axial induced velocity of an actuator disk w(s) = v_h (1 + s / sqrt(s^2 + r0^2)) (vortex-
+//    cylinder result; inflow above the disk, acceleration below it);
+//  - the self-similar round jet (Pope, "Turbulent Flows", sec. 5.1): Gaussian radial profile,
+//    half-width growing linearly with the spreading rate S, centreline speed decaying as 1/s so
+//    that the momentum flux (= thrust T = m g) is conserved;
+//  - a moving drone leaves its wake behind: the jet axis at depth s is where the drone was
+//    tau(s) = s / u_c(s / 2) seconds ago (the travel time of the air down to depth s).
+// A drone inside another's jet is pushed with acceleration k |w| w, w the air velocity
+// (k = 0.5 rho C A_rotors / m, C calibrated on the Neural-Swarm flights, Shi et al. 2020).
+#include <Eigen/Core>
+
+#include "windres/sim/drone_params.hpp"
+
+namespace windres::sim {
+
+struct DownwashParams {
+  double air_density = 1.225;    // kg/m^3
+  double gravity = 9.81;         // m/s^2
+  double spreading_rate = 0.3;   // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
+  double push_coefficient = 1.5; // C: effective drag coefficient on the rotor disk area, calibrated
+  double cutoff_speed = 0.5;     // m/s: jets are truncated where the air is slower than this
+  void check() const;
+};
+
+// Derived jet of one drone type (all drones of a simulation share one type).
+class DownwashModel {
+ public:
+  DownwashModel() = default;
+  DownwashModel(const DroneParams& drone, const DownwashParams& params);
+
+  const DownwashParams& params() const { return params_; }
+  double hover_induced_velocity() const { return v_h_; }  // per rotor, at the disk (m/s)
+  double exit_velocity() const { return u0_; }           // 2 v_h, fully contracted wake
+  double core_radius() const { return r0_; }             // jet half-width at the disk (m)
+  double push_gain() const { return k_; }                // k in a = k |w| w (1/m)
+
+  double half_width(double depth) const;       // r_1/2(s) (m); s = depth below the source centre
+  double centreline_speed(double depth) const;  // u_c(s) (m/s); s < 0 is the inflow above
+  double travel_time(double depth) const;       // tau(s) (s), 0 above the drone
+  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity`.
+  Eigen::Vector3d air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+                               const Eigen::Vector3d& point) const;
+  // Acceleration of a drone at `point` pushed by that air (no truncation).
+  Eigen::Vector3d push(const Eigen::Vector3d& air) const { return k_ * air.norm() * air; }
+  // Air speed around a hovering drone at height h (relative to its centre, negative below) and
+  // radius r from its axis: the "anemometer reading" of the model.
+  double hover_speed(double height, double radius) const;
+
+  // Region outside which a jet is slower than the cutoff speed (for neighbour search).
+  double reach_below() const { return reach_below_; }
+  double reach_above() const { return reach_above_; }
+  double reach_radius_hover() const { return reach_radius_hover_; }
+  // Axis-aligned box, relative to the source centre, containing the truncated jet of a source
+  // moving with velocity v (the wake axis trails behind by v tau(s)).
+  void reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
+
+ private:
+  DownwashParams params_;
+  double v_h_ = 0.0, u0_ = 0.0, r0_ = 0.0, k_ = 0.0;
+  double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0;
+};
+
+}  // namespace windres::sim

@@ -1,0 +1,108 @@
+#include "windres/sim/downwash_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace windres::sim {
+
+namespace {
+constexpr double kLn2 = 0.69314718055994530942;
+}
+
+void DownwashParams::check() const {
+  auto positive = [](double v, const char* what) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("downwash parameters: ") + what + " must be finite and > 0, got " + std::to_string(v));
+  };
+  positive(air_density, "air_density");
+  positive(gravity, "gravity");
+  positive(spreading_rate, "spreading_rate");
+  positive(cutoff_speed, "cutoff_speed");
+  if (!(push_coefficient >= 0.0) || !std::isfinite(push_coefficient))
+    throw std::invalid_argument("downwash parameters: push_coefficient must be finite and >= 0, got " + std::to_string(push_coefficient));
+}
+
+DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& params) : params_(params) {
+  drone.check();
+  params.check();
+  const double rho = params.air_density;
+  const double thrust = drone.mass * params.gravity;                       // hover: T = m g
+  const double disk = std::numbers::pi * drone.rotor_radius * drone.rotor_radius;  // per rotor
+  v_h_ = std::sqrt(thrust / (drone.rotor_count * 2.0 * rho * disk));       // momentum theory
+  u0_ = 2.0 * v_h_;                                                         // far-wake velocity
+  // Gaussian jet u0 exp(-ln2 r^2 / r0^2) carrying the whole momentum flux J = T:
+  // J = rho pi u0^2 r0^2 / (2 ln2).
+  r0_ = std::sqrt(2.0 * kLn2 * thrust / (std::numbers::pi * rho)) / u0_;
+  k_ = 0.5 * rho * params.push_coefficient * drone.rotor_count * disk / drone.mass;
+
+  const double cut = params.cutoff_speed;
+  // Depth below which the centreline is slower than the cutoff (u_c decreasing for large s).
+  double s = r0_;
+  while (centreline_speed(s) > cut && s < 1e3) s *= 1.1;
+  reach_below_ = s;
+  // Height above where the inflow is slower than the cutoff.
+  double h = r0_;
+  while (centreline_speed(-h) > cut && h < 1e3) h *= 1.1;
+  reach_above_ = h;
+  // Largest radius where the Gaussian profile exceeds the cutoff, over all depths.
+  double rmax = 0.0;
+  const int samples = 400;
+  for (int i = 0; i <= samples; ++i) {
+    const double z = -reach_above_ + (reach_above_ + reach_below_) * i / samples;
+    const double uc = centreline_speed(z);
+    if (uc <= cut) continue;
+    const double rh = half_width(z);
+    rmax = std::max(rmax, rh * std::sqrt(std::log(uc / cut) / kLn2));
+  }
+  reach_radius_hover_ = rmax * 1.02 + 1e-6;
+}
+
+double DownwashModel::half_width(double depth) const {
+  if (depth <= 0.0) return r0_;
+  const double spread = params_.spreading_rate * depth;
+  return std::sqrt(r0_ * r0_ + spread * spread);
+}
+
+double DownwashModel::centreline_speed(double depth) const {
+  const double disk = 0.5 * u0_ * (1.0 + depth / std::sqrt(depth * depth + r0_ * r0_));
+  if (depth <= 0.0) return disk;
+  return disk * r0_ / half_width(depth);
+}
+
+double DownwashModel::travel_time(double depth) const {
+  if (depth <= 0.0) return 0.0;
+  return depth / centreline_speed(0.5 * depth);
+}
+
+void DownwashModel::reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
+  const double tau = travel_time(reach_below_);  // the largest lag (tau grows with depth)
+  for (int k = 0; k < 2; ++k) {
+    const double off = -v[k] * tau;
+    lo[k] = std::min(0.0, off) - reach_radius_hover_;
+    hi[k] = std::max(0.0, off) + reach_radius_hover_;
+  }
+  lo[2] = -reach_below_;
+  hi[2] = reach_above_;
+}
+
+Eigen::Vector3d DownwashModel::air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+                                            const Eigen::Vector3d& point) const {
+  const double s = source.z() - point.z();
+  const double tau = travel_time(s);
+  const double dx = point.x() - (source.x() - source_velocity.x() * tau);
+  const double dy = point.y() - (source.y() - source_velocity.y() * tau);
+  const double rh = half_width(s);
+  const double u = centreline_speed(s) * std::exp(-kLn2 * (dx * dx + dy * dy) / (rh * rh));
+  return Eigen::Vector3d(0.0, 0.0, -u);
+}
+
+double DownwashModel::hover_speed(double height, double radius) const {
+  const double s = -height;
+  const double rh = half_width(s);
+  return centreline_speed(s) * std::exp(-kLn2 * radius * radius / (rh * rh));
+}
+
+}  // namespace windres::sim
