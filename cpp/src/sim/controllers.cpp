@@ -43,6 +43,7 @@ std::unique_ptr<Controller> make_reactive_controller(const std::string& name, co
     r.take("influence", o.influence);
     r.take("vertical_scale", o.vertical_scale);
     r.take("arrive_radius", o.arrive_radius);
+    r.take("max_speed", o.max_speed);
     r.finish();
     return std::make_unique<PotentialField>(drone, o);
   }

@@ -50,33 +50,74 @@ void IntersectionManager::command(const WorldState& world, std::vector<Command>&
   const int n = world.size();
   stopped_.assign(n, 0);
   const auto& L = drone_.limits;
+  std::vector<Eigen::Vector3d> dir(n, Eigen::Vector3d::Zero());
+  std::vector<double> lookahead(n, 0.0), reach(n, 0.0), goal_dist(n, 0.0), cruise(n, 0.0), accel(n, 0.0);
+  std::vector<char> moving(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& vj = world.velocities[i];
+    const double sj = vj.norm();
+    if (sj > 1e-6) {
+      const Eigen::Vector3d u = vj / sj;
+      const double a = StraightLineMotion::line_limit(u, L.a_horizontal, L.a_vertical);
+      reach[i] = std::max(sj * sj / (2.0 * a), drone_.stopping_distance(vj));
+    }
+    if (world.scripted[i]) continue;
+    const Eigen::Vector3d to_goal = world.goals[i] - world.positions[i];
+    goal_dist[i] = to_goal.norm();
+    if (goal_dist[i] < opt_.arrive_radius) continue;
+    moving[i] = 1;
+    dir[i] = to_goal / goal_dist[i];
+    cruise[i] = opt_.speed_scale * StraightLineMotion::line_limit(dir[i], L.v_horizontal, L.v_vertical);
+    accel[i] = StraightLineMotion::line_limit(dir[i], L.a_horizontal, L.a_vertical);
+    // The stopping distance the simulated drone really needs (the profile's table may assume
+    // harder braking than the limits allow), plus one safety radius.
+    const double kinematic = cruise[i] * cruise[i] / (2.0 * accel[i]);
+    lookahead[i] = opt_.lookahead_scale * (std::max(kinematic, drone_.stopping_distance(cruise[i] * dir[i])) + drone_.safety_radius);
+  }
+  // body(i, j): j's safety cylinder is in i's way; sweep(i, j): j's safety buffer (its cylinder
+  // swept along its velocity over its stopping distance, DESIGN.md section 2, sampled) is.
+  auto sweep_blocks = [&](int i, int j) {
+    const double sj = world.velocities[j].norm();
+    if (reach[j] <= 0.0 || sj <= 1e-6) return false;
+    const Eigen::Vector3d u = world.velocities[j] / sj;
+    const int samples = 1 + static_cast<int>(std::ceil(reach[j] / drone_.safety_radius));
+    for (int k = 1; k <= samples; ++k)
+      if (blocks(world.positions[i], dir[i], lookahead[i], world.positions[j] + reach[j] * k / samples * u)) return true;
+    return false;
+  };
+  const double margin = 2.0 * drone_.safety_radius + drone_.safety_height;
   for (int i = 0; i < n; ++i) {
     if (world.scripted[i]) continue;
     Command& c = out[i];
-    const Eigen::Vector3d to_goal = world.goals[i] - world.positions[i];
-    const double dist = to_goal.norm();
     c.acceleration.setZero();
-    if (dist < opt_.arrive_radius) {
+    if (!moving[i]) {
       c.track_position = true;
       c.position = world.goals[i];
       c.velocity.setZero();
       continue;
     }
-    const Eigen::Vector3d dir = to_goal / dist;
-    const double v_line = opt_.speed_scale * StraightLineMotion::line_limit(dir, L.v_horizontal, L.v_vertical);
-    const double a_line = StraightLineMotion::line_limit(dir, L.a_horizontal, L.a_vertical);
-    const double lookahead = opt_.lookahead_scale * (drone_.stopping_distance(v_line * dir) + drone_.safety_radius);
     bool blocked = false;
-    if (lookahead > 0.0)
-      for (int j = 0; j < n && !blocked; ++j)
-        if (j != i && blocks(world.positions[i], dir, lookahead, world.positions[j])) blocked = true;
+    if (lookahead[i] > 0.0)
+      for (int j = 0; j < n && !blocked; ++j) {
+        if (j == i) continue;
+        const double bound = lookahead[i] + reach[j] + margin;
+        if ((world.positions[j] - world.positions[i]).squaredNorm() > bound * bound) continue;
+        if (blocks(world.positions[i], dir[i], lookahead[i], world.positions[j])) {
+          blocked = true;
+        } else if (sweep_blocks(i, j)) {
+          // Both in each other's way through their sweeps at a crossing (not head-on, where both
+          // stop): the lower index goes first.
+          const bool crossing = moving[j] && dir[i].dot(dir[j]) > -0.7;
+          const bool mutual = crossing && lookahead[j] > 0.0 && sweep_blocks(j, i);
+          if (!(mutual && i < j)) blocked = true;
+        }
+      }
     c.track_position = false;
     if (blocked) {
       stopped_[i] = 1;
       c.velocity.setZero();
     } else {
-      const double speed = std::min(v_line, std::sqrt(2.0 * a_line * dist));
-      c.velocity = speed * dir;
+      c.velocity = std::min(cruise[i], std::sqrt(2.0 * accel[i] * goal_dist[i])) * dir[i];
     }
   }
 }

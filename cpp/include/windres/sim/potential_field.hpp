@@ -15,10 +15,11 @@ class PotentialField : public Controller {
  public:
   struct Options {
     double k_attract = 1.0;        // 1/s
-    double k_repulse = 0.02;       // m^3/s (weight of the other drones' potentials)
-    double influence = 0.6;        // d0 (m, stretched)
+    double k_repulse = 0.3;        // m^3/s (weight of the other drones' potentials)
+    double influence = 1.0;        // d0 (m, stretched)
     double vertical_scale = 2.0;   // vertical distances count 1/scale
     double arrive_radius = 0.05;   // m: position hold on the goal inside this distance
+    double max_speed = 0.0;        // m/s cap on the commanded speed (0: the profile's limits)
   };
   PotentialField(const DroneParams& drone, Options options);
   std::string name() const override { return "apf"; }
