@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from windres import _core
+from windres.errors import InputError
 from windres.planner import compatibility, grid_spec
 from windres.profiles import build_profile
 from windres.timed_plan import TimedPlan
@@ -35,6 +36,7 @@ class ValidationReport:
     wind_entries: list[Violation] = field(default_factory=list)
     reservations: int = 0
     cells: int = 0
+    method: str = "grid"  # "grid": reservation grid; "continuous": exact geometry sampled every sample_dt
 
     @property
     def first_violation(self) -> Violation | None:
@@ -51,12 +53,48 @@ def formation_of(plan: TimedPlan):
     return _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
 
 
-def validate(plan: TimedPlan, mode: str | None = None) -> ValidationReport:
-    """Partial or full compatibility of every pair of drones of the plan (default: the plan's mode)."""
+def trajectories_of(plan: TimedPlan) -> list:
+    return [
+        _core.PolynomialTrajectory([(p.duration, p.coeffs) for p in plan.pieces[i]], np.asarray(plan.starts[i], float))
+        for i in range(plan.n)
+    ]
+
+
+def is_straight_line_plan(plan: TimedPlan, formation) -> bool:
+    """True when every drone's pieces are the profile's straight-line flight (as windres plans are)."""
+    for i in range(plan.n):
+        motion = formation.motion(i)
+        if abs(motion.duration - plan.durations[i]) > 1e-6:
+            return False
+        times = np.linspace(0.0, motion.duration, 9)
+        flown = plan.positions(plan.start_times[i] + times)[:, i, :]
+        nominal = np.array([motion.position(t) for t in times])
+        if np.max(np.abs(flown - nominal)) > 1e-4:
+            return False
+    return True
+
+
+def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | None = None) -> ValidationReport:
+    """Partial or full compatibility of every pair of drones of the plan (default: the plan's mode).
+
+    By default the plan is checked on its reservation grid (paper Sec. V). With sample_dt (s), or
+    when the plan's trajectories are not the profile's straight lines (an imported show), the
+    buffers' exact geometry is tested every sample_dt seconds instead (default 0.01 s then).
+    """
     mode = mode or plan.mode
     compat = compatibility(mode)
-    report = formation_of(plan).validate(list(map(float, plan.start_times)), compat)
+    formation = formation_of(plan)
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
+    if sample_dt is None and is_straight_line_plan(plan, formation):
+        report = formation.validate(list(map(float, plan.start_times)), compat)
+        method = "grid"
+    else:
+        dt = 0.01 if sample_dt is None else float(sample_dt)
+        if not (np.isfinite(dt) and dt > 0):
+            raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
+        profile = build_profile(plan.profile, "plan profile")
+        report = _core.validate_continuous(profile, trajectories_of(plan), list(map(float, plan.start_times)), dt, compat, True)
+        method = "continuous"
     return ValidationReport(
         valid=bool(report.valid),
         mode=mode,
@@ -64,4 +102,5 @@ def validate(plan: TimedPlan, mode: str | None = None) -> ValidationReport:
         wind_entries=[_convert(v, kind) for v in report.wind_entries],
         reservations=int(report.reservations),
         cells=int(report.cells),
+        method=method,
     )

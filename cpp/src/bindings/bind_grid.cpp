@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "windres/grid/compatibility.hpp"
+#include "windres/grid/continuous_validation.hpp"
 #include "windres/grid/plan_validation.hpp"
 #include "windres/grid/reservation_grid.hpp"
 
@@ -119,6 +120,16 @@ void bind_grid(py::module_& m) {
       .def_readonly("wind_entries", &ValidationReport::wind_entries)
       .def_readonly("reservations", &ValidationReport::reservations)
       .def_readonly("cells", &ValidationReport::cells);
+
+  m.def("validate_continuous", &validate_continuous, py::arg("profile"), py::arg("trajectories"), py::arg("start_times"),
+        py::arg("sample_dt"), py::arg("mode"), py::arg("report_wind_entries") = true,
+        py::call_guard<py::gil_scoped_release>(),
+        "Sample every trajectory every sample_dt seconds and test the buffers' exact geometry");
+
+  py::class_<BufferShape>(m, "BufferShape", "A buffer at one instant (exact geometry; FCL for wind shapes)")
+      .def_static("safety", &BufferShape::safety, py::arg("profile"), py::arg("position"), py::arg("velocity"), py::arg("sides") = 32)
+      .def_static("wind", &BufferShape::wind, py::arg("profile"), py::arg("position"), py::arg("velocity"), py::arg("sides") = 32)
+      .def("overlaps", &BufferShape::overlaps, py::arg("other"));
 }
 
 }  // namespace windres::bindings

@@ -24,12 +24,19 @@ VERB_MODULES = [
 ]
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """Usage errors as one line naming the problem (and where to read more), not a usage dump."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="windres",
         description="Wind-aware formation transition planning for drone swarms.",
     )
-    sub = parser.add_subparsers(dest="verb", metavar="VERB")
+    sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=OneLineErrorParser)
     sub.required = True
     for name in VERB_MODULES:
         full = f"windres.cli.{name}"

@@ -1,0 +1,35 @@
+"""Options shared by several CLI verbs, and safe output-file handling."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from windres.errors import InputError
+
+
+def add_planning_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--profile", default="crazyflie21", help="built-in profile name or a .yaml/.json profile file (default: crazyflie21)")
+    p.add_argument("--cell", type=float, default=0.1, help="reservation grid cell size in metres (default 0.1)")
+    p.add_argument("--dt", type=float, default=0.1, help="reservation grid time step in seconds (default 0.1)")
+    p.add_argument("--mode", choices=("full", "partial"), default="full",
+                   help="full: no safety buffer enters another's wind buffer (default); partial: safety buffers only")
+    p.add_argument("--assign", choices=("hungarian", "identity"), default="hungarian",
+                   help="hungarian: min sum of squared distances (default); identity: drone i to goal row i")
+    p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
+    p.add_argument("--k-max", type=int, default=200, help="swaps without improvement before a restart (default 200)")
+    p.add_argument("--restarts", type=int, default=8, help="random restarts of the schedule search (default 8)")
+    p.add_argument("--arena", default=None, help="xmin,ymin,zmin,xmax,ymax,zmax: every pose must lie inside")
+
+
+def planning_kwargs(args) -> dict:
+    return dict(mode=args.mode, assign=args.assign, cell=args.cell, dt=args.dt, k_max=args.k_max, restarts=args.restarts)
+
+
+def output_path(path: str, force: bool) -> Path:
+    """Refuse to overwrite a user's file unless asked (--force)."""
+    p = Path(path)
+    if p.exists() and not force:
+        raise InputError(f"{p} already exists; pass --force to overwrite it")
+    if not p.parent.exists():
+        raise InputError(f"output folder {p.parent} does not exist")
+    return p

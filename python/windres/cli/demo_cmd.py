@@ -1,0 +1,64 @@
+"""windres demo: plan, validate and summarise a built-in 20-Crazyflie transition."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from windres.cli.common import output_path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("demo", help="plan and validate a built-in transition of 20 Crazyflies",
+                       description="20 Crazyflies take off from a pad grid and form a ring in a 5 x 5 x 3 m room.")
+    p.add_argument("-o", "--output", default=None, metavar="plan.json", help="also write the full-mode plan here")
+    p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import windres
+    from windres.formations import demo_scenario
+    from windres.report import table
+
+    out = output_path(args.output, args.force) if args.output else None
+    starts, goals, arena = demo_scenario()
+    problem = windres.Problem(starts, goals, profile="crazyflie21", arena=arena)
+    rows = []
+    plans = {}
+    for mode in ("full", "partial"):
+        t0 = time.perf_counter()
+        plan = windres.plan(problem, seed=args.seed, mode=mode)
+        elapsed = time.perf_counter() - t0
+        report = windres.validate(plan, mode)
+        plans[mode] = plan
+        rows.append([f"windres ({mode})", plan.makespan, plan.extra["planner"]["lower_bound"],
+                     int((plan.start_times > 0).sum()), len(report.violations), len(windres.validate(plan, "partial").wind_entries),
+                     "valid" if report.valid else "INVALID", f"{elapsed * 1000:.0f} ms"])
+    # What a synchronised straight-line transition (CAPT-style, everyone leaves at t = 0) would do.
+    sync = plans["full"]
+    sync_plan = windres.TimedPlan(sync.starts, sync.goals, np.zeros(problem.n), sync.pieces, profile=sync.profile,
+                                  grid=sync.grid, arena=sync.arena, mode="partial")
+    sync_report = windres.validate(sync_plan, "partial")
+    sync_full = windres.validate(sync_plan, "full")
+    rows.append(["synchronous start", sync_plan.makespan, sync.extra["planner"]["lower_bound"], 0,
+                 len(sync_report.violations), len([v for v in sync_full.violations if v.kind == "wind"]),
+                 "valid" if sync_report.valid else "COLLIDES", "-"])
+
+    plan = plans["full"]
+    print(f"windres demo: {problem.n} Crazyflie 2.1, pad grid -> ring, arena 5 x 5 x 3 m, grid {plan.grid['cell']} m / {plan.grid['dt']} s\n")
+    per_drone = []
+    finish = plan.start_times + plan.durations
+    for i in range(problem.n):
+        s, g = plan.starts[i], plan.goals[i]
+        per_drone.append([i, f"({s[0]:.2f}, {s[1]:.2f}, {s[2]:.2f})", f"({g[0]:.2f}, {g[1]:.2f}, {g[2]:.2f})",
+                          float(plan.start_times[i]), float(plan.durations[i]), float(finish[i])])
+    print(table(["drone", "start", "goal", "start [s]", "flight [s]", "arrive [s]"], per_drone, "rllrrr"))
+    print()
+    print(table(["plan", "makespan [s]", "lower bound [s]", "delayed", "collisions", "wind entries", "check", "planning"],
+                rows, "lrrrrrlr"))
+    if out:
+        plan.save(out)
+        print(f"\nwrote the full-mode plan to {out}")
+    return 0 if all(windres.validate(p).valid for p in plans.values()) else 1

@@ -1,0 +1,31 @@
+"""windres plan START.csv GOAL.csv -o plan.json"""
+from __future__ import annotations
+
+from windres.cli.common import add_planning_options, output_path, planning_kwargs
+
+
+def register(sub) -> None:
+    p = sub.add_parser("plan", help="plan a formation transition (start times of straight-line flights)",
+                       description="Plan a valid, short transition from the formation in START.csv to the one in GOAL.csv.")
+    p.add_argument("start_csv", metavar="START.csv", help="start positions: header x,y,z, one row per drone (m)")
+    p.add_argument("goal_csv", metavar="GOAL.csv", help="goal positions: header x,y,z, one row per drone (m)")
+    p.add_argument("-o", "--output", required=True, metavar="plan.json", help="plan file to write (docs/plan-format.md)")
+    p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
+    add_planning_options(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import windres
+
+    out = output_path(args.output, args.force)
+    problem = windres.Problem.from_csv(args.start_csv, args.goal_csv, profile=args.profile, arena=args.arena)
+    plan = windres.plan(problem, seed=args.seed, **planning_kwargs(args))
+    report = windres.validate(plan)
+    if not report.valid:  # Theorem 1 guarantees this never happens; refuse to write a bad plan
+        raise RuntimeError(f"internal error: planned schedule fails validation ({report.first_violation})")
+    plan.save(out)
+    info = plan.extra["planner"]
+    print(f"planned {problem.n} drones ({args.mode} compatibility): makespan {plan.makespan:.2f} s, "
+          f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed; wrote {out}")
+    return 0
