@@ -88,7 +88,7 @@ TEST(sim_downwash, MovingSourceLeavesItsWakeBehind) {
   const Eigen::Vector3d behind(-0.05, 0, 0.4), ahead(0.05, 0, 0.4);
   EXPECT_GT(-m.air_velocity(src, vel, behind).z(), -m.air_velocity(src, vel, ahead).z());
   const Eigen::Vector3d hover = m.air_velocity(src, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.4));
-  EXPECT_NEAR(-hover.z(), m.hover_speed(-0.6, 0.0), 1e-12);
+  EXPECT_NEAR(-hover.z(), m.hover_speed(-0.6, 0.0), 1e-4 * m.hover_speed(-0.6, 0.0));  // table
 }
 
 TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {

@@ -58,6 +58,17 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
     rmax = std::max(rmax, rh * std::sqrt(std::log(uc / cut) / kLn2));
   }
   reach_radius_hover_ = rmax * 1.02 + 1e-6;
+  // Table of the axial functions over [-reach_above, reach_below] (about 1 mm spacing).
+  const int count = 4096;
+  table_lo_ = -reach_above_;
+  const double step = (reach_above_ + reach_below_) / (count - 1);
+  table_inv_step_ = 1.0 / step;
+  table_.resize(count + 1);
+  for (int i = 0; i <= count; ++i) {
+    const double z = table_lo_ + step * i;
+    const double rh = half_width(z);
+    table_[i] = Sample{centreline_speed(z), kLn2 / (rh * rh), travel_time(z)};
+  }
 }
 
 double DownwashModel::half_width(double depth) const {
@@ -91,12 +102,25 @@ void DownwashModel::reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eig
 Eigen::Vector3d DownwashModel::air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
                                             const Eigen::Vector3d& point) const {
   const double s = source.z() - point.z();
-  const double tau = travel_time(s);
+  double uc, inv_w2, tau;
+  const double x = (s - table_lo_) * table_inv_step_;
+  if (x >= 0.0 && x < static_cast<double>(table_.size() - 1)) {
+    const size_t k = static_cast<size_t>(x);
+    const double f = x - static_cast<double>(k);
+    const Sample& a = table_[k];
+    const Sample& b = table_[k + 1];
+    uc = a.speed + f * (b.speed - a.speed);
+    inv_w2 = a.inv_width2 + f * (b.inv_width2 - a.inv_width2);
+    tau = a.lag + f * (b.lag - a.lag);
+  } else {
+    const double rh = half_width(s);
+    uc = centreline_speed(s);
+    inv_w2 = kLn2 / (rh * rh);
+    tau = travel_time(s);
+  }
   const double dx = point.x() - (source.x() - source_velocity.x() * tau);
   const double dy = point.y() - (source.y() - source_velocity.y() * tau);
-  const double rh = half_width(s);
-  const double u = centreline_speed(s) * std::exp(-kLn2 * (dx * dx + dy * dy) / (rh * rh));
-  return Eigen::Vector3d(0.0, 0.0, -u);
+  return Eigen::Vector3d(0.0, 0.0, -uc * std::exp(-(dx * dx + dy * dy) * inv_w2));
 }
 
 double DownwashModel::hover_speed(double height, double radius) const {

@@ -19,9 +19,7 @@ void ReferenceFollower::command(const WorldState& world, std::vector<Command>& o
                                 std::to_string(world.size()) + " drones");
   for (int i = 0; i < world.size(); ++i) {
     const auto& r = refs_[i];
-    out[i].position = r.position(world.t);
-    out[i].velocity = r.velocity(world.t);
-    out[i].acceleration = r.acceleration(world.t);
+    r.sample(world.t, out[i].position, out[i].velocity, out[i].acceleration);
     out[i].track_position = true;
   }
 }

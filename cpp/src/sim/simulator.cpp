@@ -103,6 +103,14 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       for (int a = 0; a < 3; ++a) res.velocities.push_back(v[i][a]);
   };
 
+  if (cfg.record) {
+    const size_t frames = static_cast<size_t>(std::ceil(cfg.max_time / dt) / record_every) + 2;
+    if (frames * n < (size_t(1) << 27)) {  // do not reserve absurd amounts for long time-outs
+      res.times.reserve(frames);
+      res.positions.reserve(frames * n * 3);
+      res.velocities.reserve(frames * n * 3);
+    }
+  }
   std::mt19937_64 rng(cfg.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::unordered_map<std::uint64_t, OpenCollision> open;

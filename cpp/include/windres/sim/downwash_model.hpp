@@ -12,6 +12,7 @@
 // A drone inside another's jet is pushed with acceleration k |w| w, w the air velocity
 // (k = 0.5 rho C A_rotors / m, C calibrated on the Neural-Swarm flights, Shi et al. 2020).
 #include <Eigen/Core>
+#include <vector>
 
 #include "windres/sim/drone_params.hpp"
 
@@ -41,7 +42,8 @@ class DownwashModel {
   double half_width(double depth) const;       // r_1/2(s) (m); s = depth below the source centre
   double centreline_speed(double depth) const;  // u_c(s) (m/s); s < 0 is the inflow above
   double travel_time(double depth) const;       // tau(s) (s), 0 above the drone
-  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity`.
+  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity` (from a
+  // table of the axial functions over the truncated region, linear interpolation; exact outside).
   Eigen::Vector3d air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
                                const Eigen::Vector3d& point) const;
   // Acceleration of a drone at `point` pushed by that air (no truncation).
@@ -59,7 +61,12 @@ class DownwashModel {
   void reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
 
  private:
+  struct Sample {
+    double speed, inv_width2, lag;  // u_c(s), ln2 / r_1/2(s)^2, tau(s)
+  };
   DownwashParams params_;
+  std::vector<Sample> table_;
+  double table_lo_ = 0.0, table_inv_step_ = 0.0;
   double v_h_ = 0.0, u0_ = 0.0, r0_ = 0.0, k_ = 0.0;
   double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0;
 };

@@ -24,6 +24,22 @@ class SampledTrajectory {
   Eigen::Vector3d position(double t) const;
   Eigen::Vector3d velocity(double t) const;
   Eigen::Vector3d acceleration(double t) const;
+  // Position, velocity and acceleration at t in one lookup (the simulator's inner loop).
+  void sample(double t, Eigen::Vector3d& p, Eigen::Vector3d& v, Eigen::Vector3d& a) const {
+    const double u = (t - t0_) / dt_;
+    const size_t n = positions_.size();
+    if (u <= 0.0 || n == 1 || u >= static_cast<double>(n - 1)) {
+      p = position(t);
+      v = velocity(t);
+      a = acceleration(t);
+      return;
+    }
+    const size_t k = static_cast<size_t>(u);
+    const double f = u - static_cast<double>(k);
+    p = positions_[k] + f * (positions_[k + 1] - positions_[k]);
+    v = velocities_[k] + f * (velocities_[k + 1] - velocities_[k]);
+    a = accelerations_[k] + f * (accelerations_[k + 1] - accelerations_[k]);
+  }
 
  private:
   Eigen::Vector3d interpolate(const std::vector<Eigen::Vector3d>& s, double t, bool hold_value) const;

@@ -1,0 +1,73 @@
+"""Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 1000
+drones, neighbour search by the column grid vs the all-pairs reference, measured in the same run.
+
+Scene (constant density): drones on a lattice 0.6 m apart horizontally and 0.4 m vertically
+(stacked columns, so every drone except the top layer sits in jets), all flying a straight line
+1.5 m sideways and 0.3 m up at the same time (sampled references, 100 Hz). Trajectories are
+recorded every step, as in a normal run.
+
+    PYTHONPATH=python .venv/bin/python bench/bench_sim.py [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from windres import _core
+from windres.sim import default_config, sim_drone
+
+
+def lattice(n: int, spacing=0.6, layer=0.4) -> np.ndarray:
+    layers = max(1, round(n ** (1 / 3)))
+    per = int(np.ceil(n / layers))
+    side = int(np.ceil(np.sqrt(per)))
+    pts = [(spacing * (k % side), spacing * ((k // side) % side), 1.0 + layer * (k // (side * side))) for k in range(n)]
+    return np.array(pts[:n], dtype=float)
+
+
+def references(n: int, seconds: float, dt=0.01) -> np.ndarray:
+    start = lattice(n)
+    goal = start + [1.5, 0.0, 0.3]
+    T = int(round(seconds / dt)) + 1
+    s = np.clip(np.arange(T) * dt / (0.8 * seconds), 0, 1)
+    s = s * s * (3 - 2 * s)  # smooth start and stop
+    return start[None] + s[:, None, None] * (goal - start)[None]
+
+
+def measure(n: int, seconds: float, mode: str, repeats: int) -> tuple[float, object]:
+    refs = references(n, seconds)
+    cfg = default_config(neighbors=mode)
+    cfg.max_time = seconds
+    cfg.stop_when_done = False
+    drone = sim_drone("crazyflie21")
+    best = float("inf")
+    res = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = _core.sim_run_references(drone, refs, 0.01, [], cfg)
+        best = min(best, time.perf_counter() - t0)
+    return seconds / best, res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="shorter runs")
+    args = ap.parse_args()
+    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 3), (1000, 2.0, 0.5, 1)]
+    if args.quick:
+        cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 1), (1000, 0.5, 0.2, 1)]
+    print(f"{'n':>5} {'grid sim-s/s':>14} {'all-pairs sim-s/s':>18} {'grid/all-pairs':>15} {'max |diff| (m)':>15} {'min sep (m)':>12}")
+    for n, sim_s, ref_s, repeats in cases:
+        grid_rate, g = measure(n, sim_s, "grid", repeats)
+        pair_rate, p = measure(n, ref_s, "all_pairs", repeats)
+        # the two neighbour searches give the same trajectories (compare the common prefix)
+        k = min(len(g.times), len(p.times))
+        diff = float(np.abs(np.asarray(g.positions)[:k] - np.asarray(p.positions)[:k]).max())
+        print(f"{n:>5} {grid_rate:>14.0f} {pair_rate:>18.0f} {grid_rate / pair_rate:>14.1f}x {diff:>15.2e} {g.min_separation:>12.3f}")
+    print("target: >= 1000 simulated seconds per wall second at n = 100 (grid, wind on)")
+
+
+if __name__ == "__main__":
+    main()
