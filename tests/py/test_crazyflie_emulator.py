@@ -88,6 +88,7 @@ def test_cflib_connects_reads_tocs_params_and_uses_the_cache(emu, tmp_path):
         cf.param.set_value("kalman.resetEstimation", "1")
         _when(lambda: emu.drones[0].events("param"), what="param write")
         assert emu.drones[0].events("param")[0].details == {"name": "kalman.resetEstimation", "value": 1}
+        assert emu.drones[0].firmware.estimator_reset_at is not None  # variance is large until it converges
         with pytest.raises(AttributeError, match="read-only"):
             cf.param.set_value("firmware.revision0", "1")
         mems = cf.mem.get_mems(MemoryElement.TYPE_TRAJ)
@@ -235,7 +236,7 @@ def test_windres_emulate_serves_n_drones(tmp_path):
     base = random.randint(30000, 60000)
     swarm_file, record = tmp_path / "swarm.yaml", tmp_path / "record.json"
     proc = subprocess.Popen(
-        [sys.executable, "-c", "import sys; from windres.cli import main; sys.exit(main(sys.argv[1:]))", "emulate",
+        [sys.executable, "-X", "faulthandler", "-c", "import sys; from windres.cli import main; sys.exit(main(sys.argv[1:]))", "emulate",
          "--drones", "3", "--base-port", str(base), "--swarm-out", str(swarm_file), "--duration", "4",
          "--record", str(record)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:

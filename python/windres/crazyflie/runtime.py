@@ -100,6 +100,11 @@ class FlightRuntime:
             code = EXIT_INTERRUPTED if a.rule == "interrupt" else EXIT_ABORTED
             if self._airborne:
                 self._land_all(reason=a.rule)
+        except Exception as exc:  # a bug or an unexpected cflib error must still bring the drones down
+            ev.record("abort", level="error", rule="error", reason=f"{type(exc).__name__}: {exc}")
+            code = EXIT_ABORTED
+            if self._airborne:
+                self._land_all(reason="error")
         finally:
             self._close()
             if old_handler is not None:
@@ -148,8 +153,13 @@ class FlightRuntime:
         def start(scf, drone):
             cf = scf.cf
             has = lambda name: cf.log.toc.get_element_by_complete_name(name) is not None  # noqa: E731
-            if cf.param.toc.get_element_by_complete_name("commander.enHighLevel") is not None:
+            has_param = lambda name: cf.param.toc.get_element_by_complete_name(name) is not None  # noqa: E731
+            if has_param("commander.enHighLevel"):
                 cf.param.set_value("commander.enHighLevel", "1")
+            if has_param("kalman.resetEstimation"):  # start from a fresh estimate, as cflib's reset_estimators
+                cf.param.set_value("kalman.resetEstimation", "1")
+                time.sleep(0.1)
+                cf.param.set_value("kalman.resetEstimation", "0")
             lc = LogConfig(name="windres", period_in_ms=self.config.log_period_ms)
             for axis in "xyz":
                 lc.add_variable(f"stateEstimate.{axis}", "float")
@@ -173,6 +183,15 @@ class FlightRuntime:
         self._wait_until("first telemetry", lambda d: self.monitor.snapshot(d).last_t is not None)
 
     def _preflight(self) -> None:
+        # an estimate converges within a few seconds of a reset: wait for that (bounded), but
+        # nothing else (a flat battery or a drone on the wrong spot does not fix itself)
+        deadline = time.monotonic() + self.config.step_timeout
+        while time.monotonic() < deadline:
+            problems = [p for d in self.drones for p in self.monitor.preflight(d, self.plan.starts[d])]
+            if not any("not converged" in p for p in problems):
+                break
+            self._check()
+            time.sleep(0.1)
         failed = None
         for d in self.drones:
             problems = self.monitor.preflight(d, self.plan.starts[d])

@@ -22,6 +22,7 @@ MAX_LOG_BLOCK_BYTES = 26
 TRAJECTORY_MEM_ID = 0
 TRAJECTORY_MEM_TYPE = 0x12
 HEALTHY_BATTERY_V = 4.1
+ESTIMATOR_CONVERGENCE_S = 0.3  # after a Kalman reset the position variance is large for this long
 
 # high-level commander command ids
 HL_SET_GROUP_MASK, HL_STOP, HL_GO_TO, HL_START_TRAJECTORY, HL_DEFINE_TRAJECTORY = 0, 3, 4, 5, 6
@@ -60,6 +61,8 @@ class Firmware:
         self.events: list[Event] = []
         self.received: list[tuple[float, crtp.Packet]] = []  # every packet but pings and setpoints
         self.n_pings = 0
+        self.estimator_reset_at: float | None = None
+        self.now = self.boot
         self._log_crc = toc_crc(LOG_VARS)
         self._param_crc = toc_crc(PARAM_VARS)
         self._ports = {
@@ -74,6 +77,7 @@ class Firmware:
             self.n_pings += 1
         elif pk.port not in (crtp.COMMANDER, crtp.COMMANDER_GENERIC):
             self.received.append((now, pk))
+        self.now = now
         self.physics.step(now)
         handler = self._ports.get(pk.port)
         if handler is None or not pk.data:
@@ -95,6 +99,7 @@ class Firmware:
             if not b.running or now < b.next_due:
                 continue
             if values is None:
+                self.now = now
                 self.physics.step(now)
                 values = self._log_values()
             ts = int((now - self.boot) * 1000) & 0xFFFFFF
@@ -119,11 +124,13 @@ class Firmware:
 
     def _log_values(self) -> list[float]:
         p = self.physics
+        resetting = self.estimator_reset_at is not None and self.now - self.estimator_reset_at < ESTIMATOR_CONVERGENCE_S
+        var = 1.0 if resetting else 1e-4
         by_name = {
             "stateEstimate.x": p.position[0], "stateEstimate.y": p.position[1], "stateEstimate.z": p.position[2],
             "stateEstimate.vx": p.velocity[0], "stateEstimate.vy": p.velocity[1], "stateEstimate.vz": p.velocity[2],
             "stateEstimate.yaw": math.degrees(p.yaw),
-            "kalman.varPX": 1e-4, "kalman.varPY": 1e-4, "kalman.varPZ": 1e-4,
+            "kalman.varPX": var, "kalman.varPY": var, "kalman.varPZ": var,
             "pm.vbat": self.battery_v, "pm.state": 3 if self.battery_v < 3.2 else 0,
             "supervisor.info": self.supervisor_bits(),
         }
@@ -225,6 +232,8 @@ class Firmware:
                     (value,) = struct.unpack(fmt, d[2:2 + struct.calcsize(fmt)])
                     self.params[ident] = value
                     self._event(now, "param", name=var.full_name, value=value)
+                    if var.full_name == "kalman.resetEstimation" and value:
+                        self.estimator_reset_at = now
                 return [crtp.Packet(crtp.PARAM, 2, d[:2] + _pack_value(fmt, self.params[ident]))]
             return [crtp.Packet(crtp.PARAM, 1, d[:2] + b"\0" + _pack_value(fmt, self.params[ident]))]
         return []  # misc channel: set-by-name / persistence are not emulated
