@@ -160,3 +160,22 @@ def test_imported_plan_file_is_a_valid_windres_plan(tmp_path):
     obj = json.loads((tmp_path / "b.json").read_text())
     assert obj["format"] == "windres.plan" and obj["version"] == 1 and obj["method"] == "imported"
     assert obj["source"]["files"][0] == "drone_000.csv"
+    assert obj["profile"]["limits"]["v_horizontal"] > 0  # the default profile is embedded
+
+
+def test_a_planned_show_survives_export_import_and_still_validates(tmp_path, capsys):
+    import windres
+
+    starts = np.array([[-1.0, 0.0, 1.0], [0.0, -1.0, 1.0], [2.5, 0.0, 1.2]])
+    goals = np.array([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [3.5, 1.0, 1.2]])
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    assert plan.start_times.max() > 0  # the crossing pair is staggered
+    plan.save(tmp_path / "p.json")
+    assert main(["export", str(tmp_path / "p.json"), str(tmp_path / "cs")]) == 0
+    assert main(["import", str(tmp_path / "cs"), "-o", str(tmp_path / "b.json")]) == 0
+    back = TimedPlan.load(tmp_path / "b.json")
+    assert windres.validate(back).valid
+    # without its start times the same trajectories collide: validation says so
+    (tmp_path / "cs" / "start_times.yaml").unlink()
+    assert main(["import", str(tmp_path / "cs"), "-o", str(tmp_path / "z.json")]) == 0
+    assert not windres.validate(TimedPlan.load(tmp_path / "z.json")).valid

@@ -14,6 +14,9 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", required=True, help="plan JSON to write")
     p.add_argument("--start-time", action="append", default=[], metavar="FILE=SECONDS",
                    help="start time of one file (repeatable), e.g. --start-time cf3.csv=2.5")
+    p.add_argument("--profile", default="crazyflie21",
+                   help="drone profile to embed (built-in name or YAML/JSON file; default crazyflie21), used by "
+                        "windres validate / simulate")
     p.add_argument("--force", action="store_true", help="overwrite an existing output file")
     p.set_defaults(run=run)
 
@@ -22,7 +25,7 @@ def run(args: argparse.Namespace) -> int:
     from windres.crazyflie.importer import import_dir, parse_start_time_option
 
     times = dict(parse_start_time_option(s) for s in args.start_time)
-    plan = import_dir(args.dir, times)
+    plan = import_dir(args.dir, times, profile=args.profile)
     plan.save(args.output, overwrite=args.force)
     print(f"imported {plan.n} trajectories, makespan {plan.makespan:.3f} s -> {args.output}")
     return 0

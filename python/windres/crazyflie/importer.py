@@ -48,9 +48,13 @@ def parse_start_time_option(text: str) -> tuple[str, float]:
     return name, _seconds(value, f"--start-time {name}")
 
 
-def import_dir(directory, start_times: dict[str, float] | None = None) -> TimedPlan:
+def import_dir(directory, start_times: dict[str, float] | None = None, profile="crazyflie21") -> TimedPlan:
     """Read every `*.csv` of `directory`. Start times come from `start_times` (file name -> s), else
-    from the directory's start_times.yaml, else 0."""
+    from the directory's start_times.yaml, else 0. `profile` (a built-in name, a file or a mapping)
+    is embedded so the plan can be validated and simulated like a planned one."""
+    from windres.profiles import profile_dict
+
+    profile_data = profile_dict(profile) if profile is not None else {}
     d = Path(directory)
     if not d.is_dir():
         raise InputError(f"{d}: not a directory")
@@ -76,6 +80,6 @@ def import_dir(directory, start_times: dict[str, float] | None = None) -> TimedP
         pieces.append(ps_flight)
     return TimedPlan(
         starts=np.array(starts), goals=np.array(goals), start_times=np.array(times), pieces=pieces,
-        method="imported", assign="identity",
+        profile=profile_data, method="imported", assign="identity",
         extra={"source": {"format": "crazyswarm", "files": [p.name for p in files]}},
     )

@@ -82,6 +82,7 @@ class FlightRuntime:
 
     # ---- entry point --------------------------------------------------------------------------
     def run(self) -> int:
+        require("cflib", "crazyflie")  # a missing extra is a one-line CLI error, not an aborted flight
         ev = self.events
         ev.record("plan", drones=self.plan.n, makespan=self.plan.makespan, start_mode=self.config.start_mode,
                   dry_run=self.config.dry_run)
@@ -130,7 +131,6 @@ class FlightRuntime:
 
     # ---- steps -------------------------------------------------------------------------------
     def _connect(self) -> None:
-        require("cflib", "crazyflie")
         import cflib.crtp
         from cflib.crazyflie.swarm import CachedCfFactory, Swarm
 
