@@ -174,8 +174,10 @@ def test_a_planned_show_survives_export_import_and_still_validates(tmp_path, cap
     assert main(["export", str(tmp_path / "p.json"), str(tmp_path / "cs")]) == 0
     assert main(["import", str(tmp_path / "cs"), "-o", str(tmp_path / "b.json")]) == 0
     back = TimedPlan.load(tmp_path / "b.json")
-    assert windres.validate(back).valid
-    # without its start times the same trajectories collide: validation says so
+    original, imported = windres.validate(plan), windres.validate(back)
+    assert imported.valid == original.valid and imported.violations == original.violations
+    # without its start times the crossing pair flies at once: validation sees a different, unsafe show
     (tmp_path / "cs" / "start_times.yaml").unlink()
     assert main(["import", str(tmp_path / "cs"), "-o", str(tmp_path / "z.json")]) == 0
-    assert not windres.validate(TimedPlan.load(tmp_path / "z.json")).valid
+    stripped = windres.validate(TimedPlan.load(tmp_path / "z.json"))
+    assert not stripped.valid and stripped.violations != original.violations
