@@ -74,6 +74,7 @@ class FlightRuntime:
         self._interrupts = 0
         self._estopped = False
         self._airborne = False
+        self._armed = False
         self._lost_while_landing: set[int] = set()
         # checked before any radio traffic: a plan that does not fit is refused here
         self.trajectories, self.fit_reports = plan_trajectories(
@@ -101,11 +102,15 @@ class FlightRuntime:
             code = EXIT_INTERRUPTED if a.rule == "interrupt" else EXIT_ABORTED
             if self._airborne:
                 self._land_all(reason=a.rule)
+            elif self._armed:
+                self._disarm_all()
         except Exception as exc:  # a bug or an unexpected cflib error must still bring the drones down
             ev.record("abort", level="error", rule="error", reason=f"{type(exc).__name__}: {exc}")
             code = EXIT_ABORTED
             if self._airborne:
                 self._land_all(reason="error")
+            elif self._armed:
+                self._disarm_all()
         finally:
             self._close()
             if old_handler is not None:
@@ -231,6 +236,8 @@ class FlightRuntime:
         self._parallel("upload", upload, self.config.step_timeout)
 
     def _arm(self) -> None:
+        self._armed = True  # from the first request on: an abort must disarm
+
         def arm(scf, drone):
             scf.cf.supervisor.send_arming_request(True)
             deadline = time.monotonic() + self.config.step_timeout
@@ -316,8 +323,18 @@ class FlightRuntime:
             self.scf[d].cf.high_level_commander.stop()
             self.scf[d].cf.supervisor.send_arming_request(False)
         self._airborne = False
-        ev.record("landed", drones=self._reachable(),
-                  positions={d: self.monitor.snapshot(d).position.round(4).tolist() for d in self._reachable()})
+        self._armed = False
+        positions = {d: self.monitor.snapshot(d).position for d in self._reachable()}
+        ev.record("landed", drones=self._reachable(), positions={d: p.round(4).tolist() for d, p in positions.items()})
+        for d, p in positions.items():
+            if p[2] > self.config.limits.max_ground_z:
+                ev.record("not_on_ground", d, level="warn", z=float(p[2]), note="motors were stopped anyway")
+
+    def _disarm_all(self) -> None:
+        for d in self._reachable():
+            self.scf[d].cf.supervisor.send_arming_request(False)
+        self._armed = False
+        self.events.record("disarmed", drones=self._reachable())
 
     def _close(self) -> None:
         """Close every open link in parallel (cflib closes one link in up to ~1 s), bounded."""
