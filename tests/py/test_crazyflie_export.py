@@ -181,3 +181,28 @@ def test_a_planned_show_survives_export_import_and_still_validates(tmp_path, cap
     assert main(["import", str(tmp_path / "cs"), "-o", str(tmp_path / "z.json")]) == 0
     stripped = windres.validate(TimedPlan.load(tmp_path / "z.json"))
     assert not stripped.valid and stripped.violations != original.violations
+
+
+def test_csv_text_round_trip_is_exact_for_any_finite_values():
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+    piece = st.tuples(st.floats(min_value=0, max_value=1e6, allow_nan=False), st.lists(finite, min_size=32, max_size=32))
+
+    @settings(max_examples=60, deadline=None)
+    @given(st.lists(piece, min_size=1, max_size=4))
+    def check(rows):
+        import tempfile
+        from pathlib import Path
+
+        pieces = [Piece(d, np.array(c).reshape(4, 8)) for d, c in rows]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "t.csv"
+            crazyswarm_csv.write_csv(path, pieces)
+            back = crazyswarm_csv.read_csv(path)
+        assert [p.duration for p in back] == [p.duration for p in pieces]
+        for a, b in zip(pieces, back):
+            np.testing.assert_array_equal(a.coeffs, b.coeffs)
+
+    check()
