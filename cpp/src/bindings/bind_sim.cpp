@@ -30,7 +30,7 @@ std::vector<Eigen::Vector3d> to_points(const Eigen::Ref<const Rows3>& m) {
   return out;
 }
 
-py::array_t<double> frames(const std::vector<double>& flat, size_t count, int n) {
+py::array_t<double> frames(const sim::RunResult::Buffer& flat, size_t count, int n) {
   py::array_t<double> out({count, static_cast<size_t>(n), static_cast<size_t>(3)});
   if (!flat.empty()) std::memcpy(out.mutable_data(), flat.data(), flat.size() * sizeof(double));
   return out;
@@ -169,6 +169,7 @@ void bind_sim(py::module_& m) {
       .def_readonly("timed_out", &sim::RunResult::timed_out)
       .def_readonly("end_time", &sim::RunResult::end_time)
       .def_readonly("steps", &sim::RunResult::steps)
+      .def_readonly("wall_seconds", &sim::RunResult::wall_seconds)
       .def_property_readonly("collisions",
                              [](const sim::RunResult& r) {
                                py::list out;

@@ -58,6 +58,7 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
     rmax = std::max(rmax, rh * std::sqrt(std::log(uc / cut) / kLn2));
   }
   reach_radius_hover_ = rmax * 1.02 + 1e-6;
+  for (int i = 0; i <= samples; ++i) max_lag_ = std::max(max_lag_, travel_time(reach_below_ * i / samples));
   // Table of the axial functions over [-reach_above, reach_below] (about 1 mm spacing).
   const int count = 4096;
   table_lo_ = -reach_above_;
@@ -89,7 +90,7 @@ double DownwashModel::travel_time(double depth) const {
 }
 
 void DownwashModel::reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
-  const double tau = travel_time(reach_below_);  // the largest lag (tau grows with depth)
+  const double tau = max_lag_;  // the largest lag over the truncated depth
   for (int k = 0; k < 2; ++k) {
     const double off = -v[k] * tau;
     lo[k] = std::min(0.0, off) - reach_radius_hover_;

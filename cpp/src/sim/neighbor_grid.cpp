@@ -1,6 +1,8 @@
 #include "windres/sim/neighbor_grid.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace windres::sim {
 
@@ -38,9 +40,38 @@ void ColumnGrid::build(const std::vector<Eigen::Vector3d>& positions, double min
   }
   for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
   items_.resize(n);
-  std::vector<int>& fill = cell_of_;  // reuse: becomes the write cursor per drone's cell
-  std::vector<int> cursor(start_.begin(), start_.end() - 1);
-  for (int i = 0; i < n; ++i) items_[cursor[fill[i]]++] = i;
+  cursor_.assign(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < n; ++i) items_[cursor_[cell_of_[i]]++] = i;
+  // Sort every column by height (insertion sort: columns are short), ties by index.
+  zs_.resize(n);
+  for (int k = 0; k < n; ++k) zs_[k] = positions[items_[k]].z();
+  const int cells = nx_ * ny_;
+  for (int c = 0; c < cells; ++c) {
+    const int b = start_[c], e = start_[c + 1];
+    if (e - b > 32) {  // a tall column: sort properly
+      std::vector<std::pair<double, int>> col;
+      col.reserve(e - b);
+      for (int k = b; k < e; ++k) col.emplace_back(zs_[k], items_[k]);
+      std::sort(col.begin(), col.end());
+      for (int k = b; k < e; ++k) {
+        zs_[k] = col[k - b].first;
+        items_[k] = col[k - b].second;
+      }
+      continue;
+    }
+    for (int k = b + 1; k < e; ++k) {
+      const double z = zs_[k];
+      const int it = items_[k];
+      int m = k - 1;
+      while (m >= b && (zs_[m] > z || (zs_[m] == z && items_[m] > it))) {
+        zs_[m + 1] = zs_[m];
+        items_[m + 1] = items_[m];
+        --m;
+      }
+      zs_[m + 1] = z;
+      items_[m + 1] = it;
+    }
+  }
 }
 
 }  // namespace windres::sim

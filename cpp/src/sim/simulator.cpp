@@ -1,6 +1,7 @@
 #include "windres/sim/simulator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -122,7 +123,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       const double dist2 = d.squaredNorm();
       if (dist2 >= sep_r * sep_r) return;
       const double dist = std::sqrt(dist2);
-      if (dist < res.min_separation) {
+      if (dist < res.min_separation ||
+          (dist == res.min_separation && res.min_separation_time == t &&
+           (i < res.min_separation_i || (i == res.min_separation_i && j < res.min_separation_j)))) {
         res.min_separation = dist;
         res.min_separation_i = i;
         res.min_separation_j = j;
@@ -143,10 +146,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       }
     };
     if (use_grid) {
-      for (int i = 0; i < n; ++i)
-        grid.for_each_in_box(p[i].x() - sep_r, p[i].x() + sep_r, p[i].y() - sep_r, p[i].y() + sep_r, [&](int j) {
-          if (j > i) visit(i, j);
-        });
+      grid.for_each_close_pair(sep_r, visit);
     } else {
       for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) visit(i, j);
@@ -161,30 +161,35 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     std::fill(air.begin(), air.end(), Eigen::Vector3d::Zero());
     std::fill(in_wind.begin(), in_wind.end(), 0);
     if (!cfg.wind && !shape) return;
-    Eigen::Vector3d lo, hi;
+    Eigen::Vector3d lo, hi, slo, shi, ulo, uhi;
     for (int j = 0; j < n; ++j) {
-      const double speed = v[j].norm();
-      const double scale = 1.0 + drone.wind_growth_per_speed * speed;
-      Eigen::Vector3d slo(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
-      Eigen::Vector3d shi(shape_r * scale, shape_r * scale, shape_zhi * scale);
+      const double speed = shape ? v[j].norm() : 0.0;
+      if (shape) {
+        const double scale = 1.0 + drone.wind_growth_per_speed * speed;
+        slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
+        shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
+      }
       if (cfg.wind) {
         model.reach_box(v[j], lo, hi);
+        ulo = shape ? lo.cwiseMin(slo) : lo;
+        uhi = shape ? hi.cwiseMax(shi) : hi;
       } else {
-        lo = slo;
-        hi = shi;
+        ulo = slo;
+        uhi = shi;
       }
-      const Eigen::Vector3d ulo = shape ? lo.cwiseMin(slo).eval() : lo, uhi = shape ? hi.cwiseMax(shi).eval() : hi;
       auto visit = [&](int i) {
         if (i == j) return;
         const Eigen::Vector3d d = p[i] - p[j];
-        if (cfg.wind && !scripted[i] && (d.array() >= lo.array()).all() && (d.array() <= hi.array()).all())
+        if (cfg.wind && !scripted[i] && d.x() >= lo.x() && d.x() <= hi.x() && d.y() >= lo.y() && d.y() <= hi.y() &&
+            d.z() >= lo.z() && d.z() <= hi.z())
           air[i] += model.air_velocity(p[j], v[j], p[i]);
         if (shape && !in_wind[i] && (d.array() >= slo.array()).all() && (d.array() <= shi.array()).all() &&
             drone.in_wind_buffer(d, speed))
           in_wind[i] = 1;
       };
       if (use_grid) {
-        grid.for_each_in_box(p[j].x() + ulo.x(), p[j].x() + uhi.x(), p[j].y() + ulo.y(), p[j].y() + uhi.y(), visit);
+        grid.for_each_in_box(p[j].x() + ulo.x(), p[j].x() + uhi.x(), p[j].y() + ulo.y(), p[j].y() + uhi.y(),
+                             p[j].z() + ulo.z(), p[j].z() + uhi.z(), visit);
       } else {
         for (int i = 0; i < n; ++i) visit(i);
       }
@@ -198,6 +203,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     return true;
   };
 
+  const auto wall_start = std::chrono::steady_clock::now();
   const long max_steps = static_cast<long>(std::ceil(cfg.max_time / dt - 1e-9));
   const long settle_steps = static_cast<long>(std::ceil(cfg.settle_time / dt - 1e-9));
   const long window_steps = std::max(1L, static_cast<long>(std::lround(cfg.deadlock_window / dt)));
@@ -267,7 +273,12 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       snapshot = p;
     }
   }
+  // Deterministic order whatever the neighbour search: by start time, then pair.
+  std::sort(res.collisions.begin(), res.collisions.end(), [](const Collision& a, const Collision& b) {
+    return a.t_begin != b.t_begin ? a.t_begin < b.t_begin : (a.i != b.i ? a.i < b.i : a.j < b.j);
+  });
   res.steps = step;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   res.end_time = step * dt;
   if (cfg.record && (res.times.empty() || res.times.back() < res.end_time - 1e-12)) record(res.end_time);
   if (in_period) {

@@ -23,7 +23,7 @@ struct DownwashParams {
   double gravity = 9.81;         // m/s^2
   double spreading_rate = 0.3;   // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
   double push_coefficient = 1.5; // C: effective drag coefficient on the rotor disk area, calibrated
-  double cutoff_speed = 0.5;     // m/s: jets are truncated where the air is slower than this
+  double cutoff_speed = 0.8;     // m/s: jets are truncated where the air is slower than this
   void check() const;
 };
 
@@ -68,7 +68,7 @@ class DownwashModel {
   std::vector<Sample> table_;
   double table_lo_ = 0.0, table_inv_step_ = 0.0;
   double v_h_ = 0.0, u0_ = 0.0, r0_ = 0.0, k_ = 0.0;
-  double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0;
+  double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0, max_lag_ = 0.0;
 };
 
 }  // namespace windres::sim

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace windres::sim {
@@ -16,26 +17,74 @@ class ColumnGrid {
   void build(const std::vector<Eigen::Vector3d>& positions, double min_cell);
 
   double cell() const { return cell_; }
-  // Calls f(i) for every drone i in a column overlapping [xlo, xhi] x [ylo, yhi] (a superset of
-  // the drones inside; the caller tests exactly). Columns are visited in a fixed order and drones
-  // in a column in increasing index.
+  // Calls f(i) for every drone i in a column overlapping [xlo, xhi] x [ylo, yhi] with height in
+  // [zlo, zhi] (a superset of the drones inside the box; the caller tests exactly). Within a
+  // column drones are sorted by height, so the height window costs a binary search.
   template <class F>
-  void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
+  void for_each_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, F&& f) const {
     if (nx_ == 0) return;
     const int ix0 = std::max(0, cell_index(xlo, x0_)), ix1 = std::min(nx_ - 1, cell_index(xhi, x0_));
     const int iy0 = std::max(0, cell_index(ylo, y0_)), iy1 = std::min(ny_ - 1, cell_index(yhi, y0_));
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix) {
         const int c = iy * nx_ + ix;
-        for (int k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
+        const int e = start_[c + 1];
+        for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k) f(items_[k]);
+      }
+  }
+  template <class F>
+  void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
+    for_each_in_box(xlo, xhi, ylo, yhi, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), f);
+  }
+  // Calls f(i, j), i < j, at least for every pair whose horizontal distances are both <= r and
+  // whose heights differ by <= r (r <= cell()): each unordered pair once (half-shell of columns).
+  template <class F>
+  void for_each_close_pair(double r, F&& f) const {
+    static constexpr int kShell[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    for (int iy = 0; iy < ny_; ++iy)
+      for (int ix = 0; ix < nx_; ++ix) {
+        const int c = iy * nx_ + ix;
+        const int b = start_[c], e = start_[c + 1];
+        if (b == e) continue;
+        for (int k = b; k < e; ++k)
+          for (int l = k + 1; l < e && zs_[l] - zs_[k] <= r; ++l) emit(items_[k], items_[l], f);
+        for (const auto& o : kShell) {
+          const int jx = ix + o[0], jy = iy + o[1];
+          if (jx < 0 || jx >= nx_ || jy >= ny_) continue;
+          const int d = jy * nx_ + jx;
+          const int db = start_[d], de = start_[d + 1];
+          if (db == de) continue;
+          int lo = db;
+          for (int k = b; k < e; ++k) {
+            while (lo < de && zs_[lo] < zs_[k] - r) ++lo;
+            for (int l = lo; l < de && zs_[l] <= zs_[k] + r; ++l) emit(items_[k], items_[l], f);
+          }
+        }
       }
   }
 
  private:
-  int cell_index(double v, double origin) const { return static_cast<int>(std::floor((v - origin) / cell_)); }
+  int cell_index(double v, double origin) const {
+    const double x = (v - origin) / cell_;
+    if (x < -1e9) return -1;
+    if (x > 1e9) return 1 << 30;
+    return static_cast<int>(std::floor(x));
+  }
+  int lower(int b, int e, double z) const {
+    if (e - b <= 8) {
+      while (b < e && zs_[b] < z) ++b;
+      return b;
+    }
+    return static_cast<int>(std::lower_bound(zs_.begin() + b, zs_.begin() + e, z) - zs_.begin());
+  }
+  template <class F>
+  static void emit(int a, int b, F& f) {
+    if (a < b) f(a, b); else f(b, a);
+  }
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
   int nx_ = 0, ny_ = 0;
-  std::vector<int> start_, items_, cell_of_;
+  std::vector<int> start_, items_, cell_of_, cursor_;
+  std::vector<double> zs_;
 };
 
 }  // namespace windres::sim

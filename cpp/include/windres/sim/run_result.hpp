@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "windres/sim/huge_page_allocator.hpp"
+
 namespace windres::sim {
 
 // One collision episode: the bodies of drones i < j overlap from t_begin to t_end.
@@ -20,7 +22,8 @@ struct RunResult {
   int n = 0;
   double dt = 0.0;
   // Recorded frames: times (F), positions and velocities flattened as [frame][drone][axis].
-  std::vector<double> times, positions, velocities;
+  using Buffer = std::vector<double, HugePageAllocator<double>>;
+  Buffer times, positions, velocities;
 
   double makespan = std::numeric_limits<double>::quiet_NaN();  // NaN if the goals were not reached
   bool reached = false;     // every controlled drone within tolerance of its goal, and stayed
@@ -29,6 +32,7 @@ struct RunResult {
   bool timed_out = false;   // max_time reached without reaching the goals
   double end_time = 0.0;    // simulated time at the end of the run
   long steps = 0;
+  double wall_seconds = 0.0;  // wall-clock time spent in the simulation loop (for benchmarks)
 
   std::vector<Collision> collisions;
   // Smallest centre distance between any two drones over the run, if some pair came closer than
