@@ -68,6 +68,7 @@ class CalibrationReport:
     event_peaks: list  # (measured, simulated) per crossing
     middle_measured_peak: float = float("nan")
     middle_simulated_peak: float = float("nan")
+    simulated_sink_middle: np.ndarray | None = None  # z - set-point of the middle drone, when simulated
 
     def lines(self) -> list[str]:
         out = [
@@ -121,4 +122,5 @@ def run_calibration(flight: Flight | None = None, config=None, profile="crazyfli
         ms = sim_pos[:, 1, 2] - mid_set
         rep.middle_measured_peak = float(-mm[mask].min())
         rep.middle_simulated_peak = float(-ms[mask].min())
+        rep.simulated_sink_middle = ms
     return rep
