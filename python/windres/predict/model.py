@@ -1,0 +1,154 @@
+"""Social LSTM with attention (Vemula et al. 2018, "Social Attention"; the paper's [31]) for
+drone trajectories deviating in each other's downwash (paper Sec. VI).
+
+One LSTM per drone (weights shared by all drones) encodes its observed trajectory; a decoder LSTM
+then steps through the future. At every step each drone attends over the other drones: the
+attention key and value of drone j for drone i are computed from j's hidden state and the pair's
+geometry (relative position, horizontal distance, both drones' reference velocities), and the
+query from i's hidden state; a learned "nobody" slot lets a drone with no one near attend to
+nothing. The decoder outputs the change of the drone's deviation from its reference path:
+
+    p_i(t) = ref_i(t) + d_i(t),    d_i(t) = d_i(t - dt) + out(h_i(t))
+
+The reference is the drone's intended future path when the model uses it (`uses_intended`), or
+else the constant-velocity extrapolation of its observation (so the untrained network is exactly
+the nominal-line or the constant-velocity baseline, and training learns the deviation).
+
+The module is written for torch.jit.script: forward(observed, intended, mask) with
+observed (B, T_obs, N, 3), intended (B, H, N, 3) or None, mask (B, N) bool or None.
+"""
+from __future__ import annotations
+
+import math
+from typing import Optional
+
+from windres.errors import require
+
+torch = require("torch", "predict")
+nn = torch.nn
+Tensor = torch.Tensor
+
+
+def constant_velocity(observed: Tensor, horizon: int, dt: float, window: int) -> Tensor:
+    """Constant-velocity extrapolation (Schöller et al. 2020): velocity of the last `window`
+    sample intervals of the observation, from its last position. observed (B, T, N, 3) ->
+    (B, horizon, N, 3)."""
+    T = observed.shape[1]
+    w = min(window, T - 1)
+    last = observed[:, T - 1]
+    if w < 1:
+        vel = torch.zeros_like(last)
+    else:
+        vel = (last - observed[:, T - 1 - w]) / (w * dt)
+    steps = torch.arange(1, horizon + 1, dtype=observed.dtype, device=observed.device) * dt
+    return last.unsqueeze(1) + steps.view(1, horizon, 1, 1) * vel.unsqueeze(1)
+
+
+class SocialAttentionLSTM(nn.Module):
+    def __init__(self, hidden: int = 64, embed: int = 32, pair: int = 32, attn: int = 32,
+                 dt: float = 0.1, observe_steps: int = 6, horizon_steps: int = 45,
+                 uses_intended: bool = True, cv_window: int = 1,
+                 pos_scale: float = 0.5, dev_scale: float = 0.05, out_scale: float = 0.01,
+                 z_centre: float = 1.5, z_scale: float = 1.5):
+        super().__init__()
+        self.hidden = hidden
+        self.attn = attn
+        self.dt = float(dt)
+        self.observe_steps = int(observe_steps)
+        self.horizon_steps = int(horizon_steps)
+        self.uses_intended = bool(uses_intended)
+        self.cv_window = int(cv_window)
+        self.pos_scale = float(pos_scale)
+        self.dev_scale = float(dev_scale)
+        self.out_scale = float(out_scale)
+        self.z_centre = float(z_centre)
+        self.z_scale = float(z_scale)
+        # encoder: observed velocity (3) + height (1)
+        self.enc_in = nn.Sequential(nn.Linear(4, embed), nn.ReLU())
+        self.encoder = nn.LSTM(embed, hidden, batch_first=True)
+        # decoder input: reference velocity (3), deviation (3), height (1)
+        self.dec_in = nn.Sequential(nn.Linear(7, embed), nn.ReLU())
+        self.decoder = nn.LSTMCell(embed + attn, hidden)
+        # pair geometry: rel pos (3), horizontal distance (1), ref velocity of j (3) and of i (3)
+        self.pair = nn.Sequential(nn.Linear(10, pair), nn.ReLU(), nn.Linear(pair, pair), nn.ReLU())
+        self.query = nn.Linear(hidden, attn)
+        # key/value of (j for i) = W_h h_j + W_e e_ij (split so the hidden part is per drone)
+        self.key_h = nn.Linear(hidden, attn)
+        self.key_e = nn.Linear(pair, attn, bias=False)
+        self.value_h = nn.Linear(hidden, attn)
+        self.value_e = nn.Linear(pair, attn, bias=False)
+        self.null_score = nn.Parameter(torch.zeros(1))
+        self.out = nn.Linear(hidden, 3)
+        nn.init.zeros_(self.out.weight)
+        nn.init.zeros_(self.out.bias)
+
+    def reference(self, observed: Tensor, intended: Optional[Tensor]) -> Tensor:
+        if self.uses_intended and intended is not None:
+            return intended
+        return constant_velocity(observed, self.horizon_steps, self.dt, self.cv_window)
+
+    def forward(self, observed: Tensor, intended: Optional[Tensor] = None, mask: Optional[Tensor] = None) -> Tensor:
+        B, To, N, _ = observed.shape
+        ref = self.reference(observed, intended)
+        H = ref.shape[1]
+        if mask is None:
+            mask = torch.ones(B, N, dtype=torch.bool, device=observed.device)
+        dt = self.dt
+        # ---- encode each drone's observation (shared LSTM)
+        vel = (observed[:, 1:] - observed[:, :-1]) / dt                       # (B, To-1, N, 3)
+        z = (observed[:, 1:, :, 2:3] - self.z_centre) / self.z_scale
+        x = self.enc_in(torch.cat([vel, z], dim=-1))                          # (B, To-1, N, E)
+        x = x.permute(0, 2, 1, 3).reshape(B * N, To - 1, -1)
+        _, (h0, c0) = self.encoder(x)
+        h = h0[0]
+        c = c0[0]                                                             # (B*N, Hd)
+        # ---- decode
+        ref_prev = 2.0 * ref[:, 0] - ref[:, 1] if H > 1 else ref[:, 0]
+        pos = observed[:, To - 1]                                             # (B, N, 3)
+        dev = pos - ref_prev
+        pair_mask = mask.unsqueeze(1) & mask.unsqueeze(2)                     # (B, i, j)
+        eye = torch.eye(N, dtype=torch.bool, device=observed.device).unsqueeze(0)
+        pair_mask = pair_mask & ~eye
+        neg = torch.full((B, N, N), -1e9, dtype=observed.dtype, device=observed.device)
+        outs = []
+        scale = 1.0 / math.sqrt(self.attn)
+        for t in range(H):
+            ref_t = ref[:, t]
+            uvel = (ref_t - ref_prev) / dt                                    # (B, N, 3)
+            # pair geometry at the current predicted positions
+            rel = (pos.unsqueeze(1) - pos.unsqueeze(2)) / self.pos_scale      # (B, i, j, 3): j - i
+            rxy = torch.sqrt(rel[..., 0] * rel[..., 0] + rel[..., 1] * rel[..., 1] + 1e-12).unsqueeze(-1)
+            uj = uvel.unsqueeze(1).expand(B, N, N, 3)
+            ui = uvel.unsqueeze(2).expand(B, N, N, 3)
+            e = self.pair(torch.cat([rel, rxy, uj, ui], dim=-1))              # (B, i, j, P)
+            hb = h.view(B, N, -1)
+            k = self.key_h(hb).unsqueeze(1) + self.key_e(e)                   # (B, i, j, A)
+            v = self.value_h(hb).unsqueeze(1) + self.value_e(e)
+            q = self.query(hb)                                                # (B, i, A)
+            s = (k * q.unsqueeze(2)).sum(-1) * scale                          # (B, i, j)
+            s = torch.where(pair_mask, s, neg)
+            s0 = self.null_score.view(1, 1, 1).expand(B, N, 1)
+            a = torch.softmax(torch.cat([s0, s], dim=-1), dim=-1)[..., 1:]    # (B, i, j)
+            ctx = (a.unsqueeze(-1) * v).sum(2)                                # (B, i, A)
+            zin = (pos[..., 2:3] - self.z_centre) / self.z_scale
+            din = self.dec_in(torch.cat([uvel, dev / self.dev_scale, zin], dim=-1))
+            inp = torch.cat([din, ctx], dim=-1).view(B * N, -1)
+            h, c = self.decoder(inp, (h, c))
+            dev = dev + self.out(h).view(B, N, 3) * self.out_scale
+            pos = ref_t + dev
+            outs.append(pos)
+            ref_prev = ref_t
+        return torch.stack(outs, dim=1)                                       # (B, H, N, 3)
+
+    def config(self) -> dict:
+        return {
+            "hidden": self.hidden, "embed": self.enc_in[0].out_features, "pair": self.pair[0].out_features,
+            "attn": self.attn, "dt": self.dt, "observe_steps": self.observe_steps,
+            "horizon_steps": self.horizon_steps, "uses_intended": self.uses_intended,
+            "cv_window": self.cv_window, "pos_scale": self.pos_scale, "dev_scale": self.dev_scale,
+            "out_scale": self.out_scale, "z_centre": self.z_centre, "z_scale": self.z_scale,
+        }
+
+
+def count_parameters(model: nn.Module) -> int:
+    return int(sum(p.numel() for p in model.parameters()))
