@@ -35,7 +35,7 @@ def _formation(n):
     each pair; pairs are far enough apart not to interact."""
     starts, goals = [], []
     for i in range(n):
-        k, ox, z = i // 2, 2.5 * (i // 2), 1.0 + 0.1 * (i // 2)
+        ox, z = 2.5 * (i // 2), 1.0 + 0.1 * (i // 2)
         if i % 2 == 0:
             starts.append([ox - 1.0, 0.0, z])
             goals.append([ox + 1.0, 0.0, z])
@@ -211,7 +211,7 @@ def test_silent_drone_is_detected_by_the_telemetry_watchdog(flight_factory):
     threading.Thread(
         target=lambda: (_when(lambda: f.emu.drones[0].events("start_trajectory"), 60, "show start"),
                         f.emu.drones[victim].stop_answering()), daemon=True).start()
-    code = f.run("--link-timeout", "0.5")
+    code = f.run("--link-timeout", "0.8")
     assert code == 3, f.stderr[-3000:]
     abort = next(e for e in f.events() if e["kind"] == "abort")
     assert abort["drone"] == victim and abort["rule"] == "link" and "no telemetry" in abort["reason"]

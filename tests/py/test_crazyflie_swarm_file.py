@@ -98,6 +98,9 @@ def test_deviation_and_battery_rules():
     assert [(x.drone, x.rule) for x in m.check(1.25)] == [(0, "battery")]
     m.sample(0, 1.3, (0, 0, 1), 3.9)
     assert m.check(1.3) == []
+    # a stale position is not compared with the plan (a silent link is the link rule's business)
+    m.sample(1, 1.3, (1, 0.0, 1), 4.0)
+    assert m.check(1.5, expected) and m.check(1.7, {1: np.array([5.0, 0, 1])}) == []
 
 
 def test_preflight_problems():

@@ -18,6 +18,7 @@ class SafetyLimits:
     start_tolerance: float = 0.3  # m: estimate vs plan start (xy on the ground, 3D once at the start pose)
     max_ground_z: float = 0.3  # m: a drone higher than this before takeoff is not on the ground
     max_variance: float = 0.001  # m^2: Kalman position variance that counts as a converged estimate
+    max_sample_age: float = 0.3  # s: an older position says nothing about where the drone is now
 
 
 @dataclass
@@ -90,7 +91,8 @@ class SafetyMonitor:
                 if tm.low_battery_count >= lim.low_battery_samples:
                     out.append(Violation(d, "battery", f"battery {tm.vbat:.2f} V below {lim.min_battery_flight} V",
                                          {"vbat": tm.vbat}))
-                if expected is not None and d in expected and tm.position is not None:
+                fresh = tm.last_t is not None and now - tm.last_t <= min(lim.max_sample_age, lim.link_timeout)
+                if expected is not None and d in expected and tm.position is not None and fresh:
                     dev = float(np.linalg.norm(tm.position - expected[d]))
                     if dev > lim.max_deviation:
                         out.append(Violation(d, "deviation", f"{dev:.2f} m off its plan (limit {lim.max_deviation} m)",
