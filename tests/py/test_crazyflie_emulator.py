@@ -259,3 +259,17 @@ def test_windres_emulate_serves_n_drones(tmp_path):
     drones = json.loads(record.read_text())["drones"]
     assert [e["kind"] for e in drones[2]["events"]] == ["arm"] and drones[0]["events"] == []
     assert drones[1]["position"] == [0.5, 0.0, 0.0]
+
+
+def test_malformed_packets_are_ignored_and_recorded(emu):
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.settimeout(2)
+    addr = (emu.drones[0].host, emu.drones[0].port)
+    for junk in (bytes([crtp.header(crtp.SETPOINT_HL, 0), 7, 0]),  # truncated takeoff
+                 bytes([crtp.header(crtp.MEM, 2), 0]),  # write without an address
+                 bytes([crtp.header(crtp.PARAM, 2), 0xFF, 0xFF, 1])):  # unknown param id
+        s.sendto(junk, addr)
+    s.sendto(bytes([crtp.header(crtp.LINKCTRL, 0), 42]), addr)
+    assert s.recv(64) == bytes([crtp.header(crtp.LINKCTRL, 0), 42])  # still answering
+    s.close()
+    assert len(emu.drones[0].events("malformed")) == 2 and emu.drones[0].position()[2] == 0.0

@@ -84,7 +84,7 @@ class Firmware:
             return self._linkctrl(pk, now) if pk.port == crtp.LINKCTRL else []
         try:
             return handler(pk, now)
-        except (struct.error, IndexError) as exc:  # malformed packet: a real drone ignores it too
+        except (struct.error, IndexError, KeyError, ValueError) as exc:  # malformed: a real drone ignores it too
             self._event(now, "malformed", port=pk.port, channel=pk.channel, data=pk.data.hex(), error=str(exc))
             return []
 

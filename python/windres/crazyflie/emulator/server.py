@@ -2,6 +2,7 @@
 (a selector over the sockets; physics and log blocks are advanced between datagrams)."""
 from __future__ import annotations
 
+import logging
 import selectors
 import socket
 import threading
@@ -15,6 +16,7 @@ from windres.crazyflie.emulator.handlers import Event, Firmware
 from windres.crazyflie.emulator.physics import DronePhysics
 
 TICK_S = 0.01  # physics step when nothing else happens
+log = logging.getLogger(__name__)
 
 
 class EmulatedCrazyflie:
@@ -127,22 +129,29 @@ class EmulatorSwarm:
 
     def _serve(self) -> None:
         while not self._stop.is_set():
-            now = time.monotonic()
-            wake = now + TICK_S
-            for d in self.drones:
-                due = d.firmware.next_log_due()
-                if due is not None:
-                    wake = min(wake, due)
-            for key, _ in self._selector.select(timeout=max(wake - now, 0.0)):
-                self._receive(key.data)
-            now = time.monotonic()
-            for d in self.drones:
-                with d.lock:
-                    if d.faults.link_dropped and d.sock is not None:
-                        self._selector.unregister(d.sock)
-                        d._close()
-                    d.physics.step(now)
-                    d._send(d.firmware.due_log_packets(now))
+            try:
+                self._serve_once()
+            except Exception:  # an emulator bug must not silence every drone: log it and go on
+                log.exception("emulator step failed")
+                time.sleep(TICK_S)
+
+    def _serve_once(self) -> None:
+        now = time.monotonic()
+        wake = now + TICK_S
+        for d in self.drones:
+            due = d.firmware.next_log_due()
+            if due is not None:
+                wake = min(wake, due)
+        for key, _ in self._selector.select(timeout=max(wake - now, 0.0)):
+            self._receive(key.data)
+        now = time.monotonic()
+        for d in self.drones:
+            with d.lock:
+                if d.faults.link_dropped and d.sock is not None:
+                    self._selector.unregister(d.sock)
+                    d._close()
+                d.physics.step(now)
+                d._send(d.firmware.due_log_packets(now))
 
     def _receive(self, d: EmulatedCrazyflie) -> None:
         while True:  # drain the socket: replies go out before the next wait
