@@ -59,12 +59,15 @@ def plan(
     k_max: int = 200,
     restarts: int = 8,
     independent_pairs: bool = True,
+    exact_interval: float = 0.02,
     threads: int = 0,
 ) -> TimedPlan:
     """A valid timed formation plan that only delays the start times of straight-line flights.
 
     mode: 'full' (no safety buffer ever enters another drone's wind buffer) or 'partial'.
     assign: 'hungarian' (drones are interchangeable) or 'identity' (drone i to goal i).
+    exact_interval: refine the reservation grid's pairwise delays with exact geometry over time
+        intervals of this length (s); 0 keeps the paper's tile-only delays.
     Raises InputError for bad options and RuntimeError naming the blocking drones when no valid
     ordering exists.
     """
@@ -75,6 +78,8 @@ def plan(
     for name, v in (("k_max", k_max), ("restarts", restarts)):
         if not isinstance(v, (int, np.integer)) or v < 1:
             raise InputError(f"{name} must be a positive integer, got {v!r}")
+    if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
+        raise InputError(f"exact_interval must be a number of seconds >= 0, got {exact_interval!r}")
     compat = compatibility(mode)
     grid = grid_spec(cell, dt)
     goal_index = assign_goals(problem.starts, problem.goals, assign)
@@ -83,7 +88,7 @@ def plan(
     t0 = time.perf_counter()
     formation = _core.Formation(problem.profile, problem.starts, goals, grid, threads)
     t1 = time.perf_counter()
-    schedule = formation.schedule(compat, _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs))
+    schedule = formation.schedule(compat, _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval)))
     t2 = time.perf_counter()
 
     start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
@@ -94,7 +99,7 @@ def plan(
         start_times=start_times,
         pieces=pieces,
         profile=problem.profile_data,
-        grid={"cell": grid.cell, "dt": grid.dt},
+        grid={"cell": grid.cell, "dt": grid.dt, "exact_interval": float(exact_interval)},
         arena=problem.arena.to_json() if problem.arena else None,
         mode=mode,
         method=method,

@@ -34,6 +34,7 @@ class ValidationReport:
     mode: str
     violations: list[Violation] = field(default_factory=list)
     wind_entries: list[Violation] = field(default_factory=list)
+    unconfirmed: list[Violation] = field(default_factory=list)  # grid clashes exact geometry rules out
     reservations: int = 0
     cells: int = 0
     method: str = "grid"  # "grid": reservation grid; "continuous": exact geometry sampled every sample_dt
@@ -74,19 +75,25 @@ def is_straight_line_plan(plan: TimedPlan, formation) -> bool:
     return True
 
 
-def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | None = None) -> ValidationReport:
+def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | None = None,
+             exact_interval: float | None = None) -> ValidationReport:
     """Partial or full compatibility of every pair of drones of the plan (default: the plan's mode).
 
-    By default the plan is checked on its reservation grid (paper Sec. V). With sample_dt (s), or
-    when the plan's trajectories are not the profile's straight lines (an imported show), the
-    buffers' exact geometry is tested every sample_dt seconds instead (default 0.01 s then).
+    By default the plan is checked on its reservation grid (paper Sec. V), and every clash the grid
+    reports is confirmed with exact geometry over intervals of exact_interval seconds (default: the
+    plan's, 0.02 s; 0 reports every tile clash as the paper does). With sample_dt (s), or when the
+    plan's trajectories are not the profile's straight lines (an imported show), the buffers' exact
+    geometry is tested every sample_dt seconds instead (default 0.01 s then).
     """
     mode = mode or plan.mode
     compat = compatibility(mode)
     formation = formation_of(plan)
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
     if sample_dt is None and is_straight_line_plan(plan, formation):
-        report = formation.validate(list(map(float, plan.start_times)), compat)
+        interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
+        if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
+            raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
+        report = formation.validate(list(map(float, plan.start_times)), compat, float(interval))
         method = "grid"
     else:
         dt = 0.01 if sample_dt is None else float(sample_dt)
@@ -100,6 +107,7 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
         mode=mode,
         violations=[_convert(v, kind) for v in report.violations],
         wind_entries=[_convert(v, kind) for v in report.wind_entries],
+        unconfirmed=[_convert(v, kind) for v in getattr(report, "unconfirmed", [])],
         reservations=int(report.reservations),
         cells=int(report.cells),
         method=method,

@@ -33,7 +33,15 @@ TEST(SweptCylinders, AnalyticMatchesDenseSampling) {
         sampled = static_overlap(x, x.a + (x.b - x.a) * (s / 60.0), y, y.a + (y.b - y.a) * (t / 60.0));
     const bool exact = swept_cylinders_overlap(x, y);
     if (sampled) EXPECT_TRUE(exact) << "analytic test missed a sampled overlap, case " << k;
-    if (exact && !sampled) ++unresolved;  // thinner than the sampling grid
+    if (exact && !sampled) {
+      // Thinner than the coarse grid: a 1500 x 1500 grid must find it (no false positives).
+      ++unresolved;
+      bool fine = false;
+      for (int s = 0; s <= 1500 && !fine; ++s)
+        for (int t = 0; t <= 1500 && !fine; ++t)
+          fine = static_overlap(x, x.a + (x.b - x.a) * (s / 1500.0), y, y.a + (y.b - y.a) * (t / 1500.0));
+      EXPECT_TRUE(fine) << "analytic test reports an overlap that dense sampling cannot find, case " << k;
+    }
     exact ? ++overlaps : ++separate;
   }
   EXPECT_GT(overlaps, 200);

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "test_support.hpp"
+#include "windres/grid/continuous_validation.hpp"
 #include "windres/grid/formation_footprints.hpp"
 #include "windres/grid/plan_validation.hpp"
 #include "windres/schedule/formation.hpp"
@@ -82,10 +83,22 @@ Formation random_formation(std::mt19937_64& rng, int n, const DroneProfile& prof
   return Formation(profile, starts, goals, grid, 1);
 }
 
+std::vector<double> seconds(const Schedule& s, double step) {
+  std::vector<double> t;
+  for (auto k : s.start_steps) t.push_back(k * step);
+  return t;
+}
+
+std::vector<PolynomialTrajectory> trajectories(const Formation& f) {
+  std::vector<PolynomialTrajectory> out;
+  for (const auto& m : f.motions()) out.push_back(m.to_polynomial());
+  return out;
+}
+
 }  // namespace
 
-// Theorem 1: every schedule from Algorithm 1 gives a valid plan (validated independently by
-// reserving every footprint in one reservation grid).
+// Theorem 1: every schedule from Algorithm 1 on the grid's delays gives a valid plan (validated
+// independently by reserving every footprint in one reservation grid).
 TEST(ScheduleSearch, Theorem1EverySchedulePassesValidation) {
   const DroneProfile profile = fixtures::test_profile();
   const GridSpec grid(0.1, 0.1);
@@ -97,13 +110,11 @@ TEST(ScheduleSearch, Theorem1EverySchedulePassesValidation) {
       for (bool independent : {true, false}) {
         Schedule s;
         try {
-          s = f.schedule(mode, ScheduleOptions{50, 3, static_cast<std::uint64_t>(trial), independent});
+          s = f.schedule(mode, ScheduleOptions{50, 3, static_cast<std::uint64_t>(trial), independent, 0.0});
         } catch (const std::runtime_error&) {
           continue;  // no ordering exists for this formation (reported by its own test)
         }
-        std::vector<double> t;
-        for (auto k : s.start_steps) t.push_back(k * grid.step());
-        const ValidationReport r = f.validate(t, mode);
+        const ValidationReport r = f.validate(seconds(s, grid.step()), mode);
         EXPECT_TRUE(r.valid) << "trial " << trial << " mode " << to_string(mode) << ": drones "
                              << (r.violations.empty() ? -1 : r.violations[0].drone_a) << ","
                              << (r.violations.empty() ? -1 : r.violations[0].drone_b);
@@ -113,6 +124,44 @@ TEST(ScheduleSearch, Theorem1EverySchedulePassesValidation) {
     }
   }
   EXPECT_GT(delayed, 10);  // schedules really had to delay drones
+}
+
+// With exactly refined delays, Theorem 1 still holds in continuous time: an independent check that
+// samples the exact buffers every millisecond finds no clash, and makespans never get worse.
+TEST(ScheduleSearch, RefinedDelaysGiveValidShorterPlans) {
+  const DroneProfile profile = fixtures::test_profile();
+  const GridSpec grid(0.1, 0.1);
+  std::mt19937_64 rng(12);
+  double refined_total = 0.0, grid_total = 0.0;
+  int lowered = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Formation f = random_formation(rng, 14 + 2 * trial, profile, grid);
+    for (Compatibility mode : {Compatibility::Partial, Compatibility::Full}) {
+      const DelayMatrix coarse = f.delays(mode), fine = f.delays(mode, 0.02);
+      for (int i = 0; i < f.size(); ++i)
+        for (int j = 0; j < f.size(); ++j) {
+          if (!coarse.exists(i, j)) continue;
+          ASSERT_TRUE(fine.exists(i, j));
+          EXPECT_LE(fine.at(i, j), coarse.at(i, j));
+          lowered += fine.at(i, j) < coarse.at(i, j);
+        }
+      Schedule a, b;
+      try {
+        a = f.schedule(mode, ScheduleOptions{100, 4, 1, true, 0.02});
+        b = f.schedule(mode, ScheduleOptions{100, 4, 1, true, 0.0});
+      } catch (const std::runtime_error&) {
+        continue;
+      }
+      const auto t = seconds(a, grid.step());
+      const ValidationReport exact = validate_continuous(profile, trajectories(f), t, 0.001, mode, false);
+      EXPECT_TRUE(exact.valid) << "trial " << trial << " mode " << to_string(mode);
+      EXPECT_TRUE(f.validate(t, mode, 0.02).valid);
+      refined_total += a.makespan;
+      grid_total += b.makespan;
+    }
+  }
+  EXPECT_GT(lowered, 20);  // the grid really over-estimates some delays
+  EXPECT_LE(refined_total, grid_total + 1e-9);
 }
 
 TEST(ScheduleSearch, SynchronousStartOfCrossingDronesIsInvalid) {
@@ -151,8 +200,8 @@ TEST(ScheduleSearch, SameSeedSameSchedule) {
   const GridSpec grid(0.1, 0.1);
   std::mt19937_64 rng(4);
   const Formation f = random_formation(rng, 20, profile, grid);
-  const Schedule a = f.schedule(Compatibility::Partial, ScheduleOptions{100, 4, 17, true});
-  const Schedule b = f.schedule(Compatibility::Partial, ScheduleOptions{100, 4, 17, true});
+  const Schedule a = f.schedule(Compatibility::Partial, ScheduleOptions{100, 4, 17, true, 0.02});
+  const Schedule b = f.schedule(Compatibility::Partial, ScheduleOptions{100, 4, 17, true, 0.02});
   EXPECT_EQ(a.start_steps, b.start_steps);
   EXPECT_EQ(a.order, b.order);
 }

@@ -118,6 +118,7 @@ void bind_grid(py::module_& m) {
       .def_readonly("mode", &ValidationReport::mode)
       .def_readonly("violations", &ValidationReport::violations)
       .def_readonly("wind_entries", &ValidationReport::wind_entries)
+      .def_readonly("unconfirmed", &ValidationReport::unconfirmed)
       .def_readonly("reservations", &ValidationReport::reservations)
       .def_readonly("cells", &ValidationReport::cells);
 

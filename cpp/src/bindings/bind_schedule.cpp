@@ -12,10 +12,12 @@ namespace windres::bindings {
 
 void bind_schedule(py::module_& m) {
   py::class_<ScheduleOptions>(m, "ScheduleOptions")
-      .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs) {
-             return ScheduleOptions{k_max, restarts, seed, independent_pairs};
+      .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs, double exact_interval) {
+             return ScheduleOptions{k_max, restarts, seed, independent_pairs, exact_interval};
            }),
-           py::arg("k_max") = 200, py::arg("restarts") = 8, py::arg("seed") = 0, py::arg("independent_pairs") = true)
+           py::arg("k_max") = 200, py::arg("restarts") = 8, py::arg("seed") = 0, py::arg("independent_pairs") = true,
+           py::arg("exact_interval") = 0.02)
+      .def_readonly("exact_interval", &ScheduleOptions::exact_interval)
       .def_readonly("k_max", &ScheduleOptions::k_max)
       .def_readonly("restarts", &ScheduleOptions::restarts)
       .def_readonly("seed", &ScheduleOptions::seed)
@@ -52,10 +54,12 @@ void bind_schedule(py::module_& m) {
       .def_property_readonly("grid", &Formation::grid)
       .def("motion", [](const Formation& f, int i) { return f.motions().at(i); }, py::arg("i"))
       .def("footprint", [](const Formation& f, int i) { return f.footprints().at(i); }, py::arg("i"))
-      .def("delays", &Formation::delays, py::arg("mode"), py::call_guard<py::gil_scoped_release>())
+      .def("delays", &Formation::delays, py::arg("mode"), py::arg("exact_interval") = 0.0,
+           py::call_guard<py::gil_scoped_release>())
       .def("brute_force_delay", &Formation::brute_force_delay, py::arg("i"), py::arg("j"), py::arg("mode"),
            py::call_guard<py::gil_scoped_release>())
-      .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::call_guard<py::gil_scoped_release>())
+      .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::arg("exact_interval") = 0.0,
+           py::call_guard<py::gil_scoped_release>())
       .def("schedule", &Formation::schedule, py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
       .def("footprint_runs", [](const Formation& f) {
         std::size_t s = 0, w = 0;

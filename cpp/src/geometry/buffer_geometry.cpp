@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -45,13 +46,14 @@ double dist_origin_polygon(const Poly2& poly) {
     const auto& q = poly[(i + 1) % poly.size()];
     area2 += p.x() * q.y() - p.y() * q.x();
   }
-  if (std::abs(area2) > 1e-14) {
+  // Inside test only for polygons of real area; a sliver is within rounding of its edges anyway.
+  if (std::abs(area2) > 1e-12) {
     bool inside = true;
     for (std::size_t i = 0; i < poly.size() && inside; ++i) {
       const auto& p = poly[i];
       const auto& q = poly[(i + 1) % poly.size()];
       const double cross = (q - p).x() * (-p).y() - (q - p).y() * (-p).x();
-      if (cross * area2 < -1e-14) inside = false;
+      if ((area2 > 0 ? cross : -cross) < -1e-12) inside = false;
     }
     if (inside) return 0.0;
   }
@@ -164,6 +166,11 @@ BufferShape BufferShape::safety(const DroneProfile& profile, const Eigen::Vector
 
 BufferShape BufferShape::wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides) {
   return BufferShape(profile.wind_shape(v.norm()), p, stopping_point(profile, p, v), sides, false);
+}
+
+BufferShape BufferShape::swept(const VerticalSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               bool cylinders_only, int sides) {
+  return BufferShape(solid, a, b, sides, cylinders_only);
 }
 
 const std::vector<std::shared_ptr<fcl::CollisionObject<double>>>& BufferShape::fcl_objects() const {

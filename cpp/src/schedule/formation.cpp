@@ -8,7 +8,7 @@
 namespace windres {
 
 Formation::Formation(DroneProfile profile, const Points& starts, const Points& goals, GridSpec grid, int threads)
-    : profile_(std::move(profile)), grid_(grid) {
+    : profile_(std::move(profile)), grid_(grid), threads_(threads) {
   if (starts.rows() != goals.rows())
     throw std::invalid_argument("formation: " + std::to_string(starts.rows()) + " starts but " + std::to_string(goals.rows()) + " goals");
   motions_.reserve(starts.rows());
@@ -31,6 +31,32 @@ std::optional<std::int64_t> Formation::brute_force_delay(int i, int j, Compatibi
   if (i < 0 || j < 0 || i >= size() || j >= size() || i == j)
     throw std::invalid_argument("formation: brute_force_delay needs two different drone indices in [0, " + std::to_string(size()) + ")");
   return windres::brute_force_delay(footprints_[i], footprints_[j], grid_, mode);
+}
+
+}  // namespace windres
+
+namespace windres {
+
+DelayMatrix Formation::delays(Compatibility mode, double exact_interval) const {
+  DelayMatrix grid = pairwise_delays(footprints_, mode);
+  if (exact_interval <= 0.0) return grid;
+  return refine_delays(grid, motions_, profile_, grid_.step(), mode, exact_interval, threads_);
+}
+
+ValidationReport Formation::validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval) const {
+  ValidationReport report = validate_footprints(footprints_, start_times, grid_, mode);
+  if (exact_interval <= 0.0) return report;
+  const ExactPairCheck check(profile_, exact_interval, grid_.step());
+  auto confirmed = [&](const Violation& v, Compatibility m) {
+    return check.first_clash(motions_[v.drone_a], start_times[v.drone_a], motions_[v.drone_b], start_times[v.drone_b], m) >= 0.0;
+  };
+  std::vector<Violation> kept, kept_entries;
+  for (const Violation& v : report.violations) (confirmed(v, mode) ? kept : report.unconfirmed).push_back(v);
+  for (const Violation& v : report.wind_entries) (confirmed(v, Compatibility::Full) ? kept_entries : report.unconfirmed).push_back(v);
+  report.violations = std::move(kept);
+  report.wind_entries = std::move(kept_entries);
+  report.valid = report.violations.empty();
+  return report;
 }
 
 }  // namespace windres

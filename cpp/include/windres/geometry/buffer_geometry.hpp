@@ -41,6 +41,9 @@ class BufferShape {
  public:
   static BufferShape safety(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides = 32);
   static BufferShape wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides = 32);
+  // Any solid swept with its centre along a -> b (e.g. a buffer's union over a time interval).
+  static BufferShape swept(const VerticalSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                           bool cylinders_only, int sides = 32);
 
   const std::vector<SweptFrustum>& parts() const { return parts_; }
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }

@@ -23,6 +23,7 @@ struct ValidationReport {
   Compatibility mode = Compatibility::Full;
   std::vector<Violation> violations;    // one per pair (its earliest clash), sorted by time
   std::vector<Violation> wind_entries;  // partial mode: safety tiles inside another's wind tiles
+  std::vector<Violation> unconfirmed;   // grid clashes that exact geometry shows never happen
   std::size_t reservations = 0;
   std::size_t cells = 0;
 };

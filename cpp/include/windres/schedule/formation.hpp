@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "windres/grid/plan_validation.hpp"
+#include "windres/schedule/exact_compatibility.hpp"
 #include "windres/schedule/pairwise_delays.hpp"
 #include "windres/schedule/schedule_search.hpp"
 
@@ -24,18 +25,20 @@ class Formation {
   const std::vector<Footprint>& footprints() const { return footprints_; }
   std::vector<double> durations() const;
 
-  DelayMatrix delays(Compatibility mode) const { return pairwise_delays(footprints_, mode); }
+  // Grid delays, refined with exact geometry when exact_interval > 0.
+  DelayMatrix delays(Compatibility mode, double exact_interval = 0.0) const;
   std::optional<std::int64_t> brute_force_delay(int i, int j, Compatibility mode) const;
-  ValidationReport validate(const std::vector<double>& start_times, Compatibility mode) const {
-    return validate_footprints(footprints_, start_times, grid_, mode);
-  }
+  // Grid validation; with exact_interval > 0 every clash the grid reports is confirmed with exact
+  // geometry and dropped (counted in unconfirmed) when the buffers never really meet.
+  ValidationReport validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval = 0.0) const;
   Schedule schedule(Compatibility mode, const ScheduleOptions& options) const {
-    return optimize_schedule(delays(mode), durations(), grid_.step(), options);
+    return optimize_schedule(delays(mode, options.exact_interval), durations(), grid_.step(), options);
   }
 
  private:
   DroneProfile profile_;
   GridSpec grid_;
+  int threads_ = 0;
   std::vector<StraightLineMotion> motions_;
   std::vector<Footprint> footprints_;
 };

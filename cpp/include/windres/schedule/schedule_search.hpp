@@ -17,6 +17,9 @@ struct ScheduleOptions {
   // is compatible at any offset. Ignoring such pairs (default) gives makespans no larger than the
   // paper's formula, which also forces every drone to start no earlier than all drones before it.
   bool independent_pairs = true;
+  // Refine the grid's delays with exact geometry over intervals of this length (s); 0 disables
+  // refinement (the paper's tile-only delays). See exact_compatibility.hpp.
+  double exact_interval = 0.02;
 };
 
 struct Schedule {

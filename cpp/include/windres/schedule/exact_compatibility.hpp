@@ -1,0 +1,66 @@
+#pragma once
+// Exact pairwise compatibility, to remove the reservation grid's false positives (paper Sec. V,
+// footnote 3: two buffers touching the same tile need not overlap). Time is cut into short
+// intervals; over each, a straight-line flight's buffer is contained in its shape (scaled for the
+// interval's top speed) swept from the interval's first position to its last position plus the
+// largest stopping distance, so testing those swept shapes is conservative in continuous time and
+// tight as the interval shrinks. Wind shapes are covered by thin circumscribing cylinders so every
+// test is the analytic swept-cylinder test (FCL is kept for the continuous validator). The grid
+// stays the broad phase: only pairs it constrains are refined.
+#include <vector>
+
+#include "windres/geometry/buffer_geometry.hpp"
+#include "windres/grid/compatibility.hpp"
+#include "windres/motion/straight_line_motion.hpp"
+#include "windres/schedule/pairwise_delays.hpp"
+
+namespace windres {
+
+// A drone's buffers over consecutive intervals of its own flight time: index -1 is the hover
+// before the start, [0, count) the flight, `count` the hover at the goal.
+class IntervalTrack {
+ public:
+  struct Piece {
+    Eigen::Vector3d a, b;  // swept segment
+    double wind_scale;     // wind shape scale factor for the interval's top speed
+  };
+  IntervalTrack(const DroneProfile& profile, const StraightLineMotion& m, double interval);
+  long count() const { return static_cast<long>(flight_.size()); }
+  const Piece& at(long k) const { return k < 0 ? start_ : (k >= count() ? goal_ : flight_[k]); }
+
+ private:
+  std::vector<Piece> flight_;
+  Piece start_, goal_;
+};
+
+class ExactPairCheck {
+ public:
+  // `interval` is rounded down so that it divides the grid step (shifts stay whole intervals).
+  ExactPairCheck(const DroneProfile& profile, double interval, double step);
+
+  double interval() const { return interval_; }
+  long intervals_per_step() const { return per_step_; }
+
+  // Do the buffers of two pieces clash (safety vs safety, and safety vs wind in full mode)?
+  bool clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const;
+  // Does drone b starting `shift` grid steps after drone a ever clash with it?
+  bool clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const;
+  // First clash time of two flights with arbitrary start times (s), or a negative value.
+  double first_clash(const StraightLineMotion& a, double start_a, const StraightLineMotion& b, double start_b,
+                     Compatibility mode) const;
+
+ private:
+  bool wind_touches(const IntervalTrack::Piece& wind_owner, const IntervalTrack::Piece& safety_owner) const;
+  const DroneProfile& profile_;
+  double interval_;
+  long per_step_;
+  std::vector<Frustum> wind_slabs_;  // hover wind shape as thin circumscribing cylinders
+};
+
+// Refine grid delays with the exact check: delta_exact = 1 + the largest clashing shift below the
+// grid's delta (the grid is conservative, so no clash exists at or above it). Pairs the grid does
+// not constrain are kept as they are.
+DelayMatrix refine_delays(const DelayMatrix& grid_delays, const std::vector<StraightLineMotion>& motions,
+                          const DroneProfile& profile, double step, Compatibility mode, double interval, int threads = 0);
+
+}  // namespace windres

@@ -1,0 +1,151 @@
+#include "windres/schedule/exact_compatibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include "windres/grid/formation_footprints.hpp"
+
+namespace windres {
+
+namespace {
+
+IntervalTrack::Piece piece_over(const DroneProfile& profile, const StraightLineMotion& m, double l0, double l1) {
+  const double v_max = m.profile().max_speed_in(l0, l1);
+  const Eigen::Vector3d& u = m.direction();
+  const double elevation = std::asin(std::clamp(u.z(), -1.0, 1.0));
+  return IntervalTrack::Piece{m.start() + u * m.along(l0),
+                              m.start() + u * (m.along(l1) + profile.stopping_distance(v_max, elevation)),
+                              profile.wind_scale(v_max)};
+}
+
+bool boxes_meet(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, double ra, double za_lo, double za_hi,
+                const Eigen::Vector3d& b0, const Eigen::Vector3d& b1, double rb, double zb_lo, double zb_hi) {
+  for (int ax = 0; ax < 2; ++ax) {
+    if (std::min(a0[ax], a1[ax]) - ra > std::max(b0[ax], b1[ax]) + rb) return false;
+    if (std::min(b0[ax], b1[ax]) - rb > std::max(a0[ax], a1[ax]) + ra) return false;
+  }
+  if (std::min(a0.z(), a1.z()) + za_lo > std::max(b0.z(), b1.z()) + zb_hi) return false;
+  if (std::min(b0.z(), b1.z()) + zb_lo > std::max(a0.z(), a1.z()) + za_hi) return false;
+  return true;
+}
+
+}  // namespace
+
+IntervalTrack::IntervalTrack(const DroneProfile& profile, const StraightLineMotion& m, double interval) {
+  const double T = m.duration();
+  const long n = T > 0.0 ? static_cast<long>(std::ceil(T / interval - 1e-9)) : 0;
+  flight_.reserve(n);
+  for (long k = 0; k < n; ++k) flight_.push_back(piece_over(profile, m, k * interval, std::min((k + 1) * interval, T)));
+  start_ = Piece{m.start(), m.start(), profile.wind_scale(0.0)};
+  goal_ = Piece{m.goal(), m.goal(), profile.wind_scale(0.0)};
+}
+
+ExactPairCheck::ExactPairCheck(const DroneProfile& profile, double interval, double step) : profile_(profile) {
+  if (!(interval > 0.0) || !std::isfinite(interval) || !(step > 0.0)) throw std::invalid_argument("exact check: interval must be positive");
+  per_step_ = std::max<long>(1, static_cast<long>(std::ceil(step / interval - 1e-9)));
+  interval_ = step / per_step_;
+  wind_slabs_ = profile.hover_wind_shape().circumscribing_cylinders(0.02);
+}
+
+bool ExactPairCheck::wind_touches(const IntervalTrack::Piece& w, const IntervalTrack::Piece& s) const {
+  const Frustum& safety = profile_.safety_shape().parts()[0];
+  const double k = w.wind_scale;
+  const VerticalSolid& hover = profile_.hover_wind_shape();
+  if (!boxes_meet(w.a, w.b, hover.max_radius() * k, hover.z_min() * k, hover.z_max() * k, s.a, s.b, safety.r_top,
+                  safety.z_bottom, safety.z_top))
+    return false;
+  const SweptFrustum sf{safety, s.a, s.b};
+  for (const Frustum& slab : wind_slabs_) {
+    const Frustum scaled{slab.z_bottom * k, slab.z_top * k, slab.r_bottom * k, slab.r_top * k};
+    if (swept_cylinders_overlap(SweptFrustum{scaled, w.a, w.b}, sf)) return true;
+  }
+  return false;
+}
+
+bool ExactPairCheck::clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const {
+  const Frustum& safety = profile_.safety_shape().parts()[0];
+  if (boxes_meet(x.a, x.b, safety.r_top, safety.z_bottom, safety.z_top, y.a, y.b, safety.r_top, safety.z_bottom, safety.z_top) &&
+      swept_cylinders_overlap(SweptFrustum{safety, x.a, x.b}, SweptFrustum{safety, y.a, y.b}))
+    return true;
+  return mode == Compatibility::Full && (wind_touches(x, y) || wind_touches(y, x));
+}
+
+bool ExactPairCheck::clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const {
+  const long offset = static_cast<long>(shift) * per_step_;
+  // One interval after both have arrived decides the rest: nothing moves any more.
+  const long end = std::max(a.count(), offset + b.count()) + 1;
+  for (long k = 0; k <= end; ++k)
+    if (clash(a.at(k), b.at(k - offset), mode)) return true;
+  return false;
+}
+
+double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, const StraightLineMotion& b,
+                                   double start_b, Compatibility mode) const {
+  const double end = std::max(start_a + a.duration(), start_b + b.duration()) + interval_;
+  const long n = static_cast<long>(std::ceil(end / interval_));
+  auto over = [&](const StraightLineMotion& m, double start, double t0, double t1) {
+    const double T = m.duration();
+    return piece_over(profile_, m, std::clamp(t0 - start, 0.0, T), std::clamp(t1 - start, 0.0, T));
+  };
+  for (long k = 0; k <= n; ++k) {
+    const double t0 = k * interval_, t1 = (k + 1) * interval_;
+    if (clash(over(a, start_a, t0, t1), over(b, start_b, t0, t1), mode)) return t0;
+  }
+  return -1.0;
+}
+
+DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<StraightLineMotion>& motions,
+                          const DroneProfile& profile, double step, Compatibility mode, double interval, int threads) {
+  const int n = grid.size();
+  if (static_cast<int>(motions.size()) != n) throw std::invalid_argument("refine_delays: one motion per drone needed");
+  const ExactPairCheck check(profile, interval, step);
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> track_of(n, -1);
+  std::vector<int> involved;
+  for (int i = 0; i < n; ++i)
+    for (int j : grid.neighbours(i))
+      if (grid.at(i, j) != 0) {
+        pairs.emplace_back(i, j);
+        for (int d : {i, j})
+          if (track_of[d] < 0) {
+            track_of[d] = static_cast<int>(involved.size());
+            involved.push_back(d);
+          }
+      }
+  std::vector<std::unique_ptr<IntervalTrack>> tracks(involved.size());
+  parallel_for(involved.size(), threads, [&](std::size_t k) {
+    tracks[k] = std::make_unique<IntervalTrack>(profile, motions[involved[k]], check.interval());
+  });
+  std::vector<std::int64_t> refined(pairs.size());
+  parallel_for(pairs.size(), threads, [&](std::size_t k) {
+    const auto [i, j] = pairs[k];
+    const IntervalTrack& ti = *tracks[track_of[i]];
+    const IntervalTrack& tj = *tracks[track_of[j]];
+    std::int64_t top = grid.at(i, j);
+    if (top == DelayMatrix::kNone) {
+      // Once i has parked, a later start of j changes nothing: this shift decides existence.
+      const std::int64_t parked = static_cast<std::int64_t>(std::ceil(motions[i].duration() / step)) + 1;
+      if (check.clash_at_shift(ti, tj, parked, mode)) {
+        refined[k] = DelayMatrix::kNone;
+        return;
+      }
+      top = parked;
+    }
+    std::int64_t delta = 0;
+    for (std::int64_t m = top - 1; m >= 0; --m)
+      if (check.clash_at_shift(ti, tj, m, mode)) {
+        delta = m + 1;
+        break;
+      }
+    refined[k] = delta;
+  });
+  DelayMatrix out = grid;
+  for (std::size_t k = 0; k < pairs.size(); ++k) out.set(pairs[k].first, pairs[k].second, refined[k]);
+  out.finalize();
+  return out;
+}
+
+}  // namespace windres
