@@ -100,9 +100,17 @@ TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
     const Eigen::Vector3d v(U(rng), U(rng), 0.5 * U(rng));
     const Eigen::Vector3d d(1.5 * U(rng), 1.5 * U(rng), -1.5 + 2.0 * U(rng));
     m.reach_box(v, lo, hi);
-    const double u = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();
+    const double u = -m.air_velocity_exact(Eigen::Vector3d::Zero(), v, d).z();
     if (u > m.params().cutoff_speed) {
       EXPECT_TRUE((d.array() >= lo.array()).all() && (d.array() <= hi.array()).all()) << d.transpose();
+      EXPECT_TRUE(m.in_reach(d, v)) << d.transpose();
+    }
+    // the tabulated field agrees with the exact one (up to the truncation at the cutoff)
+    const double ut = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();
+    if (ut > 0.0 && u > 0.0) {
+      EXPECT_NEAR(ut, u, 2e-3 * u + 1e-9) << d.transpose();
+    } else {
+      EXPECT_LT(std::max(u, ut), m.params().cutoff_speed * 1.01) << d.transpose();
     }
   }
 }

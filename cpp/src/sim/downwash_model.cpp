@@ -1,6 +1,7 @@
 #include "windres/sim/downwash_model.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -64,11 +65,13 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
   table_lo_ = -reach_above_;
   const double step = (reach_above_ + reach_below_) / (count - 1);
   table_inv_step_ = 1.0 / step;
+  table_last_ = static_cast<double>(count);
   table_.resize(count + 1);
   for (int i = 0; i <= count; ++i) {
     const double z = table_lo_ + step * i;
     const double rh = half_width(z);
-    table_[i] = Sample{centreline_speed(z), kLn2 / (rh * rh), travel_time(z)};
+    const double uc = centreline_speed(z);
+    table_[i] = Sample{uc, kLn2 / (rh * rh), travel_time(z), uc > 0.0 ? std::log(uc / cut) : -1e300};
   }
 }
 
@@ -89,39 +92,15 @@ double DownwashModel::travel_time(double depth) const {
   return depth / centreline_speed(0.5 * depth);
 }
 
-void DownwashModel::reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
-  const double tau = max_lag_;  // the largest lag over the truncated depth
-  for (int k = 0; k < 2; ++k) {
-    const double off = -v[k] * tau;
-    lo[k] = std::min(0.0, off) - reach_radius_hover_;
-    hi[k] = std::max(0.0, off) + reach_radius_hover_;
-  }
-  lo[2] = -reach_below_;
-  hi[2] = reach_above_;
-}
-
-Eigen::Vector3d DownwashModel::air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
-                                            const Eigen::Vector3d& point) const {
+Eigen::Vector3d DownwashModel::air_velocity_exact(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+                                                  const Eigen::Vector3d& point) const {
   const double s = source.z() - point.z();
-  double uc, inv_w2, tau;
-  const double x = (s - table_lo_) * table_inv_step_;
-  if (x >= 0.0 && x < static_cast<double>(table_.size() - 1)) {
-    const size_t k = static_cast<size_t>(x);
-    const double f = x - static_cast<double>(k);
-    const Sample& a = table_[k];
-    const Sample& b = table_[k + 1];
-    uc = a.speed + f * (b.speed - a.speed);
-    inv_w2 = a.inv_width2 + f * (b.inv_width2 - a.inv_width2);
-    tau = a.lag + f * (b.lag - a.lag);
-  } else {
-    const double rh = half_width(s);
-    uc = centreline_speed(s);
-    inv_w2 = kLn2 / (rh * rh);
-    tau = travel_time(s);
-  }
+  const double tau = travel_time(s);
   const double dx = point.x() - (source.x() - source_velocity.x() * tau);
   const double dy = point.y() - (source.y() - source_velocity.y() * tau);
-  return Eigen::Vector3d(0.0, 0.0, -uc * std::exp(-(dx * dx + dy * dy) * inv_w2));
+  const double rh = half_width(s);
+  const double u = centreline_speed(s) * std::exp(-kLn2 * (dx * dx + dy * dy) / (rh * rh));
+  return Eigen::Vector3d(0.0, 0.0, u < params_.cutoff_speed ? 0.0 : -u);
 }
 
 double DownwashModel::hover_speed(double height, double radius) const {

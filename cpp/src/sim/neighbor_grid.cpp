@@ -26,6 +26,7 @@ void ColumnGrid::build(const std::vector<Eigen::Vector3d>& positions, double min
     if (cx * cy <= max_cells) break;
     cell_ *= 1.5;
   }
+  inv_cell_ = 1.0 / cell_;
   x0_ = xmin;
   y0_ = ymin;
   nx_ = static_cast<int>(std::floor((xmax - xmin) / cell_)) + 1;

@@ -48,6 +48,8 @@ void Scenario::check() const {
 
 namespace {
 
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "frames are copied as blocks of doubles");
+
 inline std::uint64_t pair_key(int i, int j) { return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j); }
 
 struct OpenCollision {
@@ -98,10 +100,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto record = [&](double t) {
     if (!cfg.record) return;
     res.times.push_back(t);
-    for (int i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) res.positions.push_back(p[i][a]);
-    for (int i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) res.velocities.push_back(v[i][a]);
+    if (n == 0) return;
+    // Eigen::Vector3d is three contiguous doubles: a frame is one block copy.
+    res.positions.insert(res.positions.end(), p[0].data(), p[0].data() + 3 * static_cast<size_t>(n));
+    res.velocities.insert(res.velocities.end(), v[0].data(), v[0].data() + 3 * static_cast<size_t>(n));
   };
 
   if (cfg.record) {
@@ -157,11 +159,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
 
   // Downwash (air velocity at every controlled drone) and wind-buffer flags at the current state.
+  // Source-major: each receiver sums its sources in index order in both neighbour modes, so the
+  // grid and the all-pairs reference give identical results.
   auto wind_pass = [&]() {
     std::fill(air.begin(), air.end(), Eigen::Vector3d::Zero());
     std::fill(in_wind.begin(), in_wind.end(), 0);
     if (!cfg.wind && !shape) return;
-    Eigen::Vector3d lo, hi, slo, shi, ulo, uhi;
+    Eigen::Vector3d lo, hi, slo, shi;
     for (int j = 0; j < n; ++j) {
       const double speed = shape ? v[j].norm() : 0.0;
       if (shape) {
@@ -169,22 +173,15 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
         shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
       }
-      if (cfg.wind) {
-        model.reach_box(v[j], lo, hi);
-        ulo = shape ? lo.cwiseMin(slo) : lo;
-        uhi = shape ? hi.cwiseMax(shi) : hi;
-      } else {
-        ulo = slo;
-        uhi = shi;
-      }
+      if (cfg.wind) model.reach_box(v[j], lo, hi);
+      const Eigen::Vector3d ulo = !shape ? lo : (cfg.wind ? lo.cwiseMin(slo) : slo);
+      const Eigen::Vector3d uhi = !shape ? hi : (cfg.wind ? hi.cwiseMax(shi) : shi);
       auto visit = [&](int i) {
         if (i == j) return;
         const Eigen::Vector3d d = p[i] - p[j];
-        if (cfg.wind && !scripted[i] && d.x() >= lo.x() && d.x() <= hi.x() && d.y() >= lo.y() && d.y() <= hi.y() &&
-            d.z() >= lo.z() && d.z() <= hi.z())
-          air[i] += model.air_velocity(p[j], v[j], p[i]);
-        if (shape && !in_wind[i] && (d.array() >= slo.array()).all() && (d.array() <= shi.array()).all() &&
-            drone.in_wind_buffer(d, speed))
+        if (cfg.wind && !scripted[i] && model.in_reach(d, v[j])) air[i] += model.air_velocity(p[j], v[j], p[i]);
+        if (shape && !in_wind[i] && d.x() >= slo.x() && d.x() <= shi.x() && d.y() >= slo.y() && d.y() <= shi.y() &&
+            d.z() >= slo.z() && d.z() <= shi.z() && drone.in_wind_buffer(d, speed))
           in_wind[i] = 1;
       };
       if (use_grid) {

@@ -22,26 +22,4 @@ TrackingGains TrackingGains::from_frequency(double omega_h, double zeta_h, doubl
   return g;
 }
 
-Eigen::Vector3d tracking_acceleration(const Command& cmd, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                                      const MotionLimits& limits, const TrackingGains& gains, double dt) {
-  Eigen::Vector3d a = cmd.acceleration;
-  const Eigen::Vector3d ev = cmd.velocity - v;
-  a.x() += gains.kd_horizontal * ev.x();
-  a.y() += gains.kd_horizontal * ev.y();
-  a.z() += gains.kd_vertical * ev.z();
-  if (cmd.track_position) {
-    const Eigen::Vector3d ep = cmd.position - p;
-    a.x() += gains.kp_horizontal * ep.x();
-    a.y() += gains.kp_horizontal * ep.y();
-    a.z() += gains.kp_vertical * ep.z();
-  }
-  // Speed limit: aim at a next velocity within the limits, then the acceleration limit. Both sets
-  // are convex, so the final velocity v + a dt stays within the speed limits when v is.
-  const Eigen::Vector3d v_next = clamp_split(v + a * dt, limits.v_horizontal, limits.v_vertical);
-  a = (v_next - v) / dt;
-  // Horizontal and vertical parts are scaled separately: each stays a convex combination of the
-  // current and the aimed velocity, hence within its limit.
-  return clamp_split(a, limits.a_horizontal, limits.a_vertical);
-}
-
 }  // namespace windres::sim

@@ -12,6 +12,7 @@
 // A drone inside another's jet is pushed with acceleration k |w| w, w the air velocity
 // (k = 0.5 rho C A_rotors / m, C calibrated on the Neural-Swarm flights, Shi et al. 2020).
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "windres/sim/drone_params.hpp"
@@ -21,8 +22,8 @@ namespace windres::sim {
 struct DownwashParams {
   double air_density = 1.225;    // kg/m^3
   double gravity = 9.81;         // m/s^2
-  double spreading_rate = 0.3;   // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
-  double push_coefficient = 1.5; // C: effective drag coefficient on the rotor disk area, calibrated
+  double spreading_rate = 0.35;  // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
+  double push_coefficient = 1.8; // C: effective drag coefficient on the rotor disk area, calibrated
   double cutoff_speed = 0.8;     // m/s: jets are truncated where the air is slower than this
   void check() const;
 };
@@ -42,10 +43,31 @@ class DownwashModel {
   double half_width(double depth) const;       // r_1/2(s) (m); s = depth below the source centre
   double centreline_speed(double depth) const;  // u_c(s) (m/s); s < 0 is the inflow above
   double travel_time(double depth) const;       // tau(s) (s), 0 above the drone
-  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity` (from a
-  // table of the axial functions over the truncated region, linear interpolation; exact outside).
+  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity`: from a
+  // table of the axial functions over the truncated depths (linear interpolation; exact outside),
+  // zero where slower than the cutoff speed.
   Eigen::Vector3d air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
-                               const Eigen::Vector3d& point) const;
+                               const Eigen::Vector3d& point) const {
+    const double s = source.z() - point.z();
+    const double x = (s - table_lo_) * table_inv_step_;
+    if (!(x >= 0.0 && x < table_last_)) return air_velocity_exact(source, source_velocity, point);
+    const size_t k = static_cast<size_t>(x);
+    const double f = x - static_cast<double>(k);
+    const Sample& a = table_[k];
+    const Sample& b = table_[k + 1];
+    const double uc = a.speed + f * (b.speed - a.speed);
+    const double inv_w2 = a.inv_width2 + f * (b.inv_width2 - a.inv_width2);
+    const double tau = a.lag + f * (b.lag - a.lag);
+    const double dx = point.x() - (source.x() - source_velocity.x() * tau);
+    const double dy = point.y() - (source.y() - source_velocity.y() * tau);
+    const double arg = (dx * dx + dy * dy) * inv_w2;
+    // Truncation: air slower than the cutoff is none (u < cut  <=>  arg > ln(u_c / cut)).
+    if (arg > a.log_ratio + f * (b.log_ratio - a.log_ratio)) return Eigen::Vector3d::Zero();
+    return Eigen::Vector3d(0.0, 0.0, -uc * std::exp(-arg));
+  }
+  // The same without the table (reference for tests and outside the tabulated depths).
+  Eigen::Vector3d air_velocity_exact(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+                                     const Eigen::Vector3d& point) const;
   // Acceleration of a drone at `point` pushed by that air (no truncation).
   Eigen::Vector3d push(const Eigen::Vector3d& air) const { return k_ * air.norm() * air; }
   // Air speed around a hovering drone at height h (relative to its centre, negative below) and
@@ -57,16 +79,34 @@ class DownwashModel {
   double reach_above() const { return reach_above_; }
   double reach_radius_hover() const { return reach_radius_hover_; }
   // Axis-aligned box, relative to the source centre, containing the truncated jet of a source
-  // moving with velocity v (the wake axis trails behind by v tau(s)).
-  void reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
+  // moving with velocity v (the wake axis trails behind by v tau(s), tau <= max lag).
+  void reach_box(const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
+    for (int a = 0; a < 2; ++a) {
+      const double off = -v[a] * max_lag_;
+      lo[a] = (off < 0.0 ? off : 0.0) - reach_radius_hover_;
+      hi[a] = (off > 0.0 ? off : 0.0) + reach_radius_hover_;
+    }
+    lo[2] = -reach_below_;
+    hi[2] = reach_above_;
+  }
+  // True if d (point minus source) lies in reach_box(v).
+  bool in_reach(const Eigen::Vector3d& d, const Eigen::Vector3d& v) const {
+    if (!(d.z() >= -reach_below_ && d.z() <= reach_above_)) return false;
+    for (int a = 0; a < 2; ++a) {
+      const double off = -v[a] * max_lag_;
+      if (d[a] < (off < 0.0 ? off : 0.0) - reach_radius_hover_ || d[a] > (off > 0.0 ? off : 0.0) + reach_radius_hover_)
+        return false;
+    }
+    return true;
+  }
 
  private:
   struct Sample {
-    double speed, inv_width2, lag;  // u_c(s), ln2 / r_1/2(s)^2, tau(s)
+    double speed, inv_width2, lag, log_ratio;  // u_c(s), ln2 / r_1/2(s)^2, tau(s), ln(u_c / cutoff)
   };
   DownwashParams params_;
   std::vector<Sample> table_;
-  double table_lo_ = 0.0, table_inv_step_ = 0.0;
+  double table_lo_ = 0.0, table_inv_step_ = 0.0, table_last_ = 0.0;
   double v_h_ = 0.0, u0_ = 0.0, r0_ = 0.0, k_ = 0.0;
   double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0, max_lag_ = 0.0;
 };

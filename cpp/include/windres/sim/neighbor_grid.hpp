@@ -65,10 +65,11 @@ class ColumnGrid {
 
  private:
   int cell_index(double v, double origin) const {
-    const double x = (v - origin) / cell_;
-    if (x < -1e9) return -1;
+    const double x = (v - origin) * inv_cell_;
+    if (!(x > -1e9)) return -1;  // also NaN
     if (x > 1e9) return 1 << 30;
-    return static_cast<int>(std::floor(x));
+    const int i = static_cast<int>(x);  // floor without a libm call (baseline x86-64 has no roundsd)
+    return x < static_cast<double>(i) ? i - 1 : i;
   }
   int lower(int b, int e, double z) const {
     if (e - b <= 8) {
@@ -81,7 +82,7 @@ class ColumnGrid {
   static void emit(int a, int b, F& f) {
     if (a < b) f(a, b); else f(b, a);
   }
-  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0, inv_cell_ = 1.0;
   int nx_ = 0, ny_ = 0;
   std::vector<int> start_, items_, cell_of_, cursor_;
   std::vector<double> zs_;

@@ -4,6 +4,7 @@
 // controllers, e.g. Mellinger & Kumar 2011), saturated so that the drone's own acceleration and
 // speed never exceed the profile's limits (horizontal norm and vertical magnitude separately).
 #include <Eigen/Core>
+#include <cmath>
 
 #include "windres/sim/drone_params.hpp"
 #include "windres/sim/world_state.hpp"
@@ -21,11 +22,6 @@ struct TrackingGains {
   static TrackingGains from_frequency(double omega_h, double zeta_h, double omega_v, double zeta_v);
 };
 
-// Commanded acceleration for one step of length dt from state (p, v); within the limits, and such
-// that v + a dt is within the speed limits whenever v is.
-Eigen::Vector3d tracking_acceleration(const Command& cmd, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                                      const MotionLimits& limits, const TrackingGains& gains, double dt);
-
 // Clamp a vector to a horizontal-norm limit and a vertical-magnitude limit.
 inline Eigen::Vector3d clamp_split(const Eigen::Vector3d& x, double horizontal, double vertical) {
   Eigen::Vector3d y = x;
@@ -38,6 +34,28 @@ inline Eigen::Vector3d clamp_split(const Eigen::Vector3d& x, double horizontal, 
   if (y.z() > vertical) y.z() = vertical;
   if (y.z() < -vertical) y.z() = -vertical;
   return y;
+}
+
+// Commanded acceleration for one step of length dt from state (p, v); within the limits, and such
+// that v + a dt is within the speed limits whenever v is.
+inline Eigen::Vector3d tracking_acceleration(const Command& cmd, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                                             const MotionLimits& limits, const TrackingGains& gains, double dt) {
+  Eigen::Vector3d a = cmd.acceleration;
+  const Eigen::Vector3d ev = cmd.velocity - v;
+  a.x() += gains.kd_horizontal * ev.x();
+  a.y() += gains.kd_horizontal * ev.y();
+  a.z() += gains.kd_vertical * ev.z();
+  if (cmd.track_position) {
+    const Eigen::Vector3d ep = cmd.position - p;
+    a.x() += gains.kp_horizontal * ep.x();
+    a.y() += gains.kp_horizontal * ep.y();
+    a.z() += gains.kp_vertical * ep.z();
+  }
+  // Speed limit: aim at a next velocity within the limits, then the acceleration limit. Both sets
+  // are convex and the horizontal and vertical parts are scaled separately, so each stays a convex
+  // combination of the current and the aimed velocity: v + a dt is within the limits when v is.
+  const Eigen::Vector3d v_next = clamp_split(v + a * dt, limits.v_horizontal, limits.v_vertical);
+  return clamp_split((v_next - v) / dt, limits.a_horizontal, limits.a_vertical);
 }
 
 }  // namespace windres::sim
