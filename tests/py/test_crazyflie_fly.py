@@ -162,6 +162,10 @@ def test_six_drones_fly_the_plan_end_to_end(flight_factory):
     for drone in f.emu.drones:
         resets = [e.details["value"] for e in drone.events("param") if e.details["name"] == "kalman.resetEstimation"]
         assert resets == [1, 0]
+    # telemetry followed the plan throughout the show (the emulated drones track it exactly; what is
+    # left is float32 and the start-command delay)
+    summary = next(e for e in f.events() if e["kind"] == "show_complete")
+    assert all(dev < 0.01 for dev in summary["max_deviation_m"].values()), summary
     kinds = [e["kind"] for e in f.events()]
     for step in ("connected", "preflight_ok", "uploaded", "armed", "takeoff", "at_start_poses", "show_clock",
                  "start_trajectory", "show_complete", "land", "landed", "done"):

@@ -293,15 +293,24 @@ class FlightRuntime:
                               late_ms=(at - planned) * 1000.0)
                 continue
             if now >= next_check:
-                show_t = now - t0
-                expected = self.plan.positions([max(show_t, 0.0)])[0]
-                self._check({d: expected[d] for d in self.drones})
+                self._check(self._expected_at_samples(t0))
                 next_check = now + CHECK_PERIOD
             if now >= end:
                 break
             wake = min(schedule[k][0] if k < len(schedule) else end, next_check, end)
             time.sleep(max(0.0, wake - time.monotonic()))
-        ev.record("show_complete")
+        ev.record("show_complete", max_deviation_m={d: round(self.monitor.snapshot(d).max_deviation, 4)
+                                                     for d in self.drones})
+
+    def _expected_at_samples(self, t0: float) -> dict[int, np.ndarray]:
+        """Each drone's plan position at the show time of its latest telemetry sample (comparing an
+        old sample with the plan now would count the telemetry latency as an error)."""
+        times = []
+        for d in self.drones:
+            last = self.monitor.snapshot(d).last_t
+            times.append(max((last if last is not None else time.monotonic()) - t0, 0.0))
+        positions = self.plan.positions(times)  # (drone sample, plan drone, 3): one call, take the diagonal
+        return {d: positions[k, d] for k, d in enumerate(self.drones)}
 
     def _land_all(self, reason: str) -> None:
         cfg, ev = self.config, self.events

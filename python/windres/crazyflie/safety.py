@@ -29,6 +29,7 @@ class Telemetry:
     variance: float | None = None
     low_battery_count: int = 0
     lost: str | None = None  # why the link is considered lost
+    max_deviation: float = 0.0  # largest distance from the plan seen so far (m)
 
 
 @dataclass(frozen=True)
@@ -72,11 +73,12 @@ class SafetyMonitor:
         with self._lock:
             tm = self.telemetry[drone]
             return Telemetry(tm.last_t, None if tm.position is None else tm.position.copy(), tm.vbat, tm.variance,
-                             tm.low_battery_count, tm.lost)
+                             tm.low_battery_count, tm.lost, tm.max_deviation)
 
     def check(self, now: float, expected: dict[int, np.ndarray] | None = None, since: float | None = None) -> list[Violation]:
-        """Violations now. `expected` maps drones to the plan position now (omit outside the show);
-        `since` is when monitoring began (a drone that never sent telemetry is lost after the timeout)."""
+        """Violations now. `expected` maps drones to the plan position at the time of their latest
+        sample (omit outside the show); `since` is when monitoring began (a drone that never sent
+        telemetry is lost after the timeout)."""
         out = []
         lim = self.limits
         with self._lock:
@@ -94,6 +96,7 @@ class SafetyMonitor:
                 fresh = tm.last_t is not None and now - tm.last_t <= min(lim.max_sample_age, lim.link_timeout)
                 if expected is not None and d in expected and tm.position is not None and fresh:
                     dev = float(np.linalg.norm(tm.position - expected[d]))
+                    tm.max_deviation = max(tm.max_deviation, dev)
                     if dev > lim.max_deviation:
                         out.append(Violation(d, "deviation", f"{dev:.2f} m off its plan (limit {lim.max_deviation} m)",
                                              {"deviation": dev, "position": tm.position.tolist(),
