@@ -91,3 +91,29 @@ def test_bad_input_is_an_input_error():
         sim.simulate(np.zeros((2, 3)), np.zeros((2, 3)), controller="orca")
     with pytest.raises(ValueError):
         sim.simulate(np.zeros((1, 3)) + 1, np.ones((1, 3)), controller="apf", options={"k_repulse": -1})
+
+
+def test_scripted_drone_replays_and_pushes_a_baseline_drone():
+    # drone 1 replays a pass over drone 0 (which holds its goal with APF); drone 0 sinks, drone 1
+    # follows its samples exactly
+    t = np.arange(0, 3.0, 0.01)
+    path = np.stack([-1.0 + t * (2.0 / 3.0), 0 * t, 1.3 + 0 * t], axis=1)
+    starts = np.array([[0, 0, 1.0], path[0]])
+    goals = np.array([[0, 0, 1.0], path[-1]])
+    res = sim.simulate(starts, goals, controller="apf", scripted={1: path}, options={"k_repulse": 0.0},
+                       max_time=3.0, stop_when_done=False)
+    k = min(len(res.times), len(path))
+    assert np.abs(res.positions[:k, 1] - path[:k]).max() < 1e-9
+    assert 1.0 - res.positions[:, 0, 2].min() > 0.01
+    calm = sim.simulate(starts, goals, controller="apf", scripted={1: path}, options={"k_repulse": 0.0}, wind=False,
+                        max_time=3.0, stop_when_done=False)
+    assert abs(1.0 - calm.positions[:, 0, 2].min()) < 1e-9
+
+
+def test_simulate_references_with_scripted_mask():
+    refs = np.repeat(np.array([[[0, 0, 1.0], [0, 0, 0.7]]]), 200, axis=0)
+    res = sim.simulate_references(refs, 0.01, scripted=[0])
+    assert np.abs(res.positions[:, 0] - refs[0, 0]).max() < 1e-12
+    assert res.positions[:, 1, 2].min() < 0.69
+    with pytest.raises(InputError):
+        sim.simulate_references(refs, 0.01, scripted=[5])

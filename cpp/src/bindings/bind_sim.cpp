@@ -36,6 +36,25 @@ py::array_t<double> frames(const sim::RunResult::Buffer& flat, size_t count, int
   return out;
 }
 
+// {drone index: (T, 3) positions} sampled every dt from t = 0 -> per-drone scripted trajectories.
+std::vector<sim::SampledTrajectory> scripted_from(const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
+                                                  double dt, size_t n) {
+  std::vector<sim::SampledTrajectory> out;
+  if (scripted.empty()) return out;
+  out.resize(n);
+  for (const auto& [i, arr] : scripted) {
+    if (i < 0 || static_cast<size_t>(i) >= n)
+      throw std::invalid_argument("scripted drone " + std::to_string(i) + " does not exist (" + std::to_string(n) + " drones)");
+    if (arr.ndim() != 2 || arr.shape(1) != 3 || arr.shape(0) < 1)
+      throw std::invalid_argument("scripted drone " + std::to_string(i) + ": positions must have shape (T, 3)");
+    auto a = arr.unchecked<2>();
+    std::vector<Eigen::Vector3d> pts(arr.shape(0));
+    for (py::ssize_t k = 0; k < arr.shape(0); ++k) pts[k] = Eigen::Vector3d(a(k, 0), a(k, 1), a(k, 2));
+    out[i] = sim::SampledTrajectory(0.0, dt, pts);
+  }
+  return out;
+}
+
 sim::RunResult run_references(const sim::DroneParams& drone, py::array_t<double, py::array::c_style | py::array::forcecast> refs,
                               double ref_dt, std::vector<int> scripted_mask, const sim::SimConfig& config) {
   if (refs.ndim() != 3 || refs.shape(2) != 3)
@@ -191,32 +210,38 @@ void bind_sim(py::module_& m) {
       "sim_run_plan",
       [](const sim::DroneParams& drone, const Eigen::Ref<const Rows3>& starts, const Eigen::Ref<const Rows3>& goals,
          const std::vector<double>& start_times, const std::vector<PolynomialTrajectory>& trajectories,
-         const sim::SimConfig& config) {
+         const sim::SimConfig& config, const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
+         double scripted_dt) {
         sim::Scenario sc;
         sc.drone = drone;
         sc.starts = to_points(starts);
         sc.goals = to_points(goals);
+        sc.scripted = scripted_from(scripted, scripted_dt, sc.starts.size());
         sim::PlanFollower follower(sc.starts, start_times, trajectories);
         py::gil_scoped_release release;
         return sim::simulate(sc, follower, config);
       },
       py::arg("drone"), py::arg("starts"), py::arg("goals"), py::arg("start_times"), py::arg("trajectories"),
-      py::arg("config") = sim::SimConfig{}, "Execute a timed plan (hover, track the polynomials, hold the goal)");
+      py::arg("config") = sim::SimConfig{}, py::arg("scripted") = std::map<int, py::array_t<double>>{}, py::arg("scripted_dt") = 0.01,
+      "Execute a timed plan (hover, track the polynomials, hold the goal); scripted drones replay positions");
 
   m.def(
       "sim_run_reactive",
       [](const sim::DroneParams& drone, const std::string& controller, const Eigen::Ref<const Rows3>& starts,
-         const Eigen::Ref<const Rows3>& goals, const sim::SimConfig& config, const std::map<std::string, double>& options) {
+         const Eigen::Ref<const Rows3>& goals, const sim::SimConfig& config, const std::map<std::string, double>& options,
+         const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted, double scripted_dt) {
         sim::Scenario sc;
         sc.drone = drone;
         sc.starts = to_points(starts);
         sc.goals = to_points(goals);
+        sc.scripted = scripted_from(scripted, scripted_dt, sc.starts.size());
         std::unique_ptr<sim::Controller> ctrl = sim::make_reactive_controller(controller, drone, options);
         py::gil_scoped_release release;
         return sim::simulate(sc, *ctrl, config);
       },
       py::arg("drone"), py::arg("controller"), py::arg("starts"), py::arg("goals"), py::arg("config") = sim::SimConfig{},
-      py::arg("options") = std::map<std::string, double>{}, "Run a reactive baseline: 'im', 'bvc' or 'apf'");
+      py::arg("options") = std::map<std::string, double>{}, py::arg("scripted") = std::map<int, py::array_t<double>>{},
+      py::arg("scripted_dt") = 0.01, "Run a reactive baseline: 'im', 'bvc' or 'apf'; scripted drones replay positions");
 }
 
 }  // namespace windres::bindings

@@ -14,6 +14,7 @@ from windres.sim.runner import (
     hover_wind_speeds,
     sim_drone,
     simulate,
+    simulate_references,
 )
 
 __all__ = [
@@ -24,4 +25,5 @@ __all__ = [
     "hover_wind_speeds",
     "sim_drone",
     "simulate",
+    "simulate_references",
 ]

@@ -130,6 +130,8 @@ def simulate(
     noise_std: float = 0.0,
     seed: int = 0,
     options: dict | None = None,
+    scripted: dict | None = None,
+    scripted_dt: float = 0.01,
     **config,
 ) -> SimResult:
     """Simulate a formation transition and return a SimResult (numpy arrays + metrics).
@@ -138,12 +140,16 @@ def simulate(
       starts until their start times, track the polynomials, then hold their goals.
     - controller="im" | "bvc" | "apf": `source` are the starts (n, 3) (array or CSV path) and
       `goals` the goals; the reactive baseline flies them (options: controller parameters).
+    - scripted: {drone index: positions (T, 3) sampled every scripted_dt from t = 0}: those drones
+      replay the positions instead of being controlled (replays of real logs or of another
+      planner's output); they blow wind on the others and count for collisions, not for makespan.
     Other keyword arguments set SimConfig fields (goal_tolerance, settle_time, neighbors, ...).
     """
     core = _core()
     if controller not in CONTROLLERS:
         raise InputError(f"unknown controller '{controller}' (expected one of {', '.join(CONTROLLERS)})")
     cfg = default_config(dt=dt, wind=wind, noise_std=noise_std, seed=seed, **config)
+    script = _scripted(scripted, scripted_dt)
     if controller == "plan":
         from windres.timed_plan import TimedPlan
 
@@ -160,6 +166,8 @@ def simulate(
             [float(t) for t in plan.start_times],
             _plan_inputs(plan),
             cfg,
+            script,
+            float(scripted_dt),
         )
         return SimResult.from_core(res, goals=np.asarray(plan.goals, float), plan_makespan=plan.makespan)
     starts = _positions(source, "starts")
@@ -172,8 +180,42 @@ def simulate(
         max_time = 60.0 + 10.0 * dist / max(drone.limits.v_vertical, 1e-3)
     cfg.max_time = float(max_time)
     opts = {str(k): float(v) for k, v in (options or {}).items()}
-    res = core.sim_run_reactive(drone, controller, starts, goal_arr, cfg, opts)
+    res = core.sim_run_reactive(drone, controller, starts, goal_arr, cfg, opts, script, float(scripted_dt))
     return SimResult.from_core(res, goals=goal_arr)
+
+
+def _scripted(scripted, dt) -> dict:
+    if not scripted:
+        return {}
+    if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
+        raise InputError(f"scripted_dt must be > 0, got {dt!r}")
+    out = {}
+    for key, value in dict(scripted).items():
+        arr = np.ascontiguousarray(value, dtype=float)
+        if arr.ndim != 2 or arr.shape[1] != 3 or len(arr) == 0 or not np.all(np.isfinite(arr)):
+            raise InputError(f"scripted drone {key}: positions must be a finite (T, 3) array")
+        out[int(key)] = arr
+    return out
+
+
+def simulate_references(references: np.ndarray, dt: float, *, scripted=None, profile="crazyflie21", wind: bool = True,
+                        noise_std: float = 0.0, seed: int = 0, **config) -> SimResult:
+    """Like fly_references, but returns the full SimResult (metrics included); drones whose index
+    is in `scripted` (an iterable of indices) replay their reference exactly instead of tracking it."""
+    core = _core()
+    refs = np.ascontiguousarray(references, dtype=float)
+    if refs.ndim != 3 or refs.shape[2] != 3 or len(refs) == 0:
+        raise InputError(f"references must have shape (T, n, 3), got {refs.shape}")
+    cfg = default_config(dt=min(0.01, float(dt)), wind=wind, noise_std=noise_std, seed=seed, **config)
+    cfg.max_time = (len(refs) - 1) * float(dt) + 0.5 * cfg.dt
+    cfg.stop_when_done = False
+    mask = [0] * refs.shape[1]
+    for i in scripted or ():
+        if not 0 <= int(i) < refs.shape[1]:
+            raise InputError(f"scripted drone {i} does not exist ({refs.shape[1]} drones)")
+        mask[int(i)] = 1
+    res = core.sim_run_references(sim_drone(profile), refs, float(dt), mask, cfg)
+    return SimResult.from_core(res, goals=refs[-1])
 
 
 def _positions(spec, what: str) -> np.ndarray:
