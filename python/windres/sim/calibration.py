@@ -101,7 +101,7 @@ def run_calibration(flight: Flight | None = None, config=None, profile="crazyfli
     if middle_simulated:
         refs[:, 1, 2] = mid_set
         scripted = [0, 0, 1]
-    cfg.max_time = (len(flight.times) - 1) * GRID_DT + 0.5 * cfg.dt
+    cfg.max_time = (len(flight.times) - 1) * GRID_DT
     cfg.stop_when_done = False
     cfg.record_interval = GRID_DT
     res = _core.sim_run_references(sim_drone(profile), np.ascontiguousarray(refs), GRID_DT, scripted, cfg)

@@ -97,7 +97,7 @@ def fly_references(
         return refs.copy()
     substeps = max(1, int(np.ceil(dt / 0.01 - 1e-9)))
     cfg = default_config(dt=dt / substeps, wind=wind, noise_std=noise_std, seed=seed)
-    cfg.max_time = (T - 1) * dt + 0.5 * cfg.dt
+    cfg.max_time = (T - 1) * dt
     cfg.stop_when_done = False
     cfg.record_interval = dt
     res = core.sim_run_references(sim_drone(profile), refs, dt, [], cfg)
@@ -207,7 +207,7 @@ def simulate_references(references: np.ndarray, dt: float, *, scripted=None, pro
     if refs.ndim != 3 or refs.shape[2] != 3 or len(refs) == 0:
         raise InputError(f"references must have shape (T, n, 3), got {refs.shape}")
     cfg = default_config(dt=min(0.01, float(dt)), wind=wind, noise_std=noise_std, seed=seed, **config)
-    cfg.max_time = (len(refs) - 1) * float(dt) + 0.5 * cfg.dt
+    cfg.max_time = max((len(refs) - 1) * float(dt), cfg.dt)
     cfg.stop_when_done = False
     mask = [0] * refs.shape[1]
     for i in scripted or ():
