@@ -25,11 +25,14 @@ def test_baseline_run_writes_csv_and_json(tmp_path, capsys):
     assert meta["controller"] == "bvc" and meta["reached"] and meta["collision_count"] == 0
 
 
-def test_deadlock_exits_non_zero_and_is_reported(tmp_path, capsys):
+def test_deadlock_is_reported_and_fails_only_with_strict(tmp_path, capsys):
     s = write(tmp_path / "s.csv", [[0, 0, 1], [2, 0, 1]])
     g = write(tmp_path / "g.csv", [[2, 0, 1], [0, 0, 1]])
-    assert main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r.csv"), "--wind", "off"]) == 1
+    assert main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r.csv"), "--wind", "off"]) == 0
     assert "DEADLOCK" in capsys.readouterr().out
+    assert main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r2.csv"), "--wind", "off", "--strict"]) == 1
+    meta = json.loads((tmp_path / "r2.json").read_text())
+    assert meta["deadlock"] and not meta["reached"]
 
 
 def test_plan_mode(tmp_path, capsys):

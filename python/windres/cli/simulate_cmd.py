@@ -32,6 +32,8 @@ def register(sub) -> None:
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="controller option, e.g. sidestep_threshold=0 (bvc), k_repulse=0.5 (apf), lookahead_scale=2 (im)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.add_argument("--strict", action="store_true",
+                   help="exit with status 1 when the run had a collision, a deadlock or a time-out")
     p.set_defaults(run=run)
 
 
@@ -75,4 +77,4 @@ def run(args) -> int:
     res.to_json(metrics)
     print(res.summary())
     print(f"wrote {out} and {metrics}")
-    return 1 if res.collision_count or res.deadlock or res.timed_out else 0
+    return 1 if args.strict and (res.collision_count or res.deadlock or res.timed_out) else 0
