@@ -67,8 +67,11 @@ def test_head_on_scene_counts_deadlocks_and_collisions():
     assert im.deadlock and not im.reached and im.collision_count == 0
     bvc = sim.simulate(s, g, controller="bvc", wind=False, options={"sidestep_threshold": 0})
     assert bvc.deadlock and bvc.collision_count == 0
-    apf_fast = sim.simulate(s, g, controller="apf", wind=False)  # inertia beats the repulsion
-    assert apf_fast.collision_count == 1 and apf_fast.collisions[0].i == 0 and apf_fast.collisions[0].j == 1
+    apf_slow = sim.simulate(s, g, controller="apf", wind=False, options={"max_speed": 0.3})  # symmetric minimum
+    assert apf_slow.deadlock and apf_slow.collision_count == 0
+    apf_blind = sim.simulate(s, g, controller="apf", wind=False, options={"k_repulse": 0.0})
+    assert apf_blind.collision_count == 1 and apf_blind.collisions[0].i == 0 and apf_blind.collisions[0].j == 1
+    assert apf_blind.reached  # they fly through each other
 
 
 def test_results_save_as_csv_and_json(tmp_path, crossing_plan):
