@@ -20,11 +20,11 @@ def register(subparsers) -> None:
     )
     p.add_argument("-o", "--output", required=True, help="model file to write (.pt)")
     p.add_argument("--data", default=None, help="training dataset (.npz, windres.deviation-dataset); default: generate it")
-    p.add_argument("--epochs", type=int, default=None, help="training epochs (default 30)")
+    p.add_argument("--epochs", type=int, default=None, help="training epochs (default 20)")
     p.add_argument("--seed", type=int, default=0, help="seed of training (and of the generated dataset) (default 0)")
     p.add_argument("--no-intended", action="store_true",
                    help="the paper's variant: read only the observed 0.5 s, not the intended future path")
-    p.add_argument("--batch-size", type=int, default=None, help="sequences per batch (default 16)")
+    p.add_argument("--batch-size", type=int, default=None, help="sequences per batch (default 8)")
     p.add_argument("--sequences", type=int, default=500, help="sequences to generate without --data (default 500)")
     p.add_argument("--workers", type=int, default=None, help="worker processes for generation (default min(2, CPUs))")
     p.add_argument("--ray", action="store_true", help="generate on Ray (needs `pip install ray`)")

@@ -49,7 +49,7 @@ class SocialAttentionLSTM(nn.Module):
                  dt: float = 0.1, observe_steps: int = 6, horizon_steps: int = 45,
                  uses_intended: bool = True, cv_window: int = 1,
                  pos_scale: float = 0.5, dev_scale: float = 0.05, out_scale: float = 0.01,
-                 z_centre: float = 1.5, z_scale: float = 1.5):
+                 z_centre: float = 1.5, z_scale: float = 1.5, gate_radius: float = 0.4):
         super().__init__()
         self.hidden = hidden
         self.attn = attn
@@ -63,14 +63,19 @@ class SocialAttentionLSTM(nn.Module):
         self.out_scale = float(out_scale)
         self.z_centre = float(z_centre)
         self.z_scale = float(z_scale)
+        self.gate_radius = float(gate_radius)
         # encoder: observed velocity (3) + height (1)
         self.enc_in = nn.Sequential(nn.Linear(4, embed), nn.ReLU())
         self.encoder = nn.LSTM(embed, hidden, batch_first=True)
         # decoder input: reference velocity (3), deviation (3), height (1)
         self.dec_in = nn.Sequential(nn.Linear(7, embed), nn.ReLU())
-        self.decoder = nn.LSTMCell(embed + attn, hidden)
-        # pair geometry: rel pos (3), horizontal distance (1), ref velocity of j (3) and of i (3)
-        self.pair = nn.Sequential(nn.Linear(10, pair), nn.ReLU(), nn.Linear(pair, pair), nn.ReLU())
+        # decoder input: the embedding, the attention context and the sum of pair embeddings over
+        # the other drones (social pooling: downwash of several drones adds up)
+        self.decoder = nn.LSTMCell(embed + attn + pair, hidden)
+        # pair geometry (PAIR_FEATURES): rel pos (3), horizontal distance (1), two radial bumps of
+        # the horizontal distance, height below j and its inverse (downwash falls off with depth),
+        # ref velocity of j (3) and of i (3)
+        self.pair = nn.Sequential(nn.Linear(14, pair), nn.ReLU(), nn.Linear(pair, pair), nn.ReLU())
         self.query = nn.Linear(hidden, attn)
         # key/value of (j for i) = W_h h_j + W_e e_ij (split so the hidden part is per drone)
         self.key_h = nn.Linear(hidden, attn)
@@ -116,23 +121,35 @@ class SocialAttentionLSTM(nn.Module):
             ref_t = ref[:, t]
             uvel = (ref_t - ref_prev) / dt                                    # (B, N, 3)
             # pair geometry at the current predicted positions
-            rel = (pos.unsqueeze(1) - pos.unsqueeze(2)) / self.pos_scale      # (B, i, j, 3): j - i
-            rxy = torch.sqrt(rel[..., 0] * rel[..., 0] + rel[..., 1] * rel[..., 1] + 1e-12).unsqueeze(-1)
+            d_m = pos.unsqueeze(1) - pos.unsqueeze(2)                         # (B, i, j, 3): j - i (m)
+            r_m = torch.sqrt(d_m[..., 0] * d_m[..., 0] + d_m[..., 1] * d_m[..., 1] + 1e-12).unsqueeze(-1)
+            # downwash acts within a narrow column: far pairs are gated out (features, pooling
+            # and attention), so that nine drones far away do not drown the one overhead
+            gate = torch.exp(-(r_m / self.gate_radius) ** 2)                  # (B, i, j, 1)
+            rel = torch.tanh(d_m / self.pos_scale)
+            bump1 = torch.exp(-(r_m / 0.1) ** 2)
+            bump2 = torch.exp(-(r_m / 0.25) ** 2)
+            below = torch.clamp(d_m[..., 2:3], 0.0, 2.0)                      # j above i by this (m)
+            inv_below = (below > 0).to(below.dtype) * 0.2 / (below + 0.2)
             uj = uvel.unsqueeze(1).expand(B, N, N, 3)
             ui = uvel.unsqueeze(2).expand(B, N, N, 3)
-            e = self.pair(torch.cat([rel, rxy, uj, ui], dim=-1))              # (B, i, j, P)
+            feats = torch.cat([rel, torch.tanh(r_m / self.pos_scale), bump1, bump2, below, inv_below, uj, ui], dim=-1)
+            g = gate * pair_mask.unsqueeze(-1).to(gate.dtype)
+            e = self.pair(feats) * g                                          # (B, i, j, P)
             hb = h.view(B, N, -1)
             k = self.key_h(hb).unsqueeze(1) + self.key_e(e)                   # (B, i, j, A)
             v = self.value_h(hb).unsqueeze(1) + self.value_e(e)
             q = self.query(hb)                                                # (B, i, A)
             s = (k * q.unsqueeze(2)).sum(-1) * scale                          # (B, i, j)
+            s = s + torch.log(gate.squeeze(-1) + 1e-6)
             s = torch.where(pair_mask, s, neg)
             s0 = self.null_score.view(1, 1, 1).expand(B, N, 1)
             a = torch.softmax(torch.cat([s0, s], dim=-1), dim=-1)[..., 1:]    # (B, i, j)
             ctx = (a.unsqueeze(-1) * v).sum(2)                                # (B, i, A)
             zin = (pos[..., 2:3] - self.z_centre) / self.z_scale
             din = self.dec_in(torch.cat([uvel, dev / self.dev_scale, zin], dim=-1))
-            inp = torch.cat([din, ctx], dim=-1).view(B * N, -1)
+            pooled = e.sum(2)                                                 # (B, i, P)
+            inp = torch.cat([din, ctx, pooled], dim=-1).view(B * N, -1)
             h, c = self.decoder(inp, (h, c))
             dev = dev + self.out(h).view(B, N, 3) * self.out_scale
             pos = ref_t + dev
@@ -147,6 +164,7 @@ class SocialAttentionLSTM(nn.Module):
             "horizon_steps": self.horizon_steps, "uses_intended": self.uses_intended,
             "cv_window": self.cv_window, "pos_scale": self.pos_scale, "dev_scale": self.dev_scale,
             "out_scale": self.out_scale, "z_centre": self.z_centre, "z_scale": self.z_scale,
+            "gate_radius": self.gate_radius,
         }
 
 

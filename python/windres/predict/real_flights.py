@@ -97,6 +97,14 @@ def _fit_goto(t, p, a, b, prev_end, next_start):
     u = (tt[None, None, :] - t0s[None, :, None]) / Ds[:, None, None]      # (D, t0, samples)
     err = np.square(_smooth_step(u) - lam[None, None, :]).sum(axis=2)
     i, j = np.unravel_index(int(np.argmin(err)), err.shape)
+    # refine around the coarse optimum on all samples
+    tt = t[lo:hi + 1]
+    lam = (p[lo:hi + 1, :2] - s0[:2]) @ d / L2
+    Ds = Ds[i] + np.arange(-0.05, 0.0501, 0.01)
+    t0s = t0s[j] + np.arange(-0.03, 0.0301, 0.0025)
+    u = (tt[None, None, :] - t0s[None, :, None]) / Ds[:, None, None]
+    err = np.square(_smooth_step(u) - lam[None, None, :]).sum(axis=2)
+    i, j = np.unravel_index(int(np.argmin(err)), err.shape)
     best = (float(err[i, j]), float(t0s[j]), float(Ds[i]))
     return best[1], best[2], s0, g0
 

@@ -21,14 +21,15 @@ from windres.predict.windows import Windows, make_windows
 
 @dataclass
 class TrainConfig:
-    epochs: int = 30
-    batch_size: int = 16
-    lr: float = 3e-3
+    epochs: int = 20
+    batch_size: int = 8
+    lr: float = 2e-3
     lr_final: float = 1e-4
     weight_decay: float = 0.0
     grad_clip: float = 1.0
     val_fraction: float = 0.1
-    loss: str = "mse"            # "mse" (squared error in cm^2; weighs the large deviations) or "ade"
+    loss: str = "ade"            # "ade" (mean Euclidean error) or "mse" (squared error; 1 % of the
+    #                              drones, the extreme sinks, make 60 % of it: it learns slower)
     seed: int = 0
     threads: int = 2
     augment: bool = True
