@@ -81,3 +81,15 @@ def test_event_log_lines_carry_their_times(tmp_path):
     lines = stream.getvalue().splitlines()
     assert "connected drone 3 uri=udp://x" in lines[0] and "show   -1.000s" in lines[1]
     json.dumps(events)  # plain JSON
+
+
+def test_sample_clock_uses_the_least_delayed_packet_and_unwraps():
+    from windres.crazyflie.clock_sync import TICK_WRAP, SampleClock
+
+    c = SampleClock()
+    assert c.to_host(1000, 50.030) == pytest.approx(50.030)  # first guess: no delay
+    assert c.to_host(1050, 50.081) == pytest.approx(50.080)  # delayed 1 ms more: mapped by the first
+    assert c.to_host(1100, 50.1005) == pytest.approx(50.1005)  # less delayed: offset improves
+    assert c.to_host(1150, 50.190) == pytest.approx(50.1505)  # a 40 ms host stall is not a 40 ms shift
+    late = c.to_host(TICK_WRAP - 10, 60.0)
+    assert c.to_host(40, 61.0) == pytest.approx(late + 0.050)  # continues across the 24-bit wrap

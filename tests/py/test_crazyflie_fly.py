@@ -130,7 +130,8 @@ def test_six_drones_fly_the_plan_end_to_end(flight_factory):
     f = flight_factory(6)
     plan = f.plan
     assert plan.n == 6 and len(set(np.round(plan.start_times, 6))) > 1  # staggered starts to keep
-    code = f.run()
+    trace = f.dir / "trace.csv"
+    code = f.run("--trace", str(trace))
     assert code == 0, f.stderr[-3000:]
     t0 = f.t0()
     offsets = []
@@ -166,6 +167,13 @@ def test_six_drones_fly_the_plan_end_to_end(flight_factory):
     # left is float32 and the start-command delay)
     summary = next(e for e in f.events() if e["kind"] == "show_complete")
     assert all(dev < 0.01 for dev in summary["max_deviation_m"].values()), summary
+    # the telemetry trace: every drone sampled through the show, on the plan
+    rows = np.genfromtxt(trace, delimiter=",", names=True)
+    show = rows[(rows["show_t"] >= 0) & (rows["show_t"] <= plan.makespan)]
+    assert set(show["drone"].astype(int)) == set(range(6))
+    for r in show[:: max(1, len(show) // 60)]:
+        want = plan.positions([r["show_t"]])[0, int(r["drone"])]
+        np.testing.assert_allclose([r["x"], r["y"], r["z"]], want, atol=0.01)
     kinds = [e["kind"] for e in f.events()]
     for step in ("connected", "preflight_ok", "uploaded", "armed", "takeoff", "at_start_poses", "show_clock",
                  "start_trajectory", "show_complete", "land", "landed", "done"):

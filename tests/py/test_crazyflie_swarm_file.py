@@ -113,3 +113,18 @@ def test_preflight_problems():
     assert len(problems) == 4
     assert "battery 3.50 V" in problems[0] and "not converged" in problems[1]
     assert "1.00 m from its plan start" in problems[2] and "not on the ground" in problems[3]
+
+
+def test_plan_is_evaluated_at_each_drones_own_sample_time():
+    m = SafetyMonitor([0, 1], SafetyLimits(max_deviation=0.1))
+    m.sample(0, 2.00, (0.0, 0, 1), 4.0)
+    m.sample(1, 2.04, (0.2, 0, 1), 4.0)
+    seen = {}
+
+    def plan_at(times):  # a plan moving at 5 m/s along x for both drones
+        seen.update(times)
+        return {d: np.array([5.0 * (t - 2.0), 0, 1]) for d, t in times.items()}
+
+    assert m.check(2.05, expected_at=plan_at) == []  # 0.2 m at 2.04 s is on plan, not 0.25 m late
+    assert seen == {0: 2.00, 1: 2.04}
+    assert m.snapshot(1).max_deviation == pytest.approx(0.0)

@@ -15,6 +15,8 @@ def register(subparsers) -> None:
     p.add_argument("--swarm", required=True, help="swarm YAML mapping drone ids to radio URIs")
     p.add_argument("--dry-run", action="store_true", help="connect, check and upload, but do not arm or take off")
     p.add_argument("--log", metavar="FILE", help="append every event as a JSON line to FILE")
+    p.add_argument("--trace", metavar="FILE.csv", help="write every telemetry sample (show time, drone, x, y, z, "
+                                                       "battery) to a new CSV file")
     p.add_argument("--start-mode", choices=("timed", "embedded"), default="timed",
                    help="timed: the host starts each drone at its start time (default); embedded: the hold is "
                         "uploaded as a first piece and all drones start at show time 0")
@@ -54,6 +56,10 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--start-delay and --settle-time must be >= 0")
     if not 10 <= args.log_period_ms <= 2550:
         raise InputError(f"--log-period-ms must be within 10..2550, got {args.log_period_ms}")
+    from pathlib import Path
+
+    if args.trace and Path(args.trace).exists():
+        raise InputError(f"{args.trace} exists; refusing to overwrite it (choose another --trace file)")
     plan = TimedPlan.load(args.plan)
     swarm = load_swarm(args.swarm)
     limits = SafetyLimits(max_deviation=args.max_deviation, link_timeout=args.link_timeout,
@@ -62,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     config = FlightConfig(start_mode=args.start_mode, takeoff_time=args.takeoff_time, goto_time=args.goto_time,
                           start_delay=args.start_delay, settle_time=args.settle_time, land_time=args.land_time,
                           connect_timeout=args.connect_timeout, step_timeout=args.step_timeout,
-                          log_period_ms=args.log_period_ms, dry_run=args.dry_run, allow_refit=args.refit,
+                          log_period_ms=args.log_period_ms, dry_run=args.dry_run, allow_refit=args.refit, trace_path=args.trace,
                           tolerance=args.tolerance, limits=limits)
     events = EventLog(args.log)
     try:

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from windres.crazyflie.clock_sync import SampleClock
 from windres.crazyflie.events import EventLog
 from windres.crazyflie.export import DEFAULT_TOLERANCE, plan_trajectories
 from windres.crazyflie.poly4d import DroneTrajectory
@@ -47,6 +48,7 @@ class FlightConfig:
     step_timeout: float = 10.0  # s for any other step that waits on a drone
     log_period_ms: int = 50
     dry_run: bool = False
+    trace_path: str | None = None  # CSV of every telemetry sample, written at the end
     allow_refit: bool = False
     tolerance: float = DEFAULT_TOLERANCE
     limits: SafetyLimits = field(default_factory=SafetyLimits)
@@ -76,6 +78,7 @@ class FlightRuntime:
         self._airborne = False
         self._armed = False
         self._lost_while_landing: set[int] = set()
+        self._trace: list[tuple] = []  # (monotonic t, drone, x, y, z, vbat): list.append is atomic
         # checked before any radio traffic: a plan that does not fit is refused here
         self.trajectories, self.fit_reports = plan_trajectories(
             plan, embed_hold=config.start_mode == "embedded", allow_refit=config.allow_refit, tolerance=config.tolerance
@@ -113,6 +116,7 @@ class FlightRuntime:
                 self._disarm_all()
         finally:
             self._close()
+            self._write_trace()
             if old_handler is not None:
                 signal.signal(signal.SIGINT, old_handler)
         if self._interrupts and code == EXIT_OK:
@@ -175,10 +179,15 @@ class FlightRuntime:
                 for k in kalman:
                     lc.add_variable(k, "FP16")  # 2 bytes each: the block stays within 26 bytes
 
+            clock = SampleClock()
+
             def on_data(ts, data, conf, d=drone):
                 var = max((data[k] for k in kalman if k in data), default=None)
-                self.monitor.sample(d, time.monotonic(), (data["stateEstimate.x"], data["stateEstimate.y"],
-                                                           data["stateEstimate.z"]), data.get("pm.vbat"), var)
+                now = clock.to_host(ts, time.monotonic())  # when it was sampled, not when we got it
+                pos = (data["stateEstimate.x"], data["stateEstimate.y"], data["stateEstimate.z"])
+                self.monitor.sample(d, now, pos, data.get("pm.vbat"), var)
+                if self.config.trace_path:
+                    self._trace.append((now, d, *pos, data.get("pm.vbat")))
 
             cf.log.add_config(lc)
             lc.data_received_cb.add_callback(on_data)
@@ -293,7 +302,7 @@ class FlightRuntime:
                               late_ms=(at - planned) * 1000.0)
                 continue
             if now >= next_check:
-                self._check(self._expected_at_samples(t0))
+                self._check(expected_at=self._plan_at(t0))
                 next_check = now + CHECK_PERIOD
             if now >= end:
                 break
@@ -302,15 +311,17 @@ class FlightRuntime:
         ev.record("show_complete", max_deviation_m={d: round(self.monitor.snapshot(d).max_deviation, 4)
                                                      for d in self.drones})
 
-    def _expected_at_samples(self, t0: float) -> dict[int, np.ndarray]:
-        """Each drone's plan position at the show time of its latest telemetry sample (comparing an
-        old sample with the plan now would count the telemetry latency as an error)."""
-        times = []
-        for d in self.drones:
-            last = self.monitor.snapshot(d).last_t
-            times.append(max((last if last is not None else time.monotonic()) - t0, 0.0))
-        positions = self.plan.positions(times)  # (drone sample, plan drone, 3): one call, take the diagonal
-        return {d: positions[k, d] for k, d in enumerate(self.drones)}
+    def _plan_at(self, t0: float):
+        """sample times -> each drone's plan position at the show time of its own sample (comparing
+        an old sample with the plan now would count the telemetry latency as an error)."""
+        def expected(sample_times: dict[int, float]) -> dict[int, np.ndarray]:
+            drones = list(sample_times)
+            if not drones:
+                return {}
+            positions = self.plan.positions([max(sample_times[d] - t0, 0.0) for d in drones])
+            return {d: positions[k, d] for k, d in enumerate(drones)}  # one call, then the diagonal
+
+        return expected
 
     def _land_all(self, reason: str) -> None:
         cfg, ev = self.config, self.events
@@ -338,6 +349,18 @@ class FlightRuntime:
         for d, p in positions.items():
             if p[2] > self.config.limits.max_ground_z:
                 ev.record("not_on_ground", d, level="warn", z=float(p[2]), note="motors were stopped anyway")
+
+    def _write_trace(self) -> None:
+        if not self.config.trace_path:
+            return
+        t0 = self.events.epoch
+        lines = ["t_monotonic,show_t,drone,x,y,z,vbat"]
+        for t, d, x, y, z, vbat in list(self._trace):
+            show_t = "" if t0 is None else f"{t - t0:.4f}"
+            lines.append(f"{t:.4f},{show_t},{d},{x:.4f},{y:.4f},{z:.4f},{'' if vbat is None else f'{vbat:.3f}'}")
+        with open(self.config.trace_path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.events.record("trace_written", path=str(self.config.trace_path), samples=len(lines) - 1)
 
     def _disarm_all(self) -> None:
         for d in self._reachable():
@@ -373,10 +396,11 @@ class FlightRuntime:
             self.monitor.link_lost(drone, reason)
             self.events.record("link_lost", drone, level="error", reason=reason)
 
-    def _check(self, expected=None) -> None:
+    def _check(self, expected_at=None) -> None:
         if self._interrupts:
             raise Abort("interrupt", "Ctrl-C: landing every drone (Ctrl-C again: emergency stop)")
-        violations: list[Violation] = self.monitor.check(time.monotonic(), expected, since=self._monitor_since)
+        violations: list[Violation] = self.monitor.check(time.monotonic(), since=self._monitor_since,
+                                                         expected_at=expected_at)
         for v in violations:
             if v.rule == "link":
                 self._lost(v.drone, v.message)

@@ -75,13 +75,18 @@ class SafetyMonitor:
             return Telemetry(tm.last_t, None if tm.position is None else tm.position.copy(), tm.vbat, tm.variance,
                              tm.low_battery_count, tm.lost, tm.max_deviation)
 
-    def check(self, now: float, expected: dict[int, np.ndarray] | None = None, since: float | None = None) -> list[Violation]:
+    def check(self, now: float, expected: dict[int, np.ndarray] | None = None, since: float | None = None,
+              expected_at=None) -> list[Violation]:
         """Violations now. `expected` maps drones to the plan position at the time of their latest
-        sample (omit outside the show); `since` is when monitoring began (a drone that never sent
-        telemetry is lost after the timeout)."""
+        sample; or `expected_at(sample_times: dict drone -> t)` returns that mapping, evaluated under
+        the same lock as the samples it is compared with (a sample arriving in between would be
+        compared with the plan at another time). Omit both outside the show. `since` is when
+        monitoring began (a drone that never sent telemetry is lost after the timeout)."""
         out = []
         lim = self.limits
         with self._lock:
+            if expected_at is not None:
+                expected = expected_at({d: tm.last_t for d, tm in self.telemetry.items() if tm.last_t is not None})
             for d, tm in self.telemetry.items():
                 if tm.lost is None:
                     ref = tm.last_t if tm.last_t is not None else since
