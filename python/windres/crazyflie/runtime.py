@@ -27,7 +27,7 @@ from windres.crazyflie.export import DEFAULT_TOLERANCE, plan_trajectories
 from windres.crazyflie.poly4d import DroneTrajectory
 from windres.crazyflie.safety import SafetyLimits, SafetyMonitor, Violation
 from windres.crazyflie.swarm_file import SwarmFile
-from windres.errors import require
+from windres.errors import InputError, require
 from windres.timed_plan import TimedPlan
 
 TRAJECTORY_ID = 1
@@ -63,6 +63,8 @@ class Abort(Exception):
 
 class FlightRuntime:
     def __init__(self, plan: TimedPlan, swarm: SwarmFile, config: FlightConfig, events: EventLog):
+        if config.start_mode not in START_MODES:
+            raise InputError(f"start mode must be one of {', '.join(START_MODES)}, got {config.start_mode!r}")
         swarm.check_plan(plan.n)
         self.plan = plan
         self.config = config
@@ -78,6 +80,7 @@ class FlightRuntime:
         self._airborne = False
         self._armed = False
         self._lost_while_landing: set[int] = set()
+        self._monitor_since: float | None = None  # when telemetry began: the link rule counts from here
         self._trace: list[tuple] = []  # (monotonic t, drone, x, y, z, vbat): list.append is atomic
         # checked before any radio traffic: a plan that does not fit is refused here
         self.trajectories, self.fit_reports = plan_trajectories(
@@ -424,8 +427,6 @@ class FlightRuntime:
             self.events.record("emergency_stop", level="error", drones=self._reachable(), reason="second Ctrl-C")
 
     # ---- waiting -----------------------------------------------------------------------------
-    _monitor_since: float | None = None
-
     def _wait(self, duration: float) -> None:
         """Wait while checking links and battery (no plan to compare with outside the show)."""
         if self._monitor_since is None:
