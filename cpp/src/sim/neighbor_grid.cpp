@@ -73,6 +73,12 @@ void ColumnGrid::build(const std::vector<Eigen::Vector3d>& positions, double min
       items_[m + 1] = it;
     }
   }
+  xs_.resize(n);
+  ys_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    xs_[k] = positions[items_[k]].x();
+    ys_[k] = positions[items_[k]].y();
+  }
 }
 
 }  // namespace windres::sim

@@ -17,9 +17,9 @@ class ColumnGrid {
   void build(const std::vector<Eigen::Vector3d>& positions, double min_cell);
 
   double cell() const { return cell_; }
-  // Calls f(i) for every drone i in a column overlapping [xlo, xhi] x [ylo, yhi] with height in
-  // [zlo, zhi] (a superset of the drones inside the box; the caller tests exactly). Within a
-  // column drones are sorted by height, so the height window costs a binary search.
+  // Calls f(i) for every drone i inside [xlo, xhi] x [ylo, yhi] x [zlo, zhi] (positions as of the
+  // last build). Within a column drones are sorted by height, so the height window costs a
+  // binary search.
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, F&& f) const {
     if (nx_ == 0) return;
@@ -29,15 +29,16 @@ class ColumnGrid {
       for (int ix = ix0; ix <= ix1; ++ix) {
         const int c = iy * nx_ + ix;
         const int e = start_[c + 1];
-        for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k) f(items_[k]);
+        for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k)
+          if (xs_[k] >= xlo && xs_[k] <= xhi && ys_[k] >= ylo && ys_[k] <= yhi) f(items_[k]);
       }
   }
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
     for_each_in_box(xlo, xhi, ylo, yhi, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), f);
   }
-  // Calls f(i, j), i < j, at least for every pair whose horizontal distances are both <= r and
-  // whose heights differ by <= r (r <= cell()): each unordered pair once (half-shell of columns).
+  // Calls f(i, j), i < j, exactly for the pairs whose coordinate differences are all <= r
+  // (r <= cell()): each unordered pair once (half-shell of columns).
   template <class F>
   void for_each_close_pair(double r, F&& f) const {
     static constexpr int kShell[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
@@ -47,7 +48,8 @@ class ColumnGrid {
         const int b = start_[c], e = start_[c + 1];
         if (b == e) continue;
         for (int k = b; k < e; ++k)
-          for (int l = k + 1; l < e && zs_[l] - zs_[k] <= r; ++l) emit(items_[k], items_[l], f);
+          for (int l = k + 1; l < e && zs_[l] - zs_[k] <= r; ++l)
+            if (std::abs(xs_[l] - xs_[k]) <= r && std::abs(ys_[l] - ys_[k]) <= r) emit(items_[k], items_[l], f);
         for (const auto& o : kShell) {
           const int jx = ix + o[0], jy = iy + o[1];
           if (jx < 0 || jx >= nx_ || jy >= ny_) continue;
@@ -57,7 +59,8 @@ class ColumnGrid {
           int lo = db;
           for (int k = b; k < e; ++k) {
             while (lo < de && zs_[lo] < zs_[k] - r) ++lo;
-            for (int l = lo; l < de && zs_[l] <= zs_[k] + r; ++l) emit(items_[k], items_[l], f);
+            for (int l = lo; l < de && zs_[l] <= zs_[k] + r; ++l)
+              if (std::abs(xs_[l] - xs_[k]) <= r && std::abs(ys_[l] - ys_[k]) <= r) emit(items_[k], items_[l], f);
           }
         }
       }
@@ -85,7 +88,7 @@ class ColumnGrid {
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0, inv_cell_ = 1.0;
   int nx_ = 0, ny_ = 0;
   std::vector<int> start_, items_, cell_of_, cursor_;
-  std::vector<double> zs_;
+  std::vector<double> xs_, ys_, zs_;  // coordinates of items_, column by column
 };
 
 }  // namespace windres::sim
