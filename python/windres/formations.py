@@ -18,11 +18,18 @@ def ring(n: int, radius: float, centre=(0.0, 0.0, 1.5)) -> np.ndarray:
 
 
 def demo_scenario() -> tuple[np.ndarray, np.ndarray, tuple]:
-    """20 Crazyflies take off from a 5 x 4 pad grid (0.4 m apart, 0.3 m high) in the middle of a
-    5 m x 5 m x 3 m room and form a ring of radius 2 m at 1.5 m: the inner drones must climb over
-    the outer ones, so a synchronised start collides and blows drones into each other's downwash."""
-    starts = ground_grid(20, spacing=0.4, z=0.3, origin=(1.7, 1.9))
-    goals = ring(20, 2.0, centre=(2.5, 2.5, 1.5))
+    """20 Crazyflies take off from a 5 x 4 pad grid (0.5 m apart, 0.3 m high) in the middle of a
+    5 m x 5 m x 3 m room and form a ring of radius 2 m at 1.5 m, each drone taking the slot three
+    places further round than the nearest one (a spiral effect; roles are fixed, so the assignment
+    is the identity). Flown all at once the paths cross: drones collide and fly through each
+    other's downwash."""
+    from scipy.optimize import linear_sum_assignment
+
+    starts = ground_grid(20, spacing=0.5, z=0.3, origin=(1.5, 1.75))
+    slots = ring(20, 2.0, centre=(2.5, 2.5, 1.5))
+    cost = ((starts[:, None, :] - slots[None, :, :]) ** 2).sum(axis=2)
+    rows, nearest = linear_sum_assignment(cost)
+    goals = slots[(nearest[np.argsort(rows)] + 3) % len(slots)]
     arena = (0.0, 0.0, 0.0, 5.0, 5.0, 3.0)
     return starts, goals, arena
 

@@ -31,11 +31,29 @@ def sampled_safety_overlaps(plan, step=0.001):
 
 def test_demo_plan_is_valid_and_not_trivial():
     s, g, arena = demo_scenario()
-    plan = windres.plan(windres.Problem(s, g, arena=arena))
+    plan = windres.plan(windres.Problem(s, g, arena=arena), assign="identity")
     assert windres.validate(plan).valid
     assert windres.validate(plan, "partial").valid
+    assert windres.validate(plan, "full", sample_dt=0.002).valid
     assert plan.makespan >= plan.extra["planner"]["lower_bound"] - 1e-9
+    assert np.count_nonzero(plan.start_times) >= 3
     assert not sampled_safety_overlaps(plan, step=0.002)
+    sync = windres.TimedPlan(plan.starts, plan.goals, np.zeros(plan.n), plan.pieces, profile=plan.profile, grid=plan.grid)
+    assert sampled_safety_overlaps(sync, step=0.01), "the demo must be a scenario where a synchronised start collides"
+
+
+def test_exact_refinement_shortens_the_demo_and_stays_valid():
+    s, g, arena = demo_scenario()
+    problem = windres.Problem(s, g, arena=arena)
+    exact = windres.plan(problem, assign="identity")
+    assert windres.validate(exact, "full", sample_dt=0.001).valid
+    # With tile-only delays (the paper) the grid's false positives make this show unplannable at
+    # 10 cm cells; with 5 cm cells it plans, but never shorter than the refined plan.
+    with pytest.raises(RuntimeError, match="no valid ordering"):
+        windres.plan(problem, assign="identity", exact_interval=0.0)
+    fine = windres.plan(problem, assign="identity", exact_interval=0.0, cell=0.05)
+    assert windres.validate(fine, exact_interval=0.0).valid
+    assert exact.makespan <= fine.makespan + 1e-9
 
 
 def test_synchronous_crossing_collides_and_windres_fixes_it():

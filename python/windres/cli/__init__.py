@@ -21,6 +21,7 @@ VERB_MODULES = [
     "fly_cmd",
     "emulate_cmd",
     "experiment_cmd",
+    "plot_cmd",
 ]
 
 

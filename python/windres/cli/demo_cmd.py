@@ -10,7 +10,8 @@ from windres.cli.common import output_path
 
 def register(sub) -> None:
     p = sub.add_parser("demo", help="plan and validate a built-in transition of 20 Crazyflies",
-                       description="20 Crazyflies take off from a pad grid and form a ring in a 5 x 5 x 3 m room.")
+                       description="20 Crazyflies take off from a pad grid and form a ring, each drone three slots "
+                                   "round from its nearest one, in a 5 x 5 x 3 m room.")
     p.add_argument("-o", "--output", default=None, metavar="plan.json", help="also write the full-mode plan here")
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
     p.add_argument("--seed", type=int, default=0)
@@ -29,25 +30,26 @@ def run(args) -> int:
     plans = {}
     for mode in ("full", "partial"):
         t0 = time.perf_counter()
-        plan = windres.plan(problem, seed=args.seed, mode=mode)
+        plan = windres.plan(problem, seed=args.seed, mode=mode, assign="identity")
         elapsed = time.perf_counter() - t0
         report = windres.validate(plan, mode)
         plans[mode] = plan
         rows.append([f"windres ({mode})", plan.makespan, plan.extra["planner"]["lower_bound"],
                      int((plan.start_times > 0).sum()), len(report.violations), len(windres.validate(plan, "partial").wind_entries),
                      "valid" if report.valid else "INVALID", f"{elapsed * 1000:.0f} ms"])
-    # What a synchronised straight-line transition (CAPT-style, everyone leaves at t = 0) would do.
+    # What a synchronised straight-line transition (everyone leaves at t = 0) would do, checked with
+    # the buffers' exact geometry every 5 ms.
     sync = plans["full"]
     sync_plan = windres.TimedPlan(sync.starts, sync.goals, np.zeros(problem.n), sync.pieces, profile=sync.profile,
                                   grid=sync.grid, arena=sync.arena, mode="partial")
-    sync_report = windres.validate(sync_plan, "partial")
-    sync_full = windres.validate(sync_plan, "full")
-    rows.append(["synchronous start", sync_plan.makespan, sync.extra["planner"]["lower_bound"], 0,
-                 len(sync_report.violations), len([v for v in sync_full.violations if v.kind == "wind"]),
-                 "valid" if sync_report.valid else "COLLIDES", "-"])
+    sync_full = windres.validate(sync_plan, "full", sample_dt=0.005)
+    collisions = [v for v in sync_full.violations if v.kind == "safety"]
+    rows.append(["synchronous start", sync_plan.makespan, sync.extra["planner"]["lower_bound"], 0, len(collisions),
+                 len(sync_full.violations) - len(collisions), "valid" if not collisions else "COLLIDES", "-"])
 
     plan = plans["full"]
-    print(f"windres demo: {problem.n} Crazyflie 2.1, pad grid -> ring, arena 5 x 5 x 3 m, grid {plan.grid['cell']} m / {plan.grid['dt']} s\n")
+    print(f"windres demo: {problem.n} Crazyflie 2.1, pad grid -> ring (each drone 3 slots round), arena 5 x 5 x 3 m, "
+          f"grid {plan.grid['cell']} m / {plan.grid['dt']} s\n")
     per_drone = []
     finish = plan.start_times + plan.durations
     for i in range(problem.n):
@@ -58,6 +60,8 @@ def run(args) -> int:
     print()
     print(table(["plan", "makespan [s]", "lower bound [s]", "delayed", "collisions", "wind entries", "check", "planning"],
                 rows, "lrrrrrlr"))
+    print("\ncollisions: pairs whose safety buffers overlap; wind entries: pairs where one drone's safety buffer enters")
+    print("the other's wind buffer; lower bound: the slowest drone's straight-line time")
     if out:
         plan.save(out)
         print(f"\nwrote the full-mode plan to {out}")

@@ -1,0 +1,43 @@
+"""Plots of plans: top view of the flights coloured by start time, and height over time."""
+from __future__ import annotations
+
+import numpy as np
+
+from windres.errors import require
+from windres.timed_plan import TimedPlan
+
+
+def plot_plan(plan: TimedPlan, path, title: str | None = None) -> None:
+    """Write a PNG: left, the flights seen from above (colour = start time); right, each drone's
+    height over time (solid while flying, dotted while hovering)."""
+    matplotlib = require("matplotlib", "viz")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    times = np.linspace(0.0, max(plan.makespan, 1e-3), 400)
+    pos = plan.positions(times)
+    cmap = plt.get_cmap("viridis")
+    t_max = max(float(plan.start_times.max()), 1e-9)
+    fig, (ax, az) = plt.subplots(1, 2, figsize=(12, 5.2))
+    for i in range(plan.n):
+        colour = cmap(plan.start_times[i] / t_max)
+        ax.plot(pos[:, i, 0], pos[:, i, 1], color=colour, lw=1.4)
+        ax.plot(*plan.starts[i, :2], "o", color=colour, ms=4)
+        ax.plot(*plan.goals[i, :2], "x", color=colour, ms=6)
+        flying = (times >= plan.start_times[i]) & (times <= plan.start_times[i] + plan.durations[i])
+        az.plot(times, pos[:, i, 2], ":", color=colour, lw=0.8)
+        az.plot(times[flying], pos[flying, i, 2], color=colour, lw=1.6)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("flights from above (o start, x goal)")
+    az.set_xlabel("time [s]")
+    az.set_ylabel("height z [m]")
+    az.set_title(f"heights; makespan {plan.makespan:.2f} s")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0.0, t_max))
+    fig.colorbar(sm, ax=az, label="start time [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
