@@ -88,7 +88,8 @@ TEST(sim_downwash, MovingSourceLeavesItsWakeBehind) {
   const Eigen::Vector3d behind(-0.05, 0, 0.4), ahead(0.05, 0, 0.4);
   EXPECT_GT(-m.air_velocity(src, vel, behind).z(), -m.air_velocity(src, vel, ahead).z());
   const Eigen::Vector3d hover = m.air_velocity(src, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.4));
-  EXPECT_NEAR(-hover.z(), m.hover_speed(-0.6, 0.0), 1e-4 * m.hover_speed(-0.6, 0.0));  // table
+  const double expected = m.hover_speed(-0.6, 0.0) - m.params().cutoff_speed;  // taper: speed above the cutoff
+  EXPECT_NEAR(-hover.z(), expected, 1e-4 * m.hover_speed(-0.6, 0.0));  // table
 }
 
 TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
@@ -100,18 +101,14 @@ TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
     const Eigen::Vector3d v(U(rng), U(rng), 0.5 * U(rng));
     const Eigen::Vector3d d(1.5 * U(rng), 1.5 * U(rng), -1.5 + 2.0 * U(rng));
     m.reach_box(v, lo, hi);
-    const double u = -m.air_velocity_exact(Eigen::Vector3d::Zero(), v, d).z();
-    if (u > m.params().cutoff_speed) {
+    const double u = -m.air_velocity_exact(Eigen::Vector3d::Zero(), v, d).z();  // speed above the cutoff
+    if (u > 0.0) {
       EXPECT_TRUE((d.array() >= lo.array()).all() && (d.array() <= hi.array()).all()) << d.transpose();
       EXPECT_TRUE(m.in_reach(d, v)) << d.transpose();
     }
     // the tabulated field agrees with the exact one (up to the truncation at the cutoff)
     const double ut = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();
-    if (ut > 0.0 && u > 0.0) {
-      EXPECT_NEAR(ut, u, 2e-3 * u + 1e-9) << d.transpose();
-    } else {
-      EXPECT_LT(std::max(u, ut), m.params().cutoff_speed * 1.01) << d.transpose();
-    }
+    EXPECT_NEAR(ut, u, 2e-3 * (u + m.params().cutoff_speed)) << d.transpose();
   }
 }
 

@@ -30,8 +30,8 @@ def test_drone_below_sinks_and_drone_above_does_not():
 
 def test_sink_is_larger_closer_below():
     peaks = []
-    for gap in (0.3, 0.6, 1.0, 2.0):
-        refs = hover_refs([[0, 0, 3.0], [0, 0, 3.0 - gap]], T=150)
+    for gap in (0.3, 0.6, 1.0, 3.5):
+        refs = hover_refs([[0, 0, 4.5], [0, 0, 4.5 - gap]], T=150)
         out = sim.fly_references(refs, 0.01)
         peaks.append(float((refs[:, 1, 2] - out[:, 1, 2]).max()))
     assert peaks[0] > peaks[1] > peaks[2] > 0

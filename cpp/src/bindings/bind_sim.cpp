@@ -114,6 +114,7 @@ void bind_sim(py::module_& m) {
       .def_readwrite("gravity", &sim::DownwashParams::gravity)
       .def_readwrite("spreading_rate", &sim::DownwashParams::spreading_rate)
       .def_readwrite("push_coefficient", &sim::DownwashParams::push_coefficient)
+      .def_readwrite("push_exponent", &sim::DownwashParams::push_exponent)
       .def_readwrite("cutoff_speed", &sim::DownwashParams::cutoff_speed);
 
   py::class_<sim::DownwashModel>(m, "DownwashModel", "Momentum-theory round jet below a drone")

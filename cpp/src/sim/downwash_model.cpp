@@ -22,6 +22,8 @@ void DownwashParams::check() const {
   positive(gravity, "gravity");
   positive(spreading_rate, "spreading_rate");
   positive(cutoff_speed, "cutoff_speed");
+  if (!(push_exponent >= 1.0 && push_exponent <= 2.0))
+    throw std::invalid_argument("downwash parameters: push_exponent must be in [1, 2], got " + std::to_string(push_exponent));
   if (!(push_coefficient >= 0.0) || !std::isfinite(push_coefficient))
     throw std::invalid_argument("downwash parameters: push_coefficient must be finite and >= 0, got " + std::to_string(push_coefficient));
 }
@@ -99,8 +101,8 @@ Eigen::Vector3d DownwashModel::air_velocity_exact(const Eigen::Vector3d& source,
   const double dx = point.x() - (source.x() - source_velocity.x() * tau);
   const double dy = point.y() - (source.y() - source_velocity.y() * tau);
   const double rh = half_width(s);
-  const double u = centreline_speed(s) * std::exp(-kLn2 * (dx * dx + dy * dy) / (rh * rh));
-  return Eigen::Vector3d(0.0, 0.0, u < params_.cutoff_speed ? 0.0 : -u);
+  const double u = centreline_speed(s) * std::exp(-kLn2 * (dx * dx + dy * dy) / (rh * rh)) - params_.cutoff_speed;
+  return Eigen::Vector3d(0.0, 0.0, u > 0.0 ? -u : 0.0);
 }
 
 double DownwashModel::hover_speed(double height, double radius) const {

@@ -47,7 +47,7 @@ def default_config(dt: float = 0.01, wind: bool = True, noise_std: float = 0.0, 
                 value = getattr(core.NeighborMode, value)
             except AttributeError:
                 raise InputError(f"neighbors must be auto, grid or all_pairs, got {value!r}") from None
-        if key in ("spreading_rate", "push_coefficient", "cutoff_speed", "air_density"):
+        if key in ("spreading_rate", "push_coefficient", "push_exponent", "cutoff_speed", "air_density"):
             d = cfg.downwash
             setattr(d, key, float(value))
             cfg.downwash = d

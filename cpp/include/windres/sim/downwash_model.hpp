@@ -9,8 +9,10 @@
 //    that the momentum flux (= thrust T = m g) is conserved;
 //  - a moving drone leaves its wake behind: the jet axis at depth s is where the drone was
 //    tau(s) = s / u_c(s / 2) seconds ago (the travel time of the air down to depth s).
-// A drone inside another's jet is pushed with acceleration k |w| w, w the air velocity
-// (k = 0.5 rho C A_rotors / m, C calibrated on the Neural-Swarm flights, Shi et al. 2020).
+// A drone inside another's jet is pushed with acceleration k v_h w, w the air velocity
+// (k = 0.5 rho C A_rotors / m): the linearised thrust deficit of rotors in an axial inflow,
+// Delta T / T = -C w / (4 v_h); C = 2.0 calibrated on the Neural-Swarm flights (Shi et al. 2020).
+// (push_exponent = 2 gives the drag-like law k |w| w instead.)
 #include <Eigen/Core>
 #include <cmath>
 #include <vector>
@@ -22,9 +24,10 @@ namespace windres::sim {
 struct DownwashParams {
   double air_density = 1.225;    // kg/m^3
   double gravity = 9.81;         // m/s^2
-  double spreading_rate = 0.35;  // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
-  double push_coefficient = 1.8; // C: effective drag coefficient on the rotor disk area, calibrated
-  double cutoff_speed = 0.8;     // m/s: jets are truncated where the air is slower than this
+  double spreading_rate = 0.30;  // S: d(half-width)/d(depth), calibrated (docs/simulator.md)
+  double push_coefficient = 2.0; // C: effective drag coefficient on the rotor disk area, calibrated
+  double push_exponent = 1.0;    // p in a = k v_h^(2-p) |w|^(p-1) w: 1 thrust deficit (calibrated), 2 drag
+  double cutoff_speed = 0.4;     // m/s: jets count only their speed above this (continuous truncation)
   void check() const;
 };
 
@@ -38,14 +41,14 @@ class DownwashModel {
   double hover_induced_velocity() const { return v_h_; }  // per rotor, at the disk (m/s)
   double exit_velocity() const { return u0_; }           // 2 v_h, fully contracted wake
   double core_radius() const { return r0_; }             // jet half-width at the disk (m)
-  double push_gain() const { return k_; }                // k in a = k |w| w (1/m)
+  double push_gain() const { return k_; }                // k (1/m); a = k v_h w for the linear law
 
   double half_width(double depth) const;       // r_1/2(s) (m); s = depth below the source centre
   double centreline_speed(double depth) const;  // u_c(s) (m/s); s < 0 is the inflow above
   double travel_time(double depth) const;       // tau(s) (s), 0 above the drone
-  // Air velocity at `point` caused by a drone at `source` moving with `source_velocity`: from a
-  // table of the axial functions over the truncated depths (linear interpolation; exact outside),
-  // zero where slower than the cutoff speed.
+  // Effective air velocity at `point` caused by a drone at `source` moving with
+  // `source_velocity`: the jet speed minus the cutoff speed where positive (a continuous
+  // truncation), downwards; from a table of the axial functions (linear interpolation).
   Eigen::Vector3d air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
                                const Eigen::Vector3d& point) const {
     const double s = source.z() - point.z();
@@ -61,15 +64,22 @@ class DownwashModel {
     const double dx = point.x() - (source.x() - source_velocity.x() * tau);
     const double dy = point.y() - (source.y() - source_velocity.y() * tau);
     const double arg = (dx * dx + dy * dy) * inv_w2;
-    // Truncation: air slower than the cutoff is none (u < cut  <=>  arg > ln(u_c / cut)).
+    // Truncation with a continuous taper: only the speed above the cutoff counts (u < cut
+    // <=>  arg > ln(u_c / cut) gives zero, without computing the exponential).
     if (arg > a.log_ratio + f * (b.log_ratio - a.log_ratio)) return Eigen::Vector3d::Zero();
-    return Eigen::Vector3d(0.0, 0.0, -uc * std::exp(-arg));
+    const double u = uc * std::exp(-arg) - params_.cutoff_speed;
+    return Eigen::Vector3d(0.0, 0.0, u > 0.0 ? -u : 0.0);
   }
   // The same without the table (reference for tests and outside the tabulated depths).
   Eigen::Vector3d air_velocity_exact(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
                                      const Eigen::Vector3d& point) const;
   // Acceleration of a drone at `point` pushed by that air (no truncation).
-  Eigen::Vector3d push(const Eigen::Vector3d& air) const { return k_ * air.norm() * air; }
+  Eigen::Vector3d push(const Eigen::Vector3d& air) const {
+    const double u = air.norm();
+    if (params_.push_exponent == 2.0) return k_ * u * air;
+    if (u <= 0.0) return Eigen::Vector3d::Zero();
+    return k_ * std::pow(v_h_, 2.0 - params_.push_exponent) * std::pow(u, params_.push_exponent - 1.0) * air;
+  }
   // Air speed around a hovering drone at height h (relative to its centre, negative below) and
   // radius r from its axis: the "anemometer reading" of the model.
   double hover_speed(double height, double radius) const;

@@ -38,7 +38,7 @@ struct SimConfig {
   // command stays within the profile's limits; on top, a first-order estimate (time constant
   // `rejection_time_constant`) of the external acceleration (wind, noise) is cancelled, saturated
   // at the reserve (m/s^2; 0 disables). Calibrated on the Neural-Swarm flights.
-  double rejection_time_constant = 0.15;
+  double rejection_time_constant = 0.125;
   double rejection_reserve_horizontal = 2.0;
   double rejection_reserve_vertical = 5.0;
   TrackingGains gains;
