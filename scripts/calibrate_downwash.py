@@ -6,7 +6,8 @@ docs/figures/downwash_calibration.png (docs/simulator.md).
 
 Without --search it evaluates the built-in (calibrated) parameters; with --search it runs the grid
 search over spreading rate S, push coefficient C and rejection time constant tau that chose them
-(objective: peak error + shape error of the lowest drone), and prints the best candidates.
+(objective: peak error + shape error of the lowest drone; the middle drone, not fitted, breaks
+ties), and prints the best candidates.
 """
 from __future__ import annotations
 
@@ -20,16 +21,22 @@ from windres.sim import calibration, default_config
 
 
 def search(flight) -> None:
+    """Rank (S, C, tau) by the lowest drone's peak + shape error; the middle drone's peak error (not
+    part of the objective) is printed as the tie-breaker used in docs/simulator.md."""
     rows = []
-    for S, C, tau in itertools.product([0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4], [0.5, 0.7, 1.0, 1.2, 1.5, 1.8, 2.2],
-                                       [0.1, 0.15, 0.2, 0.25]):
+    for S, C, tau in itertools.product([0.2, 0.25, 0.3, 0.35, 0.4, 0.5], [1.0, 1.5, 1.8, 2.0, 2.2, 2.5, 3.0],
+                                       [0.075, 0.1, 0.125, 0.15, 0.2, 0.25]):
         cfg = default_config(spreading_rate=S, push_coefficient=C, rejection_time_constant=tau)
         r = calibration.run_calibration(flight, cfg)
-        rows.append((r.peak_error + r.shape_error, r.peak_error, r.shape_error, S, C, tau, r.simulated_peak))
+        if r.peak_error > 0.3 or r.shape_error > 0.3:
+            continue
+        m = calibration.run_calibration(flight, cfg, middle_simulated=True)
+        mid = abs(m.middle_simulated_peak - m.middle_measured_peak) / m.middle_measured_peak
+        rows.append((r.peak_error + r.shape_error, r.peak_error, r.shape_error, mid, S, C, tau, r.simulated_peak))
     rows.sort()
-    print(" objective  peak_err  shape_err     S     C   tau  sim_peak")
-    for row in rows[:10]:
-        print("  {:.3f}     {:.3f}     {:.3f}    {:.2f}  {:.2f}  {:.2f}  {:.3f}".format(*row))
+    print(" objective  peak_err  shape_err  middle_err     S     C    tau  sim_peak")
+    for row in rows[:12]:
+        print("  {:.3f}     {:.3f}     {:.3f}      {:.3f}     {:.2f}  {:.2f}  {:.3f}  {:.3f}".format(*row))
 
 
 def figure(flight, report, middle, path: Path) -> None:
