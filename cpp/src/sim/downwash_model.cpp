@@ -62,6 +62,8 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
   }
   reach_radius_hover_ = rmax * 1.02 + 1e-6;
   for (int i = 0; i <= samples; ++i) max_lag_ = std::max(max_lag_, travel_time(reach_below_ * i / samples));
+  exp_table_.resize(kExpSamples + 1);
+  for (int i = 0; i <= kExpSamples; ++i) exp_table_[i] = std::exp(-kExpRange * i / kExpSamples);
   // Table of the axial functions over [-reach_above, reach_below] (about 1 mm spacing).
   const int count = 4096;
   table_lo_ = -reach_above_;

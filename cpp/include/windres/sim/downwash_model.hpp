@@ -67,7 +67,7 @@ class DownwashModel {
     // Truncation with a continuous taper: only the speed above the cutoff counts (u < cut
     // <=>  arg > ln(u_c / cut) gives zero, without computing the exponential).
     if (arg > a.log_ratio + f * (b.log_ratio - a.log_ratio)) return Eigen::Vector3d::Zero();
-    const double u = uc * std::exp(-arg) - params_.cutoff_speed;
+    const double u = uc * neg_exp(arg) - params_.cutoff_speed;
     return Eigen::Vector3d(0.0, 0.0, u > 0.0 ? -u : 0.0);
   }
   // The same without the table (reference for tests and outside the tabulated depths).
@@ -111,6 +111,17 @@ class DownwashModel {
   }
 
  private:
+  // exp(-x) for x >= 0 from a table (relative error < 1e-6 up to kExpRange, std::exp beyond).
+  static constexpr double kExpRange = 8.0;
+  static constexpr int kExpSamples = 8192;
+  double neg_exp(double x) const {
+    const double t = x * (kExpSamples / kExpRange);
+    if (!(t < static_cast<double>(kExpSamples))) return std::exp(-x);
+    const int k = static_cast<int>(t);
+    const double f = t - k;
+    return exp_table_[k] + f * (exp_table_[k + 1] - exp_table_[k]);
+  }
+  std::vector<double> exp_table_;
   struct Sample {
     double speed, inv_width2, lag, log_ratio;  // u_c(s), ln2 / r_1/2(s)^2, tau(s), ln(u_c / cutoff)
   };
