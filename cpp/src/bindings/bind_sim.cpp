@@ -105,7 +105,8 @@ void bind_sim(py::module_& m) {
       .def_readwrite("wind_growth_per_speed", &sim::DroneParams::wind_growth_per_speed)
       .def("stopping_distance", &sim::DroneParams::stopping_distance, py::arg("velocity"))
       .def("in_wind_buffer", &sim::DroneParams::in_wind_buffer, py::arg("local_point"), py::arg("speed"))
-      .def("check", &sim::DroneParams::check);
+      .def("check", &sim::DroneParams::check)
+      .def("copy", [](const sim::DroneParams& d) { return d; }, "An independent copy");
   m.def("sim_drone_from_profile", &sim::params_from_profile, py::arg("profile"));
 
   py::class_<sim::DownwashParams>(m, "DownwashParams", "Jet model parameters (docs/simulator.md)")

@@ -23,13 +23,21 @@ def _core():
 
 
 def sim_drone(profile: Any = "crazyflie21"):
-    """The simulator's drone parameters (windres._core.SimDrone) for a profile name/path/object."""
+    """The simulator's drone parameters (windres._core.SimDrone) for a profile name/path/object.
+    Built-in names are parsed once per process (fly_references is called in tight loops)."""
     core = _core()
     if isinstance(profile, core.SimDrone):
         return profile
-    from windres.profiles import load_profile
+    from windres.profiles import BUILT_IN, load_profile
 
+    if isinstance(profile, str) and profile in BUILT_IN:
+        if profile not in _BUILT_IN_DRONES:
+            _BUILT_IN_DRONES[profile] = core.sim_drone_from_profile(load_profile(profile))
+        return _BUILT_IN_DRONES[profile].copy()
     return core.sim_drone_from_profile(load_profile(profile))
+
+
+_BUILT_IN_DRONES: dict = {}
 
 
 def default_config(dt: float = 0.01, wind: bool = True, noise_std: float = 0.0, seed: int = 0, **overrides):
