@@ -10,7 +10,7 @@ from windres.errors import InputError
 from windres.problem import Problem
 from windres.timed_plan import Piece, TimedPlan
 
-METHODS = ("schedule",)
+METHODS = ("schedule", "swap")
 ASSIGNMENTS = ("hungarian", "identity")
 MODES = ("full", "partial")
 
@@ -58,12 +58,15 @@ def plan(
     dt: float = 0.1,
     k_max: int = 200,
     restarts: int = 8,
+    swap_k_max: int = 40,
     independent_pairs: bool = True,
     exact_interval: float = 0.02,
     threads: int = 0,
 ) -> TimedPlan:
     """A valid timed formation plan that only delays the start times of straight-line flights.
 
+    method: 'schedule' (Algorithm 1 on the assignment) or 'swap' (Algorithm 2: goal swapping from
+        the assignment, rescheduling after each swap; drones must be interchangeable).
     mode: 'full' (no safety buffer ever enters another drone's wind buffer) or 'partial'.
     assign: 'hungarian' (drones are interchangeable) or 'identity' (drone i to goal i).
     exact_interval: refine the reservation grid's pairwise delays with exact geometry over time
@@ -75,7 +78,7 @@ def plan(
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"seed must be a non-negative integer, got {seed!r}")
-    for name, v in (("k_max", k_max), ("restarts", restarts)):
+    for name, v in (("k_max", k_max), ("restarts", restarts), ("swap_k_max", swap_k_max)):
         if not isinstance(v, (int, np.integer)) or v < 1:
             raise InputError(f"{name} must be a positive integer, got {v!r}")
     if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
@@ -88,7 +91,16 @@ def plan(
     t0 = time.perf_counter()
     formation = _core.Formation(problem.profile, problem.starts, goals, grid, threads)
     t1 = time.perf_counter()
-    schedule = formation.schedule(compat, _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval)))
+    options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
+    swaps = None
+    if method == "swap":
+        swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], compat,
+                                                _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
+        schedule = swaps.schedule
+        goal_index = np.asarray(swaps.assignment, dtype=int)
+        goals = problem.goals[goal_index]
+    else:
+        schedule = formation.schedule(compat, options)
     t2 = time.perf_counter()
 
     start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
@@ -116,4 +128,8 @@ def plan(
         "seconds_footprints": t1 - t0,
         "seconds_delays_and_search": t2 - t1,
     }
+    if swaps is not None:
+        result.extra["planner"].update(
+            swaps_tried=swaps.swaps_tried, swaps_kept=swaps.swaps_kept, makespan_before_swaps=swaps.initial_makespan
+        )
     return result

@@ -159,3 +159,19 @@ def test_continuous_validation_agrees_on_real_collisions():
     assert exact.method == "continuous"
     assert not exact.valid and exact.violations[0].drones == (0, 1)
     assert windres.validate(plan, "partial", sample_dt=0.001).valid
+
+
+def test_goal_swapping_shortens_a_scrambled_assignment():
+    from windres.formations import random_formation
+
+    rng = np.random.default_rng(5)
+    s = random_formation(24, rng, (0, 0, 0.5), (5, 5, 3), 0.35)
+    g = random_formation(24, rng, (0, 0, 0.5), (5, 5, 3), 0.35)
+    problem = windres.Problem(s, g)
+    fixed = windres.plan(problem, assign="identity", mode="partial")
+    swapped = windres.plan(problem, method="swap", assign="identity", mode="partial")
+    assert swapped.makespan < fixed.makespan
+    assert swapped.extra["planner"]["swaps_kept"] > 0
+    assert sorted(swapped.goal_index.tolist()) == list(range(24))
+    np.testing.assert_allclose(swapped.goals, g[swapped.goal_index])
+    assert windres.validate(swapped, "partial", sample_dt=0.002).valid

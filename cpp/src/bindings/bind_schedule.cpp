@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "windres/schedule/formation.hpp"
+#include "windres/schedule/goal_swapping.hpp"
 
 namespace py = pybind11;
 
@@ -43,6 +44,21 @@ void bind_schedule(py::module_& m) {
         return out;
       });
 
+  py::class_<GoalSwapOptions>(m, "GoalSwapOptions")
+      .def(py::init([](int k_max, int candidates, std::uint64_t seed, ScheduleOptions schedule) {
+             return GoalSwapOptions{k_max, candidates, seed, schedule};
+           }),
+           py::arg("k_max") = 40, py::arg("candidates") = 40, py::arg("seed") = 0, py::arg("schedule") = ScheduleOptions{});
+  py::class_<GoalSwapResult>(m, "GoalSwapResult")
+      .def_readonly("assignment", &GoalSwapResult::assignment)
+      .def_readonly("schedule", &GoalSwapResult::schedule)
+      .def_readonly("swaps_tried", &GoalSwapResult::swaps_tried)
+      .def_readonly("swaps_kept", &GoalSwapResult::swaps_kept)
+      .def_readonly("initial_makespan", &GoalSwapResult::initial_makespan);
+  m.def("optimize_by_goal_swapping", &optimize_by_goal_swapping, py::arg("formation"), py::arg("goals"),
+        py::arg("assignment"), py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
+        "Algorithm 2: goal swapping with rescheduling; modifies the formation to the best assignment");
+
   m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"), py::arg("independent_pairs") = true);
 
   py::class_<Formation>(m, "Formation", "Straight-line motions and footprints of a formation plan")
@@ -61,6 +77,7 @@ void bind_schedule(py::module_& m) {
       .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::arg("exact_interval") = 0.0,
            py::call_guard<py::gil_scoped_release>())
       .def("schedule", &Formation::schedule, py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
+      .def("set_goal", &Formation::set_goal, py::arg("i"), py::arg("goal"))
       .def("footprint_runs", [](const Formation& f) {
         std::size_t s = 0, w = 0;
         for (const auto& fp : f.footprints()) {

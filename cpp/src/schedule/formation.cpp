@@ -20,6 +20,13 @@ Formation::Formation(DroneProfile profile, const Points& starts, const Points& g
   footprints_ = compute_footprints(profile_, motions_, grid_, true, threads);
 }
 
+void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
+  if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
+  if (!goal.allFinite()) throw std::invalid_argument("formation: drone " + std::to_string(i) + " gets a non-finite goal");
+  motions_[i] = StraightLineMotion(motions_[i].start(), goal, profile_.limits());
+  footprints_[i] = compute_footprint(profile_, motions_[i], grid_, true);
+}
+
 std::vector<double> Formation::durations() const {
   std::vector<double> d;
   d.reserve(motions_.size());

@@ -15,6 +15,8 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
                    help="full: no safety buffer enters another's wind buffer (default); partial: safety buffers only")
     p.add_argument("--assign", choices=("hungarian", "identity"), default="hungarian",
                    help="hungarian: min sum of squared distances (default); identity: drone i to goal row i")
+    p.add_argument("--method", choices=("schedule", "swap"), default="schedule",
+                   help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it")
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
     p.add_argument("--k-max", type=int, default=200, help="swaps without improvement before a restart (default 200)")
     p.add_argument("--restarts", type=int, default=8, help="random restarts of the schedule search (default 8)")
@@ -24,7 +26,7 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
 
 
 def planning_kwargs(args) -> dict:
-    return dict(mode=args.mode, assign=args.assign, cell=args.cell, dt=args.dt, k_max=args.k_max, restarts=args.restarts,
+    return dict(method=args.method, mode=args.mode, assign=args.assign, cell=args.cell, dt=args.dt, k_max=args.k_max, restarts=args.restarts,
                 exact_interval=args.exact_interval)
 
 

@@ -24,6 +24,8 @@ class Formation {
   const std::vector<StraightLineMotion>& motions() const { return motions_; }
   const std::vector<Footprint>& footprints() const { return footprints_; }
   std::vector<double> durations() const;
+  // Give drone i a new goal: its motion and footprint are recomputed (used by goal swapping).
+  void set_goal(int i, const Eigen::Vector3d& goal);
 
   // Grid delays, refined with exact geometry when exact_interval > 0.
   DelayMatrix delays(Compatibility mode, double exact_interval = 0.0) const;
