@@ -105,6 +105,13 @@ TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
     if (u > 0.0) {
       EXPECT_TRUE((d.array() >= lo.array()).all() && (d.array() <= hi.array()).all()) << d.transpose();
       EXPECT_TRUE(m.in_reach(d, v)) << d.transpose();
+      bool in_slab = false;  // and inside the slab box of its depth
+      for (int k = 0; k < DownwashModel::kSlabs; ++k) {
+        Eigen::Vector3d l, h;
+        m.slab_box(k, v, l, h);
+        if (d.z() > l.z() && d.z() <= h.z()) in_slab = (d.array() >= l.array()).all() && (d.array() <= h.array()).all();
+      }
+      EXPECT_TRUE(in_slab) << d.transpose();
     }
     // the tabulated field agrees with the exact one (up to the truncation at the cutoff)
     const double ut = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();

@@ -62,6 +62,29 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
   }
   reach_radius_hover_ = rmax * 1.02 + 1e-6;
   for (int i = 0; i <= samples; ++i) max_lag_ = std::max(max_lag_, travel_time(reach_below_ * i / samples));
+  // Depth slabs: edges at heights -reach_below * (1, 0.6, 0.3, 0.1), then up to reach_above;
+  // radius and lag bounds from dense sampling, padded.
+  const double edges[kSlabs + 1] = {-reach_below_, -0.6 * reach_below_, -0.3 * reach_below_, -0.1 * reach_below_, reach_above_};
+  for (int k = 0; k < kSlabs; ++k) {
+    Slab& sl = slabs_[k];
+    sl.z_low = edges[k];
+    sl.z_high = edges[k + 1];
+    sl.lag_min = std::numeric_limits<double>::infinity();
+    sl.lag_max = 0.0;
+    sl.radius = 0.0;
+    const int m = 1000;
+    for (int i = 0; i <= m; ++i) {
+      const double z = sl.z_low + (sl.z_high - sl.z_low) * i / m;
+      const double tau = travel_time(-z);
+      sl.lag_min = std::min(sl.lag_min, tau);
+      sl.lag_max = std::max(sl.lag_max, tau);
+      const double uc = centreline_speed(-z);
+      if (uc > cut) sl.radius = std::max(sl.radius, half_width(-z) * std::sqrt(std::log(uc / cut) / kLn2));
+    }
+    sl.lag_min = std::max(0.0, sl.lag_min * 0.98 - 1e-6);
+    sl.lag_max = sl.lag_max * 1.02 + 1e-6;
+    sl.radius = sl.radius * 1.02 + 1e-6;
+  }
   exp_table_.resize(kExpSamples + 1);
   for (int i = 0; i <= kExpSamples; ++i) exp_table_[i] = std::exp(-kExpRange * i / kExpSamples);
   // Table of the axial functions over [-reach_above, reach_below] (about 1 mm spacing).

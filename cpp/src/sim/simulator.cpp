@@ -165,7 +165,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     std::fill(air.begin(), air.end(), Eigen::Vector3d::Zero());
     std::fill(in_wind.begin(), in_wind.end(), 0);
     if (!cfg.wind && !shape) return;
-    Eigen::Vector3d lo, hi, slo, shi;
+    Eigen::Vector3d slo = Eigen::Vector3d::Zero(), shi = Eigen::Vector3d::Zero();
     for (int j = 0; j < n; ++j) {
       const double speed = shape ? v[j].norm() : 0.0;
       if (shape) {
@@ -173,13 +173,30 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
         shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
       }
-      if (cfg.wind) model.reach_box(v[j], lo, hi);
-      const Eigen::Vector3d ulo = !shape ? lo : (cfg.wind ? lo.cwiseMin(slo) : slo);
-      const Eigen::Vector3d uhi = !shape ? hi : (cfg.wind ? hi.cwiseMax(shi) : shi);
+      // The jet's slab boxes for this source (tighter than one box: the far wake trails far
+      // behind a moving drone, the near jet does not). Everything outside them is slower than
+      // the cutoff, where air_velocity is exactly zero.
+      Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
+      Eigen::Vector3d ulo = slo, uhi = shi;
+      if (cfg.wind) {
+        for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, v[j], blo[k], bhi[k]);
+        Eigen::Vector3d jlo = blo[0], jhi = bhi[0];
+        for (int k = 1; k < DownwashModel::kSlabs; ++k) {
+          jlo = jlo.cwiseMin(blo[k]);
+          jhi = jhi.cwiseMax(bhi[k]);
+        }
+        ulo = shape ? jlo.cwiseMin(slo) : jlo;
+        uhi = shape ? jhi.cwiseMax(shi) : jhi;
+      }
       auto visit = [&](int i) {
         if (i == j) return;
         const Eigen::Vector3d d = p[i] - p[j];
-        if (cfg.wind && !scripted[i] && model.in_reach(d, v[j])) air[i] += model.air_velocity(p[j], v[j], p[i]);
+        if (cfg.wind && !scripted[i] && d.z() > blo[0].z() && d.z() <= bhi[DownwashModel::kSlabs - 1].z()) {
+          int k = DownwashModel::kSlabs - 1;
+          while (k > 0 && !(d.z() > blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
+          if (d.x() >= blo[k].x() && d.x() <= bhi[k].x() && d.y() >= blo[k].y() && d.y() <= bhi[k].y())
+            air[i] += model.air_velocity(p[j], v[j], p[i]);
+        }
         if (shape && !in_wind[i] && d.x() >= slo.x() && d.x() <= shi.x() && d.y() >= slo.y() && d.y() <= shi.y() &&
             d.z() >= slo.z() && d.z() <= shi.z() && drone.in_wind_buffer(d, speed))
           in_wind[i] = 1;
@@ -188,7 +205,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         grid.for_each_in_box(p[j].x() + ulo.x(), p[j].x() + uhi.x(), p[j].y() + ulo.y(), p[j].y() + uhi.y(),
                              p[j].z() + ulo.z(), p[j].z() + uhi.z(), visit);
       } else {
-        for (int i = 0; i < n; ++i) visit(i);
+        for (int i = 0; i < n; ++i) visit(i);  // the all-pairs reference: the same test for every pair
       }
     }
   };

@@ -75,6 +75,7 @@ class DownwashModel {
                                      const Eigen::Vector3d& point) const;
   // Acceleration of a drone at `point` pushed by that air (no truncation).
   Eigen::Vector3d push(const Eigen::Vector3d& air) const {
+    if (params_.push_exponent == 1.0) return (k_ * v_h_) * air;
     const double u = air.norm();
     if (params_.push_exponent == 2.0) return k_ * u * air;
     if (u <= 0.0) return Eigen::Vector3d::Zero();
@@ -110,6 +111,26 @@ class DownwashModel {
     return true;
   }
 
+  // Tighter boxes for neighbour search: the truncated jet split into depth slabs (heights relative
+  // to the source in (z_low, z_high]; slab 0 is the deepest), each with the Gaussian radius above
+  // the cutoff and the wake's trailing lag range over its depths. Outside every slab box the jet
+  // is slower than the cutoff (air_velocity is exactly zero there; tested).
+  static constexpr int kSlabs = 4;
+  struct Slab {
+    double z_low, z_high, lag_min, lag_max, radius;
+  };
+  const Slab& slab(int k) const { return slabs_[k]; }
+  void slab_box(int k, const Eigen::Vector3d& v, Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
+    const Slab& sl = slabs_[k];
+    for (int a = 0; a < 2; ++a) {
+      const double o1 = -v[a] * sl.lag_min, o2 = -v[a] * sl.lag_max;
+      lo[a] = (o1 < o2 ? o1 : o2) - sl.radius;
+      hi[a] = (o1 < o2 ? o2 : o1) + sl.radius;
+    }
+    lo[2] = sl.z_low;
+    hi[2] = sl.z_high;
+  }
+
  private:
   // exp(-x) for x >= 0 from a table (relative error < 1e-6 up to kExpRange, std::exp beyond).
   static constexpr double kExpRange = 8.0;
@@ -127,6 +148,7 @@ class DownwashModel {
   };
   DownwashParams params_;
   std::vector<Sample> table_;
+  Slab slabs_[kSlabs] = {};
   double table_lo_ = 0.0, table_inv_step_ = 0.0, table_last_ = 0.0;
   double v_h_ = 0.0, u0_ = 0.0, r0_ = 0.0, k_ = 0.0;
   double reach_below_ = 0.0, reach_above_ = 0.0, reach_radius_hover_ = 0.0, max_lag_ = 0.0;

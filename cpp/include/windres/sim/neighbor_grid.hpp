@@ -75,7 +75,7 @@ class ColumnGrid {
     return x < static_cast<double>(i) ? i - 1 : i;
   }
   int lower(int b, int e, double z) const {
-    if (e - b <= 8) {
+    if (e - b <= 24) {
       while (b < e && zs_[b] < z) ++b;
       return b;
     }
