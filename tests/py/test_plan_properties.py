@@ -24,7 +24,7 @@ def scenarios(draw):
     return starts, goals, mode, assign, cell, dt, seed
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(scenarios())
 def test_every_plan_keeps_buffers_apart_sampled_every_millisecond(scenario):
     starts, goals, mode, assign, cell, dt, seed = scenario

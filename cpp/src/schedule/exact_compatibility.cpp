@@ -47,14 +47,19 @@ ExactPairCheck::ExactPairCheck(const DroneProfile& profile, double interval, dou
   if (!(interval > 0.0) || !std::isfinite(interval) || !(step > 0.0)) throw std::invalid_argument("exact check: interval must be positive");
   per_step_ = std::max<long>(1, static_cast<long>(std::ceil(step / interval - 1e-9)));
   interval_ = step / per_step_;
+  // Radii get a 1 % margin: more than the polygon excess of the FCL polytopes the continuous
+  // validator uses (1/cos(pi/32) - 1 = 0.5 %), so a graze this check accepts never fails there.
   wind_slabs_ = profile.hover_wind_shape().circumscribing_cylinders(0.02);
+  for (Frustum& f : wind_slabs_) f.r_bottom = f.r_top = f.r_top * kRadialMargin;
+  safety_ = profile.safety_shape().parts()[0];
+  safety_.r_bottom = safety_.r_top = safety_.r_top * kRadialMargin;
 }
 
 bool ExactPairCheck::wind_touches(const IntervalTrack::Piece& w, const IntervalTrack::Piece& s) const {
-  const Frustum& safety = profile_.safety_shape().parts()[0];
+  const Frustum& safety = safety_;
   const double k = w.wind_scale;
   const VerticalSolid& hover = profile_.hover_wind_shape();
-  if (!boxes_meet(w.a, w.b, hover.max_radius() * k, hover.z_min() * k, hover.z_max() * k, s.a, s.b, safety.r_top,
+  if (!boxes_meet(w.a, w.b, hover.max_radius() * k * kRadialMargin, hover.z_min() * k, hover.z_max() * k, s.a, s.b, safety.r_top,
                   safety.z_bottom, safety.z_top))
     return false;
   const SweptFrustum sf{safety, s.a, s.b};
@@ -66,7 +71,7 @@ bool ExactPairCheck::wind_touches(const IntervalTrack::Piece& w, const IntervalT
 }
 
 bool ExactPairCheck::clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const {
-  const Frustum& safety = profile_.safety_shape().parts()[0];
+  const Frustum& safety = safety_;
   if (boxes_meet(x.a, x.b, safety.r_top, safety.z_bottom, safety.z_top, y.a, y.b, safety.r_top, safety.z_bottom, safety.z_top) &&
       swept_cylinders_overlap(SweptFrustum{safety, x.a, x.b}, SweptFrustum{safety, y.a, y.b}))
     return true;

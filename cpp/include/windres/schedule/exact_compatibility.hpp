@@ -51,10 +51,12 @@ class ExactPairCheck {
 
  private:
   bool wind_touches(const IntervalTrack::Piece& wind_owner, const IntervalTrack::Piece& safety_owner) const;
+  static constexpr double kRadialMargin = 1.01;
   const DroneProfile& profile_;
   double interval_;
   long per_step_;
-  std::vector<Frustum> wind_slabs_;  // hover wind shape as thin circumscribing cylinders
+  Frustum safety_;                   // the safety cylinder with the margin
+  std::vector<Frustum> wind_slabs_;  // hover wind shape as thin circumscribing cylinders, with the margin
 };
 
 // Refine grid delays with the exact check: delta_exact = 1 + the largest clashing shift below the
