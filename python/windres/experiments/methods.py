@@ -1,0 +1,113 @@
+"""The methods compared in the paper's experiments (Sec. VIII) and one run of a method on a
+scenario: the four windres variants (EWF: entering wind fields, mode partial; GW: goal swapping,
+Algorithm 2), planned with the identity as the initial formation plan and flown by the simulator's
+plan follower, and the reactive baselines IM, BVC and APF flown by the simulator. Wind is on."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from windres.errors import InputError
+
+
+@dataclass(frozen=True)
+class Method:
+    key: str
+    label: str
+    controller: str  # "plan" for windres, else the baseline controller
+    mode: str | None = None  # windres: "full" (EWF off) or "partial" (EWF on)
+    method: str | None = None  # windres: "schedule" (GW off) or "swap" (GW on)
+
+    @property
+    def planned(self) -> bool:
+        return self.controller == "plan"
+
+
+METHODS = {
+    m.key: m
+    for m in (
+        Method("wr", "windres (EWF off, GW off)", "plan", "full", "schedule"),
+        Method("wr-gw", "windres (EWF off, GW on)", "plan", "full", "swap"),
+        Method("wr-ewf", "windres (EWF on, GW off)", "plan", "partial", "schedule"),
+        Method("wr-ewf-gw", "windres (EWF on, GW on)", "plan", "partial", "swap"),
+        Method("im", "IM (intersection management)", "im"),
+        Method("bvc", "BVC (buffered Voronoi cells)", "bvc"),
+        Method("apf", "APF (artificial potential fields)", "apf"),
+    )
+}
+METHOD_KEYS = tuple(METHODS)
+
+# Columns of one run (results.csv), in order.
+RUN_FIELDS = (
+    "experiment", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
+    "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
+    "wind_time", "plan_seconds", "sim_seconds", "swaps_kept", "success",
+)
+
+
+def parse_methods(spec) -> tuple[str, ...]:
+    """Method keys from a comma-separated string or a list; all methods when None."""
+    if spec is None:
+        return METHOD_KEYS
+    items = [s.strip() for s in spec.split(",")] if isinstance(spec, str) else [str(s) for s in spec]
+    bad = [s for s in items if s not in METHODS]
+    if not items or bad:
+        raise InputError(f"methods must be a comma-separated list of {', '.join(METHOD_KEYS)}, got {spec!r}")
+    return tuple(dict.fromkeys(items))
+
+
+def run_method(scenario, key: str, threads: int = 1) -> dict:
+    """Plan (windres variants) and simulate one method on one scenario; one results row.
+    A plan that cannot be made (no valid ordering) is recorded as a failure, not raised."""
+    import windres
+    from windres.sim import simulate
+
+    m = METHODS[key]
+    row = {
+        "experiment": scenario.experiment, "n": scenario.n, "trial": scenario.trial,
+        "scenario_seed": scenario.seed, "method": m.key, "label": m.label, "planned": m.planned,
+        "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
+        "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
+        "wind_time": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan,
+        "success": False,
+    }
+    if m.planned:
+        problem = windres.Problem(scenario.starts, scenario.goals, arena=scenario.arena)
+        t0 = time.perf_counter()
+        try:
+            plan = windres.plan(problem, method=m.method, mode=m.mode, assign="identity", seed=scenario.seed,
+                                threads=threads)
+        except RuntimeError as exc:
+            if "no valid ordering" not in str(exc):
+                raise
+            row["plan_seconds"] = time.perf_counter() - t0
+            row["plan_error"] = str(exc).splitlines()[0][:200]
+            return row
+        row["plan_seconds"] = time.perf_counter() - t0
+        row["plan_makespan"] = float(plan.makespan)
+        row["swaps_kept"] = plan.extra.get("planner", {}).get("swaps_kept", math.nan)
+        t0 = time.perf_counter()
+        res = simulate(plan, wind=True, seed=scenario.seed)
+    else:
+        t0 = time.perf_counter()
+        res = simulate(scenario.starts, scenario.goals, controller=m.controller, wind=True, seed=scenario.seed)
+    row["sim_seconds"] = time.perf_counter() - t0
+    row.update(
+        makespan=float(res.makespan), reached=bool(res.reached), deadlock=bool(res.deadlock),
+        timed_out=bool(res.timed_out), collisions=int(res.collision_count),
+        min_separation=float(res.min_separation), wind_time=float(np.sum(res.wind_time)),
+    )
+    row["success"] = bool(res.reached and res.collision_count == 0)
+    return row
+
+
+def run_scenario(job) -> list[dict]:
+    """All requested methods on one scenario (the unit of work of a worker process)."""
+    from windres.experiments.scenarios import make_scenario
+
+    experiment, n, trial, seed, methods = job
+    scenario = make_scenario(experiment, n, trial, seed)
+    return [run_method(scenario, key) for key in methods]
