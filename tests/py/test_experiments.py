@@ -31,6 +31,25 @@ def test_scenarios_are_seeded_spaced_and_inside_the_room():
     assert room.starts.shape == (6, 3) and np.all(room.goals <= np.array([3, 3, 2]) - 0.3 + 1e-12)
 
 
+def test_clear_poses_keep_hovering_drones_out_of_each_others_wind():
+    from windres.experiments.scenarios import hover_clearance
+
+    r_h, r_v = hover_clearance()
+    assert 0.15 < r_h < 0.4 and 0.5 < r_v < 1.2
+    sc = make_scenario(1, 20, 0, seed=2, poses="clear")
+    assert sc.poses == "clear"
+    for pts in (sc.starts, sc.goals):
+        d = pts[:, None] - pts[None]
+        dh = np.hypot(d[..., 0], d[..., 1])
+        close = (dh < r_h) & (np.abs(d[..., 2]) < r_v)
+        np.fill_diagonal(close, False)
+        assert not close.any()
+        assert (np.linalg.norm(d, axis=2) + np.eye(20) * 9).min() >= 0.35
+    rows = run_experiment(1, drones=[10], trials=2, seed=4, workers=1, methods="wr", progress=False, poses="clear")
+    flown = [r for r in rows if not r["plan_error"]]
+    assert flown and all(r["collisions"] == 0 and r["reached"] for r in flown)
+
+
 def test_tiny_experiment_has_every_method_and_plans_fly_safely(tiny):
     assert [(r["trial"], r["method"]) for r in tiny] == [(t, m) for t in range(2) for m in METHOD_KEYS]
     for r in tiny:
@@ -113,7 +132,7 @@ def test_cli_writes_results_summary_and_figure(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "Experiment 2" in text and "wr-ewf-gw" in text and "apf" in text
     lines = (out / "results.csv").read_text().splitlines()
-    assert lines[0].startswith("experiment,n,trial") and len(lines) == 1 + len(METHOD_KEYS)
+    assert lines[0].startswith("experiment,poses,n,trial") and len(lines) == 1 + len(METHOD_KEYS)
     assert len((out / "summary.csv").read_text().splitlines()) == 1 + len(METHOD_KEYS)
     assert (out / "makespan.png").read_bytes()[:4] == b"\x89PNG"
     # a non-empty folder is refused unless --force
@@ -129,6 +148,7 @@ def test_cli_writes_results_summary_and_figure(tmp_path, capsys):
     (["--workers", "two"], "--workers must be an integer >= 1"),
     (["--seed", "-1"], "--seed must be an integer >= 0"),
     (["--methods", "wr,rrt"], "methods must be a comma-separated list"),
+    (["--poses", "tight"], "--poses must be one of spaced, clear"),
     (["--experiment", "2", "--drones", "400"], "cannot hold 400 drones"),
 ])
 def test_bad_options_are_refused_in_one_line(tmp_path, capsys, args, message):

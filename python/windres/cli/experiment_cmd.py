@@ -24,6 +24,8 @@ def register(sub) -> None:
     p.add_argument("--workers", default="2", metavar="W", help="worker processes (default 2)")
     p.add_argument("--methods", default=None, metavar="M,M,...",
                    help="subset of wr,wr-gw,wr-ewf,wr-ewf-gw,im,bvc,apf (default: all)")
+    p.add_argument("--poses", default="spaced", metavar="spaced|clear",
+                   help="spaced: random poses 0.35 m apart (default); clear: also no hovering drone in another's wind buffer")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder (created; must be empty)")
     p.add_argument("--force", action="store_true", help="write into an existing non-empty folder (overwrites our files)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -68,10 +70,15 @@ def run(args) -> int:
     seed = _int("--seed", args.seed, 0)
     workers = _int("--workers", args.workers, 1)
     methods = parse_methods(args.methods)
+    from windres.experiments.scenarios import POSES
+
+    if args.poses not in POSES:
+        raise InputError(f"--poses must be one of {', '.join(POSES)}, got {args.poses!r}")
     out = _output_dir(args.output, args.force)
 
     t0 = time.perf_counter()
-    rows = run_experiment(experiment, drones, trials, seed, workers, methods, progress=not args.no_progress)
+    rows = run_experiment(experiment, drones, trials, seed, workers, methods, progress=not args.no_progress,
+                          poses=args.poses)
     wall = time.perf_counter() - t0
     summary = summarize(rows)
     write_results(out / "results.csv", rows)
@@ -84,7 +91,7 @@ def run(args) -> int:
     except ImportError as exc:  # matplotlib missing: results stay usable
         print(f"windres experiment: no figure ({exc})")
     trials_used = trials if trials is not None else exp.default_trials
-    print(f"Experiment {experiment}: {exp.name}; n = {', '.join(map(str, drones))}; {trials_used} trials; seed {seed}; "
+    print(f"Experiment {experiment}: {exp.name}; n = {', '.join(map(str, drones))}; {trials_used} trials; seed {seed}; poses {args.poses}; "
           f"wind on; {len(rows)} runs in {wall:.0f} s ({workers} workers)")
     print(format_table(summary))
     print("makespan (common): mean ± std (s) over the scenarios every method completed (count); own mean: over the "

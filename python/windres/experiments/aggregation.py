@@ -14,7 +14,7 @@ import numpy as np
 from windres.experiments.methods import METHODS, RUN_FIELDS
 
 SUMMARY_FIELDS = (
-    "experiment", "n", "method", "label", "runs", "plans_made", "success_rate", "reached_rate", "deadlock_rate",
+    "experiment", "poses", "n", "method", "label", "runs", "plans_made", "success_rate", "reached_rate", "deadlock_rate",
     "timeout_rate", "mean_collisions", "runs_with_collisions", "min_separation", "mean_wind_time",
     "common_scenarios", "makespan_mean", "makespan_std", "plan_makespan_mean", "own_makespan_mean",
     "own_makespan_std", "mean_plan_seconds",
@@ -22,7 +22,7 @@ SUMMARY_FIELDS = (
 
 _BOOL = {"planned", "reached", "deadlock", "timed_out", "success"}
 _INT = {"experiment", "n", "trial", "scenario_seed"}
-_TEXT = {"method", "label", "plan_error"}
+_TEXT = {"method", "label", "plan_error", "poses"}
 
 
 def _num(x) -> float:
@@ -69,7 +69,7 @@ def summarize(rows: list[dict]) -> list[dict]:
             seps = [_num(r["min_separation"]) for r in sims]
             seps = [s for s in seps if not math.isnan(s)]
             out.append({
-                "experiment": int(runs[0]["experiment"]), "n": n, "method": m,
+                "experiment": int(runs[0]["experiment"]), "poses": runs[0].get("poses", "spaced"), "n": n, "method": m,
                 "label": METHODS[m].label if m in METHODS else m, "runs": len(runs), "plans_made": len(sims),
                 "success_rate": sum(bool(r["success"]) for r in runs) / len(runs),
                 "reached_rate": len(done) / len(runs),
@@ -142,7 +142,7 @@ def read_results(path) -> list[dict]:
 def read_summary(path) -> list[dict]:
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
-    return [{k: (v if k in ("method", "label") else _num(v)) for k, v in r.items()} for r in rows]
+    return [{k: (v if k in ("method", "label", "poses") else _num(v)) for k, v in r.items()} for r in rows]
 
 
 def format_table(summary: list[dict]) -> str:

@@ -42,7 +42,7 @@ METHOD_KEYS = tuple(METHODS)
 
 # Columns of one run (results.csv), in order.
 RUN_FIELDS = (
-    "experiment", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
+    "experiment", "poses", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
     "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
     "wind_time", "plan_seconds", "sim_seconds", "swaps_kept", "success",
 )
@@ -67,7 +67,7 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
 
     m = METHODS[key]
     row = {
-        "experiment": scenario.experiment, "n": scenario.n, "trial": scenario.trial,
+        "experiment": scenario.experiment, "poses": scenario.poses, "n": scenario.n, "trial": scenario.trial,
         "scenario_seed": scenario.seed, "method": m.key, "label": m.label, "planned": m.planned,
         "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
         "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
@@ -108,6 +108,6 @@ def run_scenario(job) -> list[dict]:
     """All requested methods on one scenario (the unit of work of a worker process)."""
     from windres.experiments.scenarios import make_scenario
 
-    experiment, n, trial, seed, methods = job
-    scenario = make_scenario(experiment, n, trial, seed)
+    experiment, n, trial, seed, methods, poses = job
+    scenario = make_scenario(experiment, n, trial, seed, poses)
     return [run_method(scenario, key) for key in methods]

@@ -36,13 +36,14 @@ def parse_drones(spec) -> tuple[int, ...]:
     return tuple(dict.fromkeys(out))
 
 
-def experiment_jobs(experiment: int, drones, trials: int, seed: int, methods) -> list[tuple]:
-    return [(experiment, n, t, seed, methods) for n in drones for t in range(trials)]
+def experiment_jobs(experiment: int, drones, trials: int, seed: int, methods, poses: str = "spaced") -> list[tuple]:
+    return [(experiment, n, t, seed, methods, poses) for n in drones for t in range(trials)]
 
 
 def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, seed: int = 0, workers: int = 2,
-                   methods=None, progress: bool = True) -> list[dict]:
-    """Rows (one per run, see methods.RUN_FIELDS) sorted by (n, trial, method order)."""
+                   methods=None, progress: bool = True, poses: str = "spaced") -> list[dict]:
+    """Rows (one per run, see methods.RUN_FIELDS) sorted by (n, trial, method order).
+    poses: 'spaced' (poses 0.35 m apart) or 'clear' (and out of each other's hover wind)."""
     exp = setup(experiment)
     drones = exp.default_drones if drones is None else parse_drones(drones)
     trials = exp.default_trials if trials is None else _positive_int("trials", trials)
@@ -52,8 +53,8 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
     from windres.experiments.scenarios import make_scenario
 
     for n in drones:  # fail fast (one line) when a room cannot hold n drones
-        make_scenario(experiment, n, 0, seed)
-    jobs = experiment_jobs(experiment, drones, trials, seed, methods)
+        make_scenario(experiment, n, 0, seed, poses)
+    jobs = experiment_jobs(experiment, drones, trials, seed, methods, poses)
     from tqdm import tqdm
 
     bar = tqdm(total=len(jobs), desc=f"experiment {experiment}", unit="scenario", disable=not progress,

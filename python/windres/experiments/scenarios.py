@@ -49,6 +49,9 @@ def setup(experiment: int) -> ExperimentSetup:
     return EXPERIMENTS[experiment]
 
 
+POSES = ("spaced", "clear")
+
+
 @dataclass(frozen=True)
 class Scenario:
     experiment: int
@@ -58,6 +61,7 @@ class Scenario:
     starts: np.ndarray  # (n, 3)
     goals: np.ndarray  # (n, 3), drone i to row i
     arena: tuple[float, ...]
+    poses: str = "spaced"
 
 
 def scenario_seed(seed: int, experiment: int, n: int, trial: int) -> int:
@@ -71,10 +75,50 @@ def capacity_of(exp: ExperimentSetup) -> int:
     return int(np.prod((exp.high - exp.low + exp.min_gap) / exp.min_gap))
 
 
-def make_scenario(experiment: int, n: int, trial: int, seed: int = 0) -> Scenario:
-    """Random start and goal formations (poses >= min_gap apart) in the experiment's room."""
+def hover_clearance(profile="crazyflie21") -> tuple[float, float]:
+    """(horizontal, vertical) distances within which one hovering drone's safety buffer may touch
+    the other's hover wind buffer: wind radius + safety radius, wind depth + half the safety height
+    (a conservative cylinder around the profile's hover wind shape)."""
+    from windres.profiles import load_profile
+
+    prof = load_profile(profile)
+    wind = prof.hover_wind_shape
+    return (wind.max_radius + prof.safety_radius,
+            max(-wind.z_min, wind.z_max) + prof.safety_height / 2)
+
+
+def wind_clear_formation(n: int, rng: np.random.Generator, low, high, min_gap: float, clearance,
+                         max_tries: int = 200000) -> np.ndarray:
+    """Like formations.random_formation, and no hovering drone inside another's hover wind buffer
+    (no pose within the horizontal clearance of another and within the vertical one)."""
+    low = np.asarray(low, float)
+    high = np.asarray(high, float)
+    r_h, r_v = clearance
+    pts = np.empty((0, 3))
+    tries = 0
+    while len(pts) < n:
+        tries += 1
+        if tries > max_tries:
+            raise ValueError(f"could not place {n} drones {min_gap} m apart and out of each other's wind in the box "
+                             f"{low} - {high}")
+        p = low + rng.random(3) * (high - low)
+        d = pts - p
+        dh = np.hypot(d[:, 0], d[:, 1])
+        if np.any(np.linalg.norm(d, axis=1) < min_gap) or np.any((dh < r_h) & (np.abs(d[:, 2]) < r_v)):
+            continue
+        pts = np.vstack([pts, p])
+    return pts
+
+
+def make_scenario(experiment: int, n: int, trial: int, seed: int = 0, poses: str = "spaced") -> Scenario:
+    """Random start and goal formations in the experiment's room, drone i to goal row i.
+    poses='spaced': poses >= min_gap apart (formations.random_formation); 'clear': also no hovering
+    drone inside another's hover wind buffer (so that full compatibility is not ruled out at the
+    start or the goal, where drones hover at once)."""
     from windres.formations import random_formation
 
+    if poses not in POSES:
+        raise InputError(f"poses must be one of {', '.join(POSES)}, got {poses!r}")
     exp = setup(experiment)
     capacity = capacity_of(exp)
     if n > capacity:
@@ -83,8 +127,13 @@ def make_scenario(experiment: int, n: int, trial: int, seed: int = 0) -> Scenari
     s = scenario_seed(seed, experiment, n, trial)
     rng = np.random.default_rng(s)
     try:
-        starts = random_formation(n, rng, exp.low, exp.high, min_gap=exp.min_gap)
-        goals = random_formation(n, rng, exp.low, exp.high, min_gap=exp.min_gap)
+        if poses == "spaced":
+            starts = random_formation(n, rng, exp.low, exp.high, min_gap=exp.min_gap)
+            goals = random_formation(n, rng, exp.low, exp.high, min_gap=exp.min_gap)
+        else:
+            clearance = hover_clearance()
+            starts = wind_clear_formation(n, rng, exp.low, exp.high, exp.min_gap, clearance)
+            goals = wind_clear_formation(n, rng, exp.low, exp.high, exp.min_gap, clearance)
     except ValueError as exc:
         raise InputError(f"experiment {experiment}: {exc}") from None
-    return Scenario(experiment, int(n), int(trial), s, starts, goals, exp.arena)
+    return Scenario(experiment, int(n), int(trial), s, starts, goals, exp.arena, poses)
