@@ -62,6 +62,7 @@ def test_tiny_experiment_has_every_method_and_plans_fly_safely(tiny):
     full = [r for r in tiny if r["method"] == "wr" and not r["plan_error"]]
     assert full and all(r["collisions"] == 0 and r["success"] for r in full)
     assert all(r["wind_time"] == 0 for r in full)  # full compatibility: no drone sits in another's wind buffer
+    assert all(r["max_deviation"] < 0.05 for r in full)  # and none is pushed off its nominal trajectory
 
 
 def test_full_mode_plans_have_no_collisions_in_the_simulator():
@@ -122,6 +123,9 @@ def test_aggregation_of_a_hand_made_table(tmp_path):
     assert s[(10, "wr")]["common_scenarios"] == 0 and math.isnan(s[(10, "wr")]["makespan_mean"])
     assert s[(10, "wr")]["own_makespan_mean"] == 7.0
     assert "6.00 ± 2.83 (2)" in format_table(summarize(back))
+    # paired with the reference (the first method when wr-ewf-gw is absent): 5/4 and 9/8
+    assert im["reference"] == "wr" and im["paired_scenarios"] == 2 and im["paired_ratio"] == pytest.approx(1.1875)
+    assert wr["paired_ratio"] == pytest.approx(1.0) and wr["mean_sim_minus_plan"] == pytest.approx(0.1)
 
 
 def test_cli_writes_results_summary_and_figure(tmp_path, capsys):

@@ -95,6 +95,8 @@ def run(args) -> int:
           f"wind on; {len(rows)} runs in {wall:.0f} s ({workers} workers)")
     print(format_table(summary))
     print("makespan (common): mean ± std (s) over the scenarios every method completed (count); own mean: over the "
-          "runs the method completed; success: reached every goal without a collision")
+          "runs the method completed; success: reached every goal without a collision; max dev: largest "
+          "distance from the nominal plan (windres); vs ref: mean makespan ratio to wr-ewf-gw on the scenarios both "
+          "completed (count)")
     print(f"wrote {out / 'results.csv'}, {out / 'summary.csv'}" + (f", {figure}" if figure else ""))
     return 0

@@ -17,12 +17,14 @@ SUMMARY_FIELDS = (
     "experiment", "poses", "n", "method", "label", "runs", "plans_made", "success_rate", "reached_rate", "deadlock_rate",
     "timeout_rate", "mean_collisions", "runs_with_collisions", "min_separation", "mean_wind_time",
     "common_scenarios", "makespan_mean", "makespan_std", "plan_makespan_mean", "own_makespan_mean",
-    "own_makespan_std", "mean_plan_seconds",
+    "own_makespan_std", "reference", "paired_scenarios", "paired_ratio", "mean_sim_minus_plan",
+    "plan_min_separation", "max_deviation", "mean_plan_seconds",
 )
+REFERENCE = "wr-ewf-gw"  # paired comparisons are against the paper's best variant
 
 _BOOL = {"planned", "reached", "deadlock", "timed_out", "success"}
 _INT = {"experiment", "n", "trial", "scenario_seed"}
-_TEXT = {"method", "label", "plan_error", "poses"}
+_TEXT = {"method", "label", "plan_error", "poses", "reference"}
 
 
 def _num(x) -> float:
@@ -42,14 +44,28 @@ def _std(values) -> float:
     return float(np.std(v, ddof=1)) if len(v) > 1 else (0.0 if v else math.nan)
 
 
+def _min(values) -> float:
+    v = [x for x in values if not math.isnan(x)]
+    return min(v) if v else math.nan
+
+
+def _max(values) -> float:
+    v = [x for x in values if not math.isnan(x)]
+    return max(v) if v else math.nan
+
+
 def completed(row) -> bool:
     """A run completed: every drone reached its goal (finite simulated makespan)."""
     return bool(row["reached"]) and math.isfinite(_num(row["makespan"]))
 
 
-def summarize(rows: list[dict]) -> list[dict]:
-    """One summary row per (n, method), in the order of first appearance."""
+def summarize(rows: list[dict], reference: str | None = None) -> list[dict]:
+    """One summary row per (n, method), in the order of first appearance. paired_ratio: the mean,
+    over the scenarios both completed, of the method's makespan / the reference method's (default
+    wr-ewf-gw if present, else the first method)."""
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    if reference is None:
+        reference = REFERENCE if REFERENCE in methods else (methods[0] if methods else "")
     by_key: dict[tuple, dict] = {}
     for r in rows:
         by_key[(int(r["n"]), int(r["trial"]), r["method"])] = r
@@ -66,6 +82,9 @@ def summarize(rows: list[dict]) -> list[dict]:
             done = [r for r in runs if completed(r)]
             common_ms = [_num(by_key[(n, t, m)]["makespan"]) for t in common]
             common_plan = [_num(by_key[(n, t, m)]["plan_makespan"]) for t in common]
+            paired = [t for t in trials if (n, t, m) in by_key and (n, t, reference) in by_key
+                      and completed(by_key[(n, t, m)]) and completed(by_key[(n, t, reference)])]
+            ratios = [_num(by_key[(n, t, m)]["makespan"]) / _num(by_key[(n, t, reference)]["makespan"]) for t in paired]
             seps = [_num(r["min_separation"]) for r in sims]
             seps = [s for s in seps if not math.isnan(s)]
             out.append({
@@ -83,6 +102,10 @@ def summarize(rows: list[dict]) -> list[dict]:
                 "plan_makespan_mean": _mean(common_plan),
                 "own_makespan_mean": _mean([_num(r["makespan"]) for r in done]),
                 "own_makespan_std": _std([_num(r["makespan"]) for r in done]),
+                "reference": reference, "paired_scenarios": len(paired), "paired_ratio": _mean(ratios),
+                "mean_sim_minus_plan": _mean([_num(r["makespan"]) - _num(r["plan_makespan"]) for r in done]),
+                "plan_min_separation": _min([_num(r.get("plan_min_separation")) for r in sims]),
+                "max_deviation": _max([_num(r.get("max_deviation")) for r in sims]),
                 "mean_plan_seconds": _mean([_num(r["plan_seconds"]) for r in runs]),
             })
     return out
@@ -142,13 +165,13 @@ def read_results(path) -> list[dict]:
 def read_summary(path) -> list[dict]:
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
-    return [{k: (v if k in ("method", "label", "poses") else _num(v)) for k, v in r.items()} for r in rows]
+    return [{k: (v if k in ("method", "label", "poses", "reference") else _num(v)) for k, v in r.items()} for r in rows]
 
 
 def format_table(summary: list[dict]) -> str:
     """A fixed-width table: one line per (n, method)."""
     head = (f"{'n':>3}  {'method':<10} {'makespan (common)':>18} {'plan':>6} {'own mean':>9} {'success':>8} "
-            f"{'reached':>8} {'deadlk':>7} {'coll/run':>8} {'min sep':>8} {'wind s':>7} {'plan s':>7}")
+            f"{'reached':>8} {'deadlk':>7} {'coll/run':>8} {'min sep':>8} {'max dev':>7} {'wind s':>7} {'vs ref':>10} {'plan s':>7}")
     lines = [head, "-" * len(head)]
     last_n = None
     for s in summary:
@@ -164,7 +187,7 @@ def format_table(summary: list[dict]) -> str:
             f"{int(s['n']):>3}  {s['method']:<10} {ms + ' (' + str(int(s['common_scenarios'])) + ')':>18} "
             f"{f(s['plan_makespan_mean'], '.2f'):>6} {f(s['own_makespan_mean'], '.2f'):>9} "
             f"{s['success_rate']:>8.0%} {s['reached_rate']:>8.0%} {s['deadlock_rate']:>7.0%} "
-            f"{f(s['mean_collisions'], '.2f'):>8} {('>0.5' if _num(s['min_separation']) == math.inf else f(s['min_separation'], '.3f')):>8} {f(s['mean_wind_time'], '.2f'):>7} "
-            f"{f(s['mean_plan_seconds'], '.2f'):>7}"
+            f"{f(s['mean_collisions'], '.2f'):>8} {('>0.5' if _num(s['min_separation']) == math.inf else f(s['min_separation'], '.3f')):>8} {f(s['max_deviation'], '.3f'):>7} {f(s['mean_wind_time'], '.2f'):>7} "
+            f"{(f(s['paired_ratio'], '.2f') + ' (' + str(int(s['paired_scenarios'])) + ')'):>10} {f(s['mean_plan_seconds'], '.2f'):>7}"
         )
     return "\n".join(lines)

@@ -44,8 +44,21 @@ METHOD_KEYS = tuple(METHODS)
 RUN_FIELDS = (
     "experiment", "poses", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
     "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
-    "wind_time", "plan_seconds", "sim_seconds", "swaps_kept", "success",
+    "wind_time", "plan_min_separation", "max_deviation", "plan_seconds", "sim_seconds", "swaps_kept", "success",
 )
+
+
+def min_pair_distance(positions: np.ndarray) -> float:
+    """Smallest centre distance of any two drones over the frames (F, n, 3); inf for one drone."""
+    n = positions.shape[1]
+    if n < 2:
+        return math.inf
+    iu, ju = np.triu_indices(n, 1)
+    best = math.inf
+    for chunk in range(0, len(positions), 256):  # bounded memory for long runs
+        p = positions[chunk:chunk + 256]
+        best = min(best, float(np.linalg.norm(p[:, iu] - p[:, ju], axis=2).min()))
+    return best
 
 
 def parse_methods(spec) -> tuple[str, ...]:
@@ -71,7 +84,7 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         "scenario_seed": scenario.seed, "method": m.key, "label": m.label, "planned": m.planned,
         "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
         "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
-        "wind_time": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan,
+        "wind_time": math.nan, "plan_min_separation": math.nan, "max_deviation": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan,
         "success": False,
     }
     if m.planned:
@@ -100,6 +113,12 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         timed_out=bool(res.timed_out), collisions=int(res.collision_count),
         min_separation=float(res.min_separation), wind_time=float(np.sum(res.wind_time)),
     )
+    if m.planned:
+        # deviation from the nominal plan (downwash pushes drones in partial mode) and the plan's
+        # own closest approach, to tell planned closeness from wind-induced closeness
+        nominal = np.asarray(plan.positions(res.times))
+        row["max_deviation"] = float(np.linalg.norm(res.positions - nominal, axis=2).max())
+        row["plan_min_separation"] = min_pair_distance(nominal)
     row["success"] = bool(res.reached and res.collision_count == 0)
     return row
 
