@@ -6,8 +6,8 @@ import pytest
 
 from windres.cli import main
 from windres.errors import InputError
-from windres.experiments import (METHOD_KEYS, format_table, make_scenario, read_results, run_experiment, summarize,
-                                 write_results)
+from windres.experiments import (METHOD_KEYS, format_table, make_scenario, markdown_table, read_results, run_experiment,
+                                 summarize, write_results)
 
 TIMING = {"plan_seconds", "sim_seconds"}
 
@@ -126,6 +126,8 @@ def test_aggregation_of_a_hand_made_table(tmp_path):
     # paired with the reference (the first method when wr-ewf-gw is absent): 5/4 and 9/8
     assert im["reference"] == "wr" and im["paired_scenarios"] == 2 and im["paired_ratio"] == pytest.approx(1.1875)
     assert wr["paired_ratio"] == pytest.approx(1.0) and wr["mean_sim_minus_plan"] == pytest.approx(0.1)
+    md = markdown_table(summarize(back)).splitlines()
+    assert len(md) == 2 + 4 and md[2].startswith("| 5 | wr | 6.00 ± 2.83 (2) | 6.00 ± 2.00 | 1.00 (3) | 100% |")
 
 
 def test_cli_writes_results_summary_and_figure(tmp_path, capsys):

@@ -191,3 +191,26 @@ def format_table(summary: list[dict]) -> str:
             f"{(f(s['paired_ratio'], '.2f') + ' (' + str(int(s['paired_scenarios'])) + ')'):>10} {f(s['mean_plan_seconds'], '.2f'):>7}"
         )
     return "\n".join(lines)
+
+
+def markdown_table(summary: list[dict]) -> str:
+    """The summary as a Markdown table (docs/experiments.md)."""
+    def f(x, spec):
+        return "–" if not math.isfinite(_num(x)) else format(_num(x), spec)
+
+    lines = ["| n | method | makespan, common (s) | own mean (s) | vs wr-ewf-gw | success | reached | deadlock | "
+             "collisions/run | min sep (m) | planned min sep (m) | max dev (m) | wind (drone-s) | plan (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in summary:
+        common = "–" if not math.isfinite(_num(s["makespan_mean"])) else (
+            f"{s['makespan_mean']:.2f} ± {s['makespan_std']:.2f} ({int(s['common_scenarios'])})")
+        own = "–" if not math.isfinite(_num(s["own_makespan_mean"])) else (
+            f"{s['own_makespan_mean']:.2f} ± {s['own_makespan_std']:.2f}")
+        ratio = "–" if not math.isfinite(_num(s["paired_ratio"])) else f"{s['paired_ratio']:.2f} ({int(s['paired_scenarios'])})"
+        sep = "> 0.5" if _num(s["min_separation"]) == math.inf else f(s["min_separation"], ".3f")
+        psep = "–" if not math.isfinite(_num(s["plan_min_separation"])) else f(s["plan_min_separation"], ".3f")
+        lines.append(
+            f"| {int(s['n'])} | {s['method']} | {common} | {own} | {ratio} | {s['success_rate']:.0%} | "
+            f"{s['reached_rate']:.0%} | {s['deadlock_rate']:.0%} | {f(s['mean_collisions'], '.2f')} | {sep} | {psep} | "
+            f"{f(s['max_deviation'], '.3f')} | {f(s['mean_wind_time'], '.2f')} | {f(s['mean_plan_seconds'], '.2f')} |")
+    return "\n".join(lines)
