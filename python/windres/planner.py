@@ -61,6 +61,8 @@ def plan(
     swap_k_max: int = 40,
     independent_pairs: bool = True,
     exact_interval: float = 0.02,
+    predict: bool = False,
+    predictor=None,
     threads: int = 0,
 ) -> TimedPlan:
     """A valid timed formation plan that only delays the start times of straight-line flights.
@@ -71,6 +73,9 @@ def plan(
     assign: 'hungarian' (drones are interchangeable) or 'identity' (drone i to goal i).
     exact_interval: refine the reservation grid's pairwise delays with exact geometry over time
         intervals of this length (s); 0 keeps the paper's tile-only delays.
+    predict: partial mode only: reserve drones that enter another's wind buffer along their
+        predicted deviated trajectories (windres.predict; `predictor` defaults to the shipped
+        model), rescheduling until no new drone enters a wind buffer.
     Raises InputError for bad options and RuntimeError naming the blocking drones when no valid
     ordering exists.
     """
@@ -84,6 +89,8 @@ def plan(
     if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
         raise InputError(f"exact_interval must be a number of seconds >= 0, got {exact_interval!r}")
     compat = compatibility(mode)
+    if predict and mode != "partial":
+        raise InputError("predict needs mode='partial': in full mode no drone ever enters another's wind buffer")
     grid = grid_spec(cell, dt)
     goal_index = assign_goals(problem.starts, problem.goals, assign)
     goals = problem.goals[goal_index]
@@ -103,9 +110,31 @@ def plan(
         schedule = formation.schedule(compat, options)
     t2 = time.perf_counter()
 
-    start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
     pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
-    result = TimedPlan(
+    result = _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, method, assign, seed, goal_index)
+    if predict:
+        schedule, result = _reserve_predicted_deviations(problem, formation, result, compat, options, predictor, seed)
+    t3 = time.perf_counter()
+    result.extra["planner"] = {
+        "lower_bound": schedule.lower_bound,
+        "evaluations": schedule.evaluations,
+        "k_max": k_max,
+        "restarts": restarts,
+        "independent_pairs": independent_pairs,
+        "seconds_footprints": t1 - t0,
+        "seconds_delays_and_search": t2 - t1,
+        "seconds_prediction": t3 - t2,
+    }
+    if swaps is not None:
+        result.extra["planner"].update(
+            swaps_tried=swaps.swaps_tried, swaps_kept=swaps.swaps_kept, makespan_before_swaps=swaps.initial_makespan
+        )
+    return result
+
+
+def _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, method, assign, seed, goal_index) -> TimedPlan:
+    start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
+    return TimedPlan(
         starts=problem.starts.copy(),
         goals=goals.copy(),
         start_times=start_times,
@@ -119,17 +148,50 @@ def plan(
         seed=int(seed),
         goal_index=goal_index,
     )
-    result.extra["planner"] = {
-        "lower_bound": schedule.lower_bound,
-        "evaluations": schedule.evaluations,
-        "k_max": k_max,
-        "restarts": restarts,
-        "independent_pairs": independent_pairs,
-        "seconds_footprints": t1 - t0,
-        "seconds_delays_and_search": t2 - t1,
+
+
+MAX_PREDICTION_ROUNDS = 4
+
+
+def _reserve_predicted_deviations(problem, formation, plan, compat, options, predictor, seed):
+    """Paper Sec. VI: reserve the drones that enter a wind buffer along their predicted deviated
+    trajectories and reschedule, until the set of such drones stops growing."""
+    from windres import deviation_planning as dev
+    from windres.validation import validate
+
+    if predictor is None:
+        from windres.predict import DeviationPredictor
+
+        predictor = DeviationPredictor.load_default()
+    deviated: set[int] = set()
+    schedule = None
+    rounds = 0
+    for rounds in range(1, MAX_PREDICTION_ROUNDS + 1):
+        entering = dev.entering_drones(validate(plan, "partial"))
+        if rounds > 1 and entering <= deviated:
+            break
+        deviated |= entering
+        if not deviated:
+            break
+        times, predicted = dev.predicted_positions(plan, predictor, seed=seed)
+        plan.reserved = {}
+        for i in sorted(deviated):
+            flight = dev.deviated_flight(plan, i, times, predicted)
+            formation.set_sampled_trajectory(i, flight, dev.SAMPLE_DT)
+            plan.reserved[i] = (dev.SAMPLE_DT, flight)
+        schedule = formation.schedule(compat, options)
+        reserved = plan.reserved
+        plan = _timed_plan(problem, plan.goals, schedule, plan.pieces, _core.GridSpec(plan.grid["cell"], plan.grid["dt"]),
+                           plan.grid["exact_interval"], plan.mode, plan.method, plan.assign, plan.seed, plan.goal_index)
+        plan.reserved = reserved
+    if schedule is None:  # nobody enters a wind buffer: the nominal plan stands
+        schedule = formation.schedule(compat, options)
+    plan.extra["prediction"] = {
+        "deviated_drones": sorted(deviated),
+        "rounds": rounds,
+        "max_deviation": {
+            str(i): float(np.max(np.linalg.norm(pos - plan.positions(plan.start_times[i] + np.arange(len(pos)) * dt)[:, i, :], axis=1)))
+            for i, (dt, pos) in plan.reserved.items()
+        },
     }
-    if swaps is not None:
-        result.extra["planner"].update(
-            swaps_tried=swaps.swaps_tried, swaps_kept=swaps.swaps_kept, makespan_before_swaps=swaps.initial_makespan
-        )
-    return result
+    return schedule, plan

@@ -64,6 +64,9 @@ class TimedPlan:
     assign: str = "hungarian"
     seed: int = 0
     goal_index: np.ndarray | None = None  # goal row assigned to each drone, when known
+    # Drones reserved along a predicted deviated flight instead of their line: drone -> (sample
+    # period s, positions (K, 3) from the drone's start time). The commanded flight stays `pieces`.
+    reserved: dict = field(default_factory=dict)
     extra: dict = field(default_factory=dict)
 
     # ---- derived quantities -------------------------------------------------------------
@@ -128,6 +131,9 @@ class TimedPlan:
             }
             if self.goal_index is not None:
                 d["goal_index"] = int(self.goal_index[i])
+            if i in self.reserved:
+                sample_dt, positions = self.reserved[i]
+                d["reserved_trajectory"] = {"dt": float(sample_dt), "positions": np.asarray(positions).tolist()}
             drones.append(d)
         obj = {
             "format": FORMAT,
@@ -164,7 +170,7 @@ class TimedPlan:
         drones = obj.get("drones")
         if not isinstance(drones, list) or not drones:
             raise InputError(f"{source}: \"drones\" must be a non-empty list")
-        starts, goals, times, pieces, goal_index = [], [], [], [], []
+        starts, goals, times, pieces, goal_index, reserved = [], [], [], [], [], {}
         for i, d in enumerate(drones):
             where = f"{source}: drone {i}"
             try:
@@ -181,6 +187,16 @@ class TimedPlan:
             times.append(t)
             pieces.append(ps)
             goal_index.append(d.get("goal_index", i))
+            if "reserved_trajectory" in d:
+                try:
+                    r = d["reserved_trajectory"]
+                    sample_dt, positions = float(r["dt"]), np.asarray(r["positions"], dtype=float)
+                except (KeyError, TypeError, ValueError):
+                    raise InputError(f"{where}: malformed reserved_trajectory (needs dt and positions)") from None
+                if not (sample_dt > 0) or positions.ndim != 2 or positions.shape[1] != 3 or len(positions) < 2 \
+                        or not np.all(np.isfinite(positions)):
+                    raise InputError(f"{where}: reserved_trajectory needs dt > 0 and at least 2 finite (x, y, z) positions")
+                reserved[i] = (sample_dt, positions)
         return TimedPlan(
             starts=np.array(starts),
             goals=np.array(goals),
@@ -194,6 +210,7 @@ class TimedPlan:
             assign=obj.get("assign", "hungarian"),
             seed=int(obj.get("seed", 0)),
             goal_index=np.array(goal_index, dtype=int),
+            reserved=reserved,
         )
 
     @staticmethod

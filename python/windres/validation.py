@@ -49,9 +49,13 @@ def _convert(v, kind_of) -> Violation:
 
 
 def formation_of(plan: TimedPlan):
+    """The plan's formation: straight lines, except drones reserved along predicted deviations."""
     profile = build_profile(plan.profile, "plan profile")
     grid = grid_spec(float(plan.grid["cell"]), float(plan.grid["dt"]))
-    return _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
+    formation = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
+    for i, (sample_dt, positions) in plan.reserved.items():
+        formation.set_sampled_trajectory(int(i), np.asarray(positions, float), float(sample_dt))
+    return formation
 
 
 def trajectories_of(plan: TimedPlan) -> list:

@@ -213,3 +213,40 @@ TEST(Footprint, HoverRunsAreOpenEnded) {
     EXPECT_EQ(r.last, StepRun::kAfterArrival);
   }
 }
+
+// A sampled (curved) flight: dense sampling of its piecewise-linear path and of the buffers around
+// it never leaves the footprint.
+TEST(Footprint, SampledFlightIsConservative) {
+  const DroneProfile profile = fixtures::test_profile();
+  const GridSpec grid(0.1, 0.1);
+  const double h = 0.02;
+  std::vector<Eigen::Vector3d> samples;
+  for (int k = 0; k <= 150; ++k) {  // a 3 s arc that sinks and recovers
+    const double t = k * h;
+    samples.emplace_back(0.8 * t, 0.3 * std::sin(1.5 * t), 1.5 - 0.15 * std::sin(3.14159 * t / 3.0));
+  }
+  const Footprint fp = compute_footprint_sampled(profile, samples, h, grid, true);
+  const auto safety = index_runs(fp.safety), wind = index_runs(fp.wind);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (double t = -0.3; t <= 3.3; t += 0.001) {
+    const std::int64_t step = t < 0.0 ? -1 : static_cast<std::int64_t>(std::floor(t / grid.step()));
+    const double u = std::clamp(t / h, 0.0, 150.0);
+    const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(u), 149);
+    const Eigen::Vector3d v = (t < 0.0 || t > 3.0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d((samples[j + 1] - samples[j]) / h);
+    const Eigen::Vector3d p = samples[j] + (samples[j + 1] - samples[j]) * (u - j);
+    const double s = profile.stopping_distance(v);
+    const Eigen::Vector3d dir = v.norm() > 0 ? Eigen::Vector3d(v / v.norm()) : Eigen::Vector3d::Zero();
+    const VerticalSolid ws = profile.wind_shape(v.norm());
+    for (int q = 0; q < 3; ++q) {
+      const Eigen::Vector3d c = p + dir * (s * u01(rng));
+      const double ang = 6.283185307 * u01(rng);
+      const Eigen::Vector3d ps = c + Eigen::Vector3d(profile.safety_radius() * std::cos(ang), profile.safety_radius() * std::sin(ang),
+                                                     (u01(rng) - 0.5) * profile.safety_height());
+      ASSERT_TRUE(footprint_covers(safety, pack(grid.key_of(ps)), step)) << "t=" << t;
+      const double zw = ws.z_min() + (ws.z_max() - ws.z_min()) * u01(rng);
+      const Eigen::Vector3d pw = c + Eigen::Vector3d(ws.radius_at(zw) * std::cos(ang), ws.radius_at(zw) * std::sin(ang), zw);
+      ASSERT_TRUE(footprint_covers(wind, pack(grid.key_of(pw)), step)) << "t=" << t;
+    }
+  }
+}

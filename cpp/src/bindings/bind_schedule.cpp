@@ -78,6 +78,17 @@ void bind_schedule(py::module_& m) {
            py::call_guard<py::gil_scoped_release>())
       .def("schedule", &Formation::schedule, py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
       .def("set_goal", &Formation::set_goal, py::arg("i"), py::arg("goal"))
+      .def(
+          "set_sampled_trajectory",
+          [](Formation& f, int i, const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& positions,
+             double sample_dt) {
+            std::vector<Eigen::Vector3d> pts;
+            for (Eigen::Index k = 0; k < positions.rows(); ++k) pts.emplace_back(positions.row(k).transpose());
+            f.set_sampled_trajectory(i, pts, sample_dt);
+          },
+          py::arg("i"), py::arg("positions"), py::arg("sample_dt"),
+          "Reserve drone i along sampled positions (K, 3) every sample_dt s from its start time")
+      .def("sampled", &Formation::sampled, py::arg("i"))
       .def("footprint_runs", [](const Formation& f) {
         std::size_t s = 0, w = 0;
         for (const auto& fp : f.footprints()) {

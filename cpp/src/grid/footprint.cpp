@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 #include <unordered_set>
+#include <stdexcept>
+#include <string>
 
 namespace windres {
 
@@ -187,6 +189,53 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
       fp.wind = wind.finish(w_start, w_goal, fp.flight_steps);
     }
   }
+  return fp;
+}
+
+Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions,
+                                    double sample_dt, const GridSpec& grid, bool with_wind) {
+  if (positions.empty()) throw std::invalid_argument("sampled footprint: no positions");
+  if (!(sample_dt > 0.0) || !std::isfinite(sample_dt)) throw std::invalid_argument("sampled footprint: sample_dt must be positive");
+  for (std::size_t k = 0; k < positions.size(); ++k)
+    if (!positions[k].allFinite()) throw std::invalid_argument("sampled footprint: sample " + std::to_string(k) + " is not finite");
+  Footprint fp;
+  const double dt = grid.step();
+  const std::size_t segments = positions.size() - 1;
+  const double T = segments * sample_dt;
+  fp.flight_steps = T > 0.0 ? grid.step_ceil(T) : 0;
+  RunBuilder safety, wind;
+  std::vector<PackedCell> cells_s, cells_w;
+  for (std::int64_t k = 0; k < fp.flight_steps; ++k) {
+    cells_s.clear();
+    cells_w.clear();
+    // Sample intervals meeting [k dt, (k+1) dt].
+    const std::size_t j0 = static_cast<std::size_t>(std::max(0.0, std::floor(k * dt / sample_dt + 1e-9)));
+    const std::size_t j1 = std::min(segments, static_cast<std::size_t>(std::ceil((k + 1) * dt / sample_dt - 1e-9)));
+    for (std::size_t j = j0; j < std::max(j1, j0 + 1) && j < segments; ++j) {
+      const Eigen::Vector3d& a = positions[j];
+      const Eigen::Vector3d& b = positions[j + 1];
+      const Eigen::Vector3d v = (b - a) / sample_dt;
+      const double speed = v.norm();
+      const Eigen::Vector3d end = speed > 0.0 ? Eigen::Vector3d(b + v / speed * profile.stopping_distance(v)) : b;
+      cells_of_swept_solid(grid, profile.safety_shape(), a, end, cells_s);
+      if (with_wind) cells_of_swept_solid(grid, profile.wind_shape(speed), a, end, cells_w);
+    }
+    safety.add_step(k, cells_s);
+    if (with_wind) wind.add_step(k, cells_w);
+  }
+  const Eigen::Vector3d& first = positions.front();
+  const Eigen::Vector3d& last = positions.back();
+  auto finish = [&](RunBuilder& builder, const VerticalSolid& shape) {
+    const auto at_start = cells_at_rest(grid, shape, first), at_goal = cells_at_rest(grid, shape, last);
+    if (fp.flight_steps == 0) {
+      std::vector<StepRun> runs;
+      for (PackedCell c : at_start) runs.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
+      return runs;
+    }
+    return builder.finish(at_start, at_goal, fp.flight_steps);
+  };
+  fp.safety = finish(safety, profile.safety_shape());
+  if (with_wind) fp.wind = finish(wind, profile.hover_wind_shape());
   return fp;
 }
 

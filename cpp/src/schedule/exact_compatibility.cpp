@@ -43,6 +43,36 @@ IntervalTrack::IntervalTrack(const DroneProfile& profile, const StraightLineMoti
   goal_ = Piece{m.goal(), m.goal(), profile.wind_scale(0.0)};
 }
 
+IntervalTrack::IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt,
+                             double interval) {
+  if (positions.size() < 2 || !(sample_dt > 0.0)) throw std::invalid_argument("interval track: need >= 2 samples and sample_dt > 0");
+  const double T = (positions.size() - 1) * sample_dt;
+  auto at = [&](double t) {  // linear interpolation of the samples
+    const double u = std::clamp(t / sample_dt, 0.0, static_cast<double>(positions.size() - 1));
+    const std::size_t j = std::min(static_cast<std::size_t>(u), positions.size() - 2);
+    return Eigen::Vector3d(positions[j] + (positions[j + 1] - positions[j]) * (u - j));
+  };
+  const long n = static_cast<long>(std::ceil(T / interval - 1e-9));
+  const bool aligned = std::abs(interval - sample_dt) < 1e-12;
+  for (long k = 0; k < n; ++k) {
+    const double l0 = k * interval, l1 = std::min((k + 1) * interval, T);
+    // Resampling at another interval would cut corners of the polyline: only aligned samples.
+    if (!aligned) throw std::invalid_argument("interval track: sampled flights must be sampled at the check interval");
+    const Eigen::Vector3d a = at(l0), b = at(l1);
+    const Eigen::Vector3d v = (b - a) / std::max(l1 - l0, 1e-12);
+    const double speed = v.norm();
+    flight_.push_back(Piece{a, speed > 0.0 ? Eigen::Vector3d(b + v / speed * profile.stopping_distance(v)) : b,
+                            profile.wind_scale(speed)});
+  }
+  start_ = Piece{positions.front(), positions.front(), profile.wind_scale(0.0)};
+  goal_ = Piece{positions.back(), positions.back(), profile.wind_scale(0.0)};
+}
+
+IntervalTrack FlightShape::track(const DroneProfile& profile, double interval) const {
+  if (samples) return IntervalTrack(profile, *samples, sample_dt, interval);
+  return IntervalTrack(profile, *line, interval);
+}
+
 ExactPairCheck::ExactPairCheck(const DroneProfile& profile, double interval, double step) : profile_(profile) {
   if (!(interval > 0.0) || !std::isfinite(interval) || !(step > 0.0)) throw std::invalid_argument("exact check: interval must be positive");
   per_step_ = std::max<long>(1, static_cast<long>(std::ceil(step / interval - 1e-9)));
@@ -79,12 +109,16 @@ bool ExactPairCheck::clash(const IntervalTrack::Piece& x, const IntervalTrack::P
 }
 
 bool ExactPairCheck::clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const {
-  const long offset = static_cast<long>(shift) * per_step_;
+  return first_clash(a, 0, b, static_cast<long>(shift) * per_step_, mode) >= 0.0;
+}
+
+double ExactPairCheck::first_clash(const IntervalTrack& a, long offset_a, const IntervalTrack& b, long offset_b,
+                                   Compatibility mode) const {
   // One interval after both have arrived decides the rest: nothing moves any more.
-  const long end = std::max(a.count(), offset + b.count()) + 1;
+  const long end = std::max(offset_a + a.count(), offset_b + b.count()) + 1;
   for (long k = 0; k <= end; ++k)
-    if (clash(a.at(k), b.at(k - offset), mode)) return true;
-  return false;
+    if (clash(a.at(k - offset_a), b.at(k - offset_b), mode)) return k * interval_;
+  return -1.0;
 }
 
 double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, const StraightLineMotion& b,
@@ -102,10 +136,10 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
   return -1.0;
 }
 
-DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<StraightLineMotion>& motions,
+DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
                           const DroneProfile& profile, double step, Compatibility mode, double interval, int threads) {
   const int n = grid.size();
-  if (static_cast<int>(motions.size()) != n) throw std::invalid_argument("refine_delays: one motion per drone needed");
+  if (static_cast<int>(flights.size()) != n) throw std::invalid_argument("refine_delays: one flight per drone needed");
   const ExactPairCheck check(profile, interval, step);
   std::vector<std::pair<int, int>> pairs;
   std::vector<int> track_of(n, -1);
@@ -122,7 +156,7 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<StraightLin
       }
   std::vector<std::unique_ptr<IntervalTrack>> tracks(involved.size());
   parallel_for(involved.size(), threads, [&](std::size_t k) {
-    tracks[k] = std::make_unique<IntervalTrack>(profile, motions[involved[k]], check.interval());
+    tracks[k] = std::make_unique<IntervalTrack>(flights[involved[k]].track(profile, check.interval()));
   });
   std::vector<std::int64_t> refined(pairs.size());
   parallel_for(pairs.size(), threads, [&](std::size_t k) {
@@ -132,7 +166,7 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<StraightLin
     std::int64_t top = grid.at(i, j);
     if (top == DelayMatrix::kNone) {
       // Once i has parked, a later start of j changes nothing: this shift decides existence.
-      const std::int64_t parked = static_cast<std::int64_t>(std::ceil(motions[i].duration() / step)) + 1;
+      const std::int64_t parked = static_cast<std::int64_t>(std::ceil(ti.count() * check.interval() / step)) + 1;
       if (check.clash_at_shift(ti, tj, parked, mode)) {
         refined[k] = DelayMatrix::kNone;
         return;

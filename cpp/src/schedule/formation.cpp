@@ -1,6 +1,7 @@
 #include "windres/schedule/formation.hpp"
 
 #include <stdexcept>
+#include <cmath>
 #include <string>
 
 #include "windres/grid/formation_footprints.hpp"
@@ -18,6 +19,30 @@ Formation::Formation(DroneProfile profile, const Points& starts, const Points& g
     motions_.emplace_back(starts.row(i).transpose(), goals.row(i).transpose(), profile_.limits());
   }
   footprints_ = compute_footprints(profile_, motions_, grid_, true, threads);
+  sampled_.assign(motions_.size(), false);
+  samples_.assign(motions_.size(), {});
+  sample_dt_.assign(motions_.size(), 0.0);
+}
+
+std::vector<FlightShape> Formation::flights() const {
+  std::vector<FlightShape> out(motions_.size());
+  for (std::size_t i = 0; i < motions_.size(); ++i) {
+    out[i].line = &motions_[i];
+    if (sampled_[i]) {
+      out[i].samples = &samples_[i];
+      out[i].sample_dt = sample_dt_[i];
+    }
+  }
+  return out;
+}
+
+void Formation::set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>& positions, double sample_dt) {
+  if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
+  if (positions.size() < 2) throw std::invalid_argument("formation: drone " + std::to_string(i) + " needs at least 2 trajectory samples");
+  footprints_[i] = compute_footprint_sampled(profile_, positions, sample_dt, grid_, true);
+  sampled_[i] = true;
+  samples_[i] = positions;
+  sample_dt_[i] = sample_dt;
 }
 
 void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
@@ -25,6 +50,8 @@ void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
   if (!goal.allFinite()) throw std::invalid_argument("formation: drone " + std::to_string(i) + " gets a non-finite goal");
   motions_[i] = StraightLineMotion(motions_[i].start(), goal, profile_.limits());
   footprints_[i] = compute_footprint(profile_, motions_[i], grid_, true);
+  sampled_[i] = false;
+  samples_[i].clear();
 }
 
 std::vector<double> Formation::durations() const {
@@ -47,14 +74,30 @@ namespace windres {
 DelayMatrix Formation::delays(Compatibility mode, double exact_interval) const {
   DelayMatrix grid = pairwise_delays(footprints_, mode);
   if (exact_interval <= 0.0) return grid;
-  return refine_delays(grid, motions_, profile_, grid_.step(), mode, exact_interval, threads_);
+  if (exact_interval > 0.0)
+    for (std::size_t i = 0; i < sampled_.size(); ++i)
+      if (sampled_[i] && std::abs(sample_dt_[i] - ExactPairCheck(profile_, exact_interval, grid_.step()).interval()) > 1e-12)
+        return grid;  // sampled at another period than the exact check: keep the grid's delays
+  return refine_delays(grid, flights(), profile_, grid_.step(), mode, exact_interval, threads_);
 }
 
 ValidationReport Formation::validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval) const {
   ValidationReport report = validate_footprints(footprints_, start_times, grid_, mode);
   if (exact_interval <= 0.0) return report;
   const ExactPairCheck check(profile_, exact_interval, grid_.step());
+  const std::vector<FlightShape> shapes = flights();
   auto confirmed = [&](const Violation& v, Compatibility m) {
+    if (sampled_[v.drone_a] || sampled_[v.drone_b]) {
+      // Sampled flights are checked on whole intervals: only start times on the interval grid.
+      const double h = check.interval();
+      const long oa = std::lround(start_times[v.drone_a] / h), ob = std::lround(start_times[v.drone_b] / h);
+      if (std::abs(oa * h - start_times[v.drone_a]) > 1e-9 || std::abs(ob * h - start_times[v.drone_b]) > 1e-9) return true;
+      try {
+        return check.first_clash(shapes[v.drone_a].track(profile_, h), oa, shapes[v.drone_b].track(profile_, h), ob, m) >= 0.0;
+      } catch (const std::invalid_argument&) {
+        return true;  // samples not at the check interval: the grid's verdict stands
+      }
+    }
     return check.first_clash(motions_[v.drone_a], start_times[v.drone_a], motions_[v.drone_b], start_times[v.drone_b], m) >= 0.0;
   };
   std::vector<Violation> kept, kept_entries;

@@ -20,7 +20,10 @@ double goal_swap_gain(const Formation& f, int a, int b, double t_a, double t_b, 
   const std::vector<Footprint> fps{compute_footprint(profile, swapped[0], grid, true),
                                    compute_footprint(profile, swapped[1], grid, true)};
   DelayMatrix d = pairwise_delays(fps, mode);
-  if (exact_interval > 0.0) d = refine_delays(d, swapped, profile, grid.step(), mode, exact_interval, 1);
+  if (exact_interval > 0.0) {
+    const std::vector<FlightShape> flights{FlightShape{&swapped[0]}, FlightShape{&swapped[1]}};
+    d = refine_delays(d, flights, profile, grid.step(), mode, exact_interval, 1);
+  }
   const double t0 = grid.step() * std::floor(std::min(t_a, t_b) / grid.step() + 1e-9);
   double after = std::numeric_limits<double>::infinity();
   for (auto [first, second] : {std::pair{0, 1}, std::pair{1, 0}}) {

@@ -44,4 +44,11 @@ bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d
 Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotion& motion, const GridSpec& grid,
                             bool with_wind);
 
+// The footprint of a sampled trajectory (e.g. a predicted deviated flight): positions every
+// sample_dt seconds from the start of the flight, linear between samples; over each sample
+// interval the buffers are swept from the first sample to the second plus the stopping distance
+// for the interval's velocity. The drone hovers at the first sample before and at the last after.
+Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions,
+                                    double sample_dt, const GridSpec& grid, bool with_wind);
+
 }  // namespace windres

@@ -25,6 +25,9 @@ class IntervalTrack {
     double wind_scale;     // wind shape scale factor for the interval's top speed
   };
   IntervalTrack(const DroneProfile& profile, const StraightLineMotion& m, double interval);
+  // A sampled flight (positions every sample_dt from its start, linear between samples),
+  // resampled at the interval; each piece is one linear segment plus its stopping distance.
+  IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt, double interval);
   long count() const { return static_cast<long>(flight_.size()); }
   const Piece& at(long k) const { return k < 0 ? start_ : (k >= count() ? goal_ : flight_[k]); }
 
@@ -45,6 +48,8 @@ class ExactPairCheck {
   bool clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const;
   // Does drone b starting `shift` grid steps after drone a ever clash with it?
   bool clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const;
+  // Tracks started `offset_a` and `offset_b` intervals after show time 0: first clash time or < 0.
+  double first_clash(const IntervalTrack& a, long offset_a, const IntervalTrack& b, long offset_b, Compatibility mode) const;
   // First clash time of two flights with arbitrary start times (s), or a negative value.
   double first_clash(const StraightLineMotion& a, double start_a, const StraightLineMotion& b, double start_b,
                      Compatibility mode) const;
@@ -62,7 +67,16 @@ class ExactPairCheck {
 // Refine grid delays with the exact check: delta_exact = 1 + the largest clashing shift below the
 // grid's delta (the grid is conservative, so no clash exists at or above it). Pairs the grid does
 // not constrain are kept as they are.
-DelayMatrix refine_delays(const DelayMatrix& grid_delays, const std::vector<StraightLineMotion>& motions,
+// A drone's flight for the exact check: its straight line, or sampled positions when it is
+// reserved along a predicted trajectory.
+struct FlightShape {
+  const StraightLineMotion* line = nullptr;
+  const std::vector<Eigen::Vector3d>* samples = nullptr;
+  double sample_dt = 0.0;
+  IntervalTrack track(const DroneProfile& profile, double interval) const;
+};
+
+DelayMatrix refine_delays(const DelayMatrix& grid_delays, const std::vector<FlightShape>& flights,
                           const DroneProfile& profile, double step, Compatibility mode, double interval, int threads = 0);
 
 }  // namespace windres

@@ -26,6 +26,11 @@ class Formation {
   std::vector<double> durations() const;
   // Give drone i a new goal: its motion and footprint are recomputed (used by goal swapping).
   void set_goal(int i, const Eigen::Vector3d& goal);
+  // Reserve along a sampled (e.g. predicted, deviated) trajectory instead of drone i's straight
+  // line; the flight duration stays the straight line's. The exact refinement follows the samples
+  // when they are taken at its interval; otherwise the drone's pairs keep the grid's delays.
+  void set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>& positions, double sample_dt);
+  bool sampled(int i) const { return sampled_.at(i); }
 
   // Grid delays, refined with exact geometry when exact_interval > 0.
   DelayMatrix delays(Compatibility mode, double exact_interval = 0.0) const;
@@ -41,6 +46,10 @@ class Formation {
   DroneProfile profile_;
   GridSpec grid_;
   int threads_ = 0;
+  std::vector<bool> sampled_;
+  std::vector<std::vector<Eigen::Vector3d>> samples_;  // sampled flights (empty: the straight line)
+  std::vector<double> sample_dt_;
+  std::vector<FlightShape> flights() const;
   std::vector<StraightLineMotion> motions_;
   std::vector<Footprint> footprints_;
 };
