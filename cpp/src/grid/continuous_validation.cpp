@@ -65,16 +65,8 @@ ValidationReport validate_continuous(const DroneProfile& profile, const std::vec
     }
     if (t >= end) break;
   }
-  for (const auto& [key, v] : first) {
-    const bool entry_only = v.wind && mode == Compatibility::Partial;
-    (entry_only ? report.wind_entries : report.violations).push_back(v);
-  }
-  auto by_time = [](const Violation& a, const Violation& b) {
-    return a.time != b.time ? a.time < b.time : std::tie(a.drone_a, a.drone_b) < std::tie(b.drone_a, b.drone_b);
-  };
-  std::sort(report.violations.begin(), report.violations.end(), by_time);
-  std::sort(report.wind_entries.begin(), report.wind_entries.end(), by_time);
-  report.valid = report.violations.empty();
+  for (const auto& [key, v] : first) add_clash(report, v);
+  finish_report(report);
   return report;
 }
 

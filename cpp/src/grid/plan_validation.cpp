@@ -12,6 +12,20 @@
 
 namespace windres {
 
+void add_clash(ValidationReport& report, const Violation& v) {
+  const bool entry_only = v.wind && report.mode == Compatibility::Partial;
+  (entry_only ? report.wind_entries : report.violations).push_back(v);
+}
+
+void finish_report(ValidationReport& report) {
+  auto by_time = [](const Violation& a, const Violation& b) {
+    return a.time != b.time ? a.time < b.time : std::tie(a.drone_a, a.drone_b) < std::tie(b.drone_a, b.drone_b);
+  };
+  std::sort(report.violations.begin(), report.violations.end(), by_time);
+  std::sort(report.wind_entries.begin(), report.wind_entries.end(), by_time);
+  report.valid = report.violations.empty();
+}
+
 ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
                                      const GridSpec& grid, Compatibility mode) {
   if (footprints.size() != start_times.size())
@@ -57,16 +71,8 @@ ValidationReport validate_footprints(const std::vector<Footprint>& footprints, c
       }
     }
   }
-  for (const auto& [key, v] : first_clash) {
-    const bool entry_only = v.wind && mode == Compatibility::Partial;
-    (entry_only ? report.wind_entries : report.violations).push_back(v);
-  }
-  auto by_time = [](const Violation& a, const Violation& b) {
-    return a.time != b.time ? a.time < b.time : std::tie(a.drone_a, a.drone_b) < std::tie(b.drone_a, b.drone_b);
-  };
-  std::sort(report.violations.begin(), report.violations.end(), by_time);
-  std::sort(report.wind_entries.begin(), report.wind_entries.end(), by_time);
-  report.valid = report.violations.empty();
+  for (const auto& [key, v] : first_clash) add_clash(report, v);
+  finish_report(report);
   report.cells = reservations.cell_count();
   return report;
 }

@@ -28,6 +28,11 @@ struct ValidationReport {
   std::size_t cells = 0;
 };
 
+// A pair's earliest clash: a violation, or in partial mode a safety-in-wind clash is a wind entry.
+void add_clash(ValidationReport& report, const Violation& v);
+// Sort violations and wind entries by time and set `valid`.
+void finish_report(ValidationReport& report);
+
 ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
                                      const GridSpec& grid, Compatibility mode);
 
