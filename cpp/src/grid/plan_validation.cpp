@@ -57,14 +57,13 @@ ValidationReport validate_footprints(const std::vector<Footprint>& footprints, c
         reservations.reserve(key, first, last, static_cast<std::int32_t>(d), reservation_kind(kind, mode), &clashes, true);
         ++report.reservations;
         for (const ReservationResult& c : clashes) {
+          // Safety vs safety is symmetric; otherwise one drone's safety tile is in the other's
+          // wind tile: record (entering drone, wind owner).
+          const int self = static_cast<int>(d);
           const bool wind = c.other_kind != ReservationKind::Exclusive || kind == BufferKind::Wind;
-          const int entering = wind ? c.entering : static_cast<int>(d);
-          const int other = wind ? (c.entering == static_cast<int>(d) ? c.other : static_cast<int>(d)) : c.other;
-          Violation v{std::min(entering, other), std::max(entering, other), c.step * grid.step(), grid.cell_center(key), wind};
-          if (wind) {
-            v.drone_a = entering;
-            v.drone_b = other;
-          }
+          const int owner = wind ? (c.entering == self ? c.other : self) : std::max(self, c.other);
+          const int entering = wind ? c.entering : std::min(self, c.other);
+          const Violation v{entering, owner, c.step * grid.step(), grid.cell_center(key), wind};
           auto [it, inserted] = first_clash.try_emplace({v.drone_a, v.drone_b, wind}, v);
           if (!inserted && v.time < it->second.time) it->second = v;
         }
