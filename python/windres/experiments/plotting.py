@@ -40,19 +40,20 @@ def plot_makespan(summary: list[dict], path, experiment: int = 1, title: str | N
         xs = range(len(methods))
         common = [_f(get[(n, m)]["makespan_mean"]) for m in methods]
         std = [_f(get[(n, m)]["makespan_std"]) for m in methods]
+        own_std = [_f(get[(n, m)]["own_makespan_std"]) for m in methods]
         own = [_f(get[(n, m)]["own_makespan_mean"]) for m in methods]
         cols = [STYLE.get(m, ("k", "o"))[0] for m in methods]
         use_common = all(math.isfinite(c) for c in common)
         vals = common if use_common else own
-        ax.bar(xs, [v if math.isfinite(v) else 0 for v in vals], yerr=[s if use_common and math.isfinite(s) else 0 for s in std],
+        ax.bar(xs, [v if math.isfinite(v) else 0 for v in vals], yerr=[s if math.isfinite(s) else 0 for s in (std if use_common else own_std)],
                color=cols, capsize=3)
         for x, v in zip(xs, vals):
-            ax.text(x, (v if math.isfinite(v) else 0) + 0.1, "n/a" if not math.isfinite(v) else f"{v:.1f}", ha="center",
+            ax.text(x + 0.22, (v if math.isfinite(v) else 0) + 0.05, "n/a" if not math.isfinite(v) else f"{v:.1f}", ha="center",
                     va="bottom", fontsize=8)
-        ax.set_xticks(list(xs), [m for m in methods], rotation=0)
+        ax.set_xticks(list(xs), methods, rotation=45)
         k = int(_f(get[(n, methods[0])]["common_scenarios"]))
         ax.set_ylabel("average makespan (s)")
-        ax.set_title(f"{n} drones: mean over {'the ' + str(k) + ' scenarios every method completed' if use_common else 'each method’s completed runs'}",
+        ax.set_title(f"{n} drones: mean over {'the ' + str(k) + ' scenarios every method completed' if use_common else 'each method’s completed runs (± std)'}",
                      fontsize=9)
         ax2.bar(xs, [_f(get[(n, m)]["success_rate"]) * 100 for m in methods], color=cols)
         ax2.set_xticks(list(xs), methods, rotation=45)
