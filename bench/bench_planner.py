@@ -6,8 +6,9 @@ Random start and goal formations (0.35 m apart) in a 5 x 5 x 3 m arena up to 100
 show-sized arenas above (area and height grow with n); Hungarian assignment, partial compatibility.
 Each n runs in its own process so its peak memory is its own.
 
-    python bench/bench_planner.py            # all sizes
-    python bench/bench_planner.py 10 100     # chosen sizes
+    python bench/bench_planner.py                 # all sizes
+    python bench/bench_planner.py 10 100          # chosen sizes
+    python bench/bench_planner.py --fixed-roles   # makespans when drone i must reach goal i
 """
 from __future__ import annotations
 
@@ -91,9 +92,54 @@ def one(n: int) -> dict:
     }
 
 
+def fixed_roles(sizes=(10, 25, 50), seeds=5) -> list[dict]:
+    """Harder transitions: drone i must reach goal row i (a show with fixed roles), partial mode.
+    Mean makespan of windres (refined delays, independent pairs), the paper's algorithm (tile-only
+    delays, its start-time formula), goal swapping from the fixed roles, and the lower bound, over
+    the seeds where every method found a plan; mean planning time of windres."""
+    import windres
+    from windres.formations import random_formation
+
+    rows = []
+    for n in sizes:
+        got = {"windres": [], "paper": [], "swap": [], "bound": [], "seconds": []}
+        planned = 0
+        for seed in range(seeds):
+            rng = np.random.default_rng(1000 * n + seed)
+            s = random_formation(n, rng, (0, 0, 0.3), (5, 5, 3), 0.35)
+            g = random_formation(n, rng, (0, 0, 0.3), (5, 5, 3), 0.35)
+            problem = windres.Problem(s, g)
+            try:
+                t0 = time.perf_counter()
+                a = windres.plan(problem, assign="identity", mode="partial", seed=seed)
+                t1 = time.perf_counter()
+                b = windres.plan(problem, assign="identity", mode="partial", seed=seed, exact_interval=0.0, independent_pairs=False)
+                c = windres.plan(problem, method="swap", assign="identity", mode="partial", seed=seed)
+            except RuntimeError:
+                continue  # drones that block each other in every order
+            planned += 1
+            got["windres"].append(a.makespan)
+            got["paper"].append(b.makespan)
+            got["swap"].append(c.makespan)
+            got["bound"].append(a.extra["planner"]["lower_bound"])
+            got["seconds"].append(t1 - t0)
+        rows.append({"n": n, "planned": planned, "seeds": seeds, **{k: float(np.mean(v)) if v else float("nan") for k, v in got.items()}})
+    return rows
+
+
 def main(argv: list[str]) -> None:
     if argv and argv[0] == "--one":
         print(json.dumps(one(int(argv[1]))))
+        return
+    if argv and argv[0] == "--fixed-roles":
+        rows = fixed_roles()
+        print(" ".join(f"{h:>12}" for h in ("n", "planned", "windres s", "windres", "paper alg.", "goal swap", "lower bd")))
+        for r in rows:
+            print(" ".join(f"{v:>12}" for v in (r["n"], f"{r['planned']}/{r['seeds']}", f"{r['seconds']:.3f}", f"{r['windres']:.2f}",
+                                                f"{r['paper']:.2f}", f"{r['swap']:.2f}", f"{r['bound']:.2f}")))
+        print("mean makespan [s] over the seeds every method planned; fixed roles (drone i to goal i), partial mode")
+        print("paper alg. = tile-only delays + the paper's start-time formula; goal swap = Algorithm 2 from the fixed roles")
+        json.dump(rows, open("bench/results/planner_fixed_roles.json", "w"), indent=1)
         return
     sizes = [int(a) for a in argv] or SIZES
     rows = []
