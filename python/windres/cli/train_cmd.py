@@ -81,7 +81,21 @@ def run(args) -> int:
             raise InputError(f"--batch-size must be >= 1, got {args.batch_size}")
         cfg.batch_size = args.batch_size
     model, history = train(ds, cfg)
-    metrics = {}
+    stats = ds.deviation_stats()
+    metadata = {
+        "train_config": cfg.to_dict(),
+        "dataset": {"hash": ds.hash, "source": ds.source, "description": data_desc, "config": ds.config, "stats": stats},
+        "train_drones": int(ds.max_drones),
+        "averaging_rounds": 3,
+        "history": history,
+        "training_seconds": history["seconds"],
+        "generation_seconds": gen_s,
+        "metrics": {},
+    }
+    # write the model before the (long) evaluation, then again with the metrics
+    export_model(model, out, metadata)
+    save_loss_curve(history, png)
+    metrics = metadata["metrics"]
     if args.test_sequences > 0:
         test = held_out_sim(args.test_sequences, progress=True)
         r = evaluate(model, model.config(), test)
@@ -97,20 +111,7 @@ def run(args) -> int:
             metrics["real_flights"] = {"dataset_hash": real.hash, "windows": real.num_sequences, "results": r,
                                        "in_wind_ade_reduction": improvement(r)}
             print(report(r, f"real flights (Neural-Swarm, {real.num_sequences} windows)"))
-    stats = ds.deviation_stats()
-    metadata = {
-        "train_config": cfg.to_dict(),
-        "dataset": {"hash": ds.hash, "source": ds.source, "description": data_desc, "config": ds.config, "stats": stats},
-        "train_drones": int(ds.max_drones),
-        "averaging_rounds": 3,
-        "history": history,
-        "training_seconds": history["seconds"],
-        "generation_seconds": gen_s,
-        "metrics": metrics,
-    }
     export_model(model, out, metadata)
-    history = dict(history)
-    save_loss_curve(history, png)
     print(f"wrote {out} ({out.stat().st_size / 1e6:.2f} MB), {meta_path.name}, {png.name}; "
           f"trained {cfg.epochs} epochs in {history['seconds']:.0f} s (best epoch {history['best_epoch']})")
     return 0

@@ -202,6 +202,11 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
                      progress: bool = True, chunk_size: int = 10) -> DeviationDataset:
     """Generate the dataset in parallel worker processes (or on a Ray cluster with use_ray)."""
     cfg = (cfg or GeneratorConfig()).validate()
+    if use_ray:
+        try:
+            import ray
+        except ImportError:
+            raise InputError("--ray needs Ray, which is not installed: pip install ray") from None
     chunks = _chunks(cfg, max(1, int(chunk_size)))
     T = int(round(cfg.duration / cfg.dt)) + 1
     flown = np.zeros((cfg.sequences, T, cfg.drones, 3), np.float32)
@@ -217,10 +222,6 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
 
     cfg_dict = cfg.to_dict()
     if use_ray:
-        try:
-            import ray
-        except ImportError:
-            raise InputError("--ray needs Ray, which is not installed: pip install ray") from None
         if not ray.is_initialized():
             ray.init(address=os.environ.get("RAY_ADDRESS") or None, ignore_reinit_error=True, log_to_driver=False)
         remote = ray.remote(_chunk)

@@ -24,6 +24,16 @@ DEFAULT_ROOT = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / 
 
 
 def default_root() -> Path:
+    """$WINDRES_REAL_FLIGHTS, else ../shared/data/neural-swarm next to the source checkout or the
+    current directory."""
+    import os
+
+    env = os.environ.get("WINDRES_REAL_FLIGHTS")
+    if env:
+        return Path(env)
+    for cand in (DEFAULT_ROOT, Path.cwd() / ".." / "shared" / "data" / "neural-swarm"):
+        if cand.resolve().is_dir():
+            return cand.resolve()
     return DEFAULT_ROOT.resolve()
 
 

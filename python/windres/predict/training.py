@@ -40,6 +40,8 @@ class TrainConfig:
     attn: int = 32
     dt: float = 0.1
     observe_steps: int = 6       # 0.5 s observed (t = 0 .. 0.5 s at dt = 0.1)
+    cv_window: int = 5           # observed-only model: its reference extrapolates the mean
+    #                              velocity of the whole observation (the CV baseline: last 0.1 s)
     horizon_steps: int = 45      # the rest of the 5 s sequence
 
     def to_dict(self) -> dict:
@@ -48,7 +50,7 @@ class TrainConfig:
     def model_kwargs(self) -> dict:
         return dict(hidden=self.hidden, embed=self.embed, pair=self.pair, attn=self.attn, dt=self.dt,
                     observe_steps=self.observe_steps, horizon_steps=self.horizon_steps,
-                    uses_intended=self.uses_intended)
+                    uses_intended=self.uses_intended, cv_window=self.cv_window)
 
 
 def _rotation(rng: np.random.Generator, batch: int) -> np.ndarray:

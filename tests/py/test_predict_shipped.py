@@ -1,0 +1,97 @@
+"""The shipped models: they load with torch only, are small, carry their metadata, and beat the
+nominal-line baseline on a small fixed simulated set."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("windres._core")
+
+from windres.predict import DeviationPredictor  # noqa: E402
+from windres.predict.evaluation import evaluate  # noqa: E402
+from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
+from windres.predict.predictor import DEFAULT_MODEL, OBSERVED_ONLY_MODEL, models_dir  # noqa: E402
+
+torch.set_num_threads(2)
+
+
+@pytest.fixture(scope="module")
+def fixed_set():
+    # 12 sequences with a seed neither training nor the held-out evaluation uses
+    return generate_dataset(GeneratorConfig(sequences=12, seed=777), workers=1, progress=False)
+
+
+@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL])
+def test_shipped_files_are_small_and_documented(name):
+    path = models_dir() / name
+    assert path.exists() and path.stat().st_size < 3e6
+    assert path.with_suffix(".json").exists() and path.with_name(path.stem + "-loss.png").exists()
+    pred = DeviationPredictor.load(path)
+    meta = pred.metadata
+    assert len(meta["dataset"]["hash"]) == 64 and meta["train_config"]["seed"] == 0
+    assert meta["metrics"]["sim_held_out"]["results"]["nominal line"]["in_wind"]["drones"] > 0
+    assert pred.uses_intended == (name == DEFAULT_MODEL)
+    assert pred.dt == pytest.approx(0.1) and pred.observe_steps == 6 and pred.horizon_steps == 45
+
+
+def test_shipped_model_beats_both_baselines_on_drones_in_the_wind(fixed_set):
+    pred = DeviationPredictor.load_default()
+    r = evaluate(pred.module, pred.metadata["model"], fixed_set)
+    assert r["nominal line"]["in_wind"]["drones"] >= 20
+    assert r["model"]["in_wind"]["ade"] < 0.7 * r["nominal line"]["in_wind"]["ade"]
+    assert r["model"]["in_wind"]["ade"] < 0.7 * r["constant velocity"]["in_wind"]["ade"]
+    assert r["model"]["all"]["ade"] < r["nominal line"]["all"]["ade"]
+
+
+def test_observed_only_model_beats_constant_velocity(fixed_set):
+    # the paper's variant does not know the intended path: its baseline is constant velocity
+    pred = DeviationPredictor.load_default(uses_intended=False)
+    r = evaluate(pred.module, pred.metadata["model"], fixed_set)
+    assert r["model"]["in_wind"]["ade"] < 0.9 * r["constant velocity"]["in_wind"]["ade"]
+    assert r["model"]["all"]["ade"] < 0.9 * r["constant velocity"]["all"]["ade"]
+    # and its own starting point, the mean velocity of the whole observation, extrapolated
+    from windres.predict.metrics import constant_velocity_np, summarize
+    from windres.predict.windows import make_windows
+
+    w = make_windows(fixed_set, pred.dt, pred.observe_steps, pred.horizon_steps)
+    cv5 = constant_velocity_np(w.observed, pred.horizon_steps, pred.dt, window=pred.observe_steps - 1)
+    assert r["model"]["in_wind"]["ade"] < 0.9 * summarize(cv5, w.future, w.mask & w.in_wind)["ade"]
+
+
+def test_predict_matches_the_batched_evaluation_and_averages_large_scenes(fixed_set):
+    pred = DeviationPredictor.load_default()
+    To, H = pred.observe_steps, pred.horizon_steps
+    from windres.predict.windows import make_windows
+
+    w = make_windows(fixed_set, pred.dt, To, H)
+    one = pred.predict(w.observed[0], w.intended[0])
+    with torch.no_grad():
+        batch = pred.module(torch.from_numpy(w.observed[:1]), torch.from_numpy(w.intended[:1]), None)[0].numpy()
+    assert one.shape == (H, 10, 3) and np.allclose(one, batch, atol=1e-5)
+    # three scenes side by side (30 drones): averaging over subsets, invariant to drone order
+    obs = np.concatenate([w.observed[k] + [6.0 * k, 0, 0] for k in range(3)], axis=1)
+    itd = np.concatenate([w.intended[k] + [6.0 * k, 0, 0] for k in range(3)], axis=1)
+    big = pred.predict(obs, itd)
+    perm = np.random.default_rng(1).permutation(30)
+    assert np.allclose(pred.predict(obs[:, perm], itd[:, perm]), big[:, perm], atol=1e-5)
+    # scenes 6 m apart do not interact: averaging over subsets stays close to the per-scene result
+    alone = np.concatenate([pred.predict(w.observed[k], w.intended[k]) + [6.0 * k, 0, 0] for k in range(3)], axis=1)
+    assert np.abs(big - alone).max() < 0.01
+
+
+def test_shipped_model_equals_the_eager_model_rebuilt_from_its_weights(fixed_set):
+    from windres.predict.model import SocialAttentionLSTM
+    from windres.predict.windows import make_windows
+
+    pred = DeviationPredictor.load_default()
+    eager = SocialAttentionLSTM(**pred.metadata["model"])
+    eager.load_state_dict(pred.module.state_dict())
+    eager.eval()
+    w = make_windows(fixed_set, pred.dt, pred.observe_steps, pred.horizon_steps)
+    o, i = torch.from_numpy(w.observed[:4]), torch.from_numpy(w.intended[:4])
+    with torch.no_grad():
+        a = eager(o, i, None).numpy()
+        b = pred.module(o, i, None).numpy()
+    assert np.abs(a - w.intended[:4]).max() > 1e-3  # it predicts deviations
+    assert np.allclose(a, b, atol=1e-5)
