@@ -143,6 +143,18 @@ std::vector<PackedCell> cells_at_rest(const GridSpec& grid, const VerticalSolid&
   return cells;
 }
 
+// The runs of a flight plus its hover: open into the past at the start, into the future at the goal.
+std::vector<StepRun> finish_runs(RunBuilder& builder, const GridSpec& grid, const VerticalSolid& hover_shape,
+                                 const Eigen::Vector3d& start, const Eigen::Vector3d& goal, std::int64_t flight_steps) {
+  const auto at_start = cells_at_rest(grid, hover_shape, start);
+  if (flight_steps == 0) {
+    std::vector<StepRun> runs;
+    for (PackedCell c : at_start) runs.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
+    return runs;
+  }
+  return builder.finish(at_start, cells_at_rest(grid, hover_shape, goal), flight_steps);
+}
+
 }  // namespace
 
 Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotion& motion, const GridSpec& grid,
@@ -173,22 +185,8 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
       wind.add_step(k, cells);
     }
   }
-  const auto s_start = cells_at_rest(grid, profile.safety_shape(), motion.start());
-  const auto s_goal = cells_at_rest(grid, profile.safety_shape(), motion.goal());
-  if (fp.flight_steps == 0) {
-    for (PackedCell c : s_start) fp.safety.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
-  } else {
-    fp.safety = safety.finish(s_start, s_goal, fp.flight_steps);
-  }
-  if (with_wind) {
-    const auto w_start = cells_at_rest(grid, profile.hover_wind_shape(), motion.start());
-    const auto w_goal = cells_at_rest(grid, profile.hover_wind_shape(), motion.goal());
-    if (fp.flight_steps == 0) {
-      for (PackedCell c : w_start) fp.wind.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
-    } else {
-      fp.wind = wind.finish(w_start, w_goal, fp.flight_steps);
-    }
-  }
+  fp.safety = finish_runs(safety, grid, profile.safety_shape(), motion.start(), motion.goal(), fp.flight_steps);
+  if (with_wind) fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), motion.start(), motion.goal(), fp.flight_steps);
   return fp;
 }
 
@@ -223,19 +221,8 @@ Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vect
     safety.add_step(k, cells_s);
     if (with_wind) wind.add_step(k, cells_w);
   }
-  const Eigen::Vector3d& first = positions.front();
-  const Eigen::Vector3d& last = positions.back();
-  auto finish = [&](RunBuilder& builder, const VerticalSolid& shape) {
-    const auto at_start = cells_at_rest(grid, shape, first), at_goal = cells_at_rest(grid, shape, last);
-    if (fp.flight_steps == 0) {
-      std::vector<StepRun> runs;
-      for (PackedCell c : at_start) runs.push_back({c, StepRun::kBeforeStart, StepRun::kAfterArrival});
-      return runs;
-    }
-    return builder.finish(at_start, at_goal, fp.flight_steps);
-  };
-  fp.safety = finish(safety, profile.safety_shape());
-  if (with_wind) fp.wind = finish(wind, profile.hover_wind_shape());
+  fp.safety = finish_runs(safety, grid, profile.safety_shape(), positions.front(), positions.back(), fp.flight_steps);
+  if (with_wind) fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), positions.front(), positions.back(), fp.flight_steps);
   return fp;
 }
 
