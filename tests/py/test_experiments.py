@@ -91,6 +91,18 @@ def test_failed_plan_is_recorded_not_raised(monkeypatch):
     assert im["method"] == "im" and math.isfinite(im["sim_seconds"])
 
 
+def test_partial_mode_with_the_deviation_predictor():
+    pytest.importorskip("torch")
+    from windres import _core
+
+    if not hasattr(_core.Formation, "set_sampled_trajectory"):
+        pytest.skip("the built core predates planning with predicted deviations")
+    rows = run_experiment(2, drones=[6], trials=1, seed=0, workers=1, methods="wr-ewf,wr-ewf-pred", progress=False)
+    nominal, pred = rows
+    assert pred["method"] == "wr-ewf-pred" and not pred["plan_error"] and pred["predicted_drones"] >= 0
+    assert pred["reached"] and pred["collisions"] == 0 and nominal["collisions"] == 0
+
+
 def _row(n, trial, method, makespan, collisions=0, deadlock=False):
     reached = math.isfinite(makespan)
     return {"experiment": 1, "n": n, "trial": trial, "scenario_seed": trial, "method": method, "label": method,

@@ -23,7 +23,8 @@ def register(sub) -> None:
     p.add_argument("--seed", default="0", metavar="S", help="seed of the scenarios and planners (default 0)")
     p.add_argument("--workers", default="2", metavar="W", help="worker processes (default 2)")
     p.add_argument("--methods", default=None, metavar="M,M,...",
-                   help="subset of wr,wr-gw,wr-ewf,wr-ewf-gw,im,bvc,apf (default: all)")
+                   help="subset of wr,wr-gw,wr-ewf,wr-ewf-gw,im,bvc,apf (default: these seven), plus wr-ewf-pred, "
+                   "wr-ewf-gw-pred (partial mode with the deviation predictor; needs torch, slow)")
     p.add_argument("--poses", default="spaced", metavar="spaced|clear",
                    help="spaced: random poses 0.35 m apart (default); clear: also no hovering drone in another's wind buffer")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder (created; must be empty)")

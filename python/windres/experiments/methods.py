@@ -20,6 +20,7 @@ class Method:
     controller: str  # "plan" for windres, else the baseline controller
     mode: str | None = None  # windres: "full" (EWF off) or "partial" (EWF on)
     method: str | None = None  # windres: "schedule" (GW off) or "swap" (GW on)
+    predict: bool = False  # windres partial mode: reserve predicted deviated trajectories (Sec. VI)
 
     @property
     def planned(self) -> bool:
@@ -36,15 +37,20 @@ METHODS = {
         Method("im", "IM (intersection management)", "im"),
         Method("bvc", "BVC (buffered Voronoi cells)", "bvc"),
         Method("apf", "APF (artificial potential fields)", "apf"),
+        # not run by default (the deviation predictor makes planning 10-100x slower): --methods
+        Method("wr-ewf-pred", "windres (EWF on + prediction, GW off)", "plan", "partial", "schedule", True),
+        Method("wr-ewf-gw-pred", "windres (EWF on + prediction, GW on)", "plan", "partial", "swap", True),
     )
 }
-METHOD_KEYS = tuple(METHODS)
+METHOD_KEYS = ("wr", "wr-gw", "wr-ewf", "wr-ewf-gw", "im", "bvc", "apf")  # the paper's seven, the default
+EXTRA_METHOD_KEYS = tuple(k for k in METHODS if k not in METHOD_KEYS)
 
 # Columns of one run (results.csv), in order.
 RUN_FIELDS = (
     "experiment", "poses", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
     "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
-    "wind_time", "plan_min_separation", "max_deviation", "plan_seconds", "sim_seconds", "swaps_kept", "success",
+    "wind_time", "plan_min_separation", "max_deviation", "plan_seconds", "sim_seconds", "swaps_kept", "predicted_drones",
+    "success",
 )
 
 
@@ -68,7 +74,7 @@ def parse_methods(spec) -> tuple[str, ...]:
     items = [s.strip() for s in spec.split(",")] if isinstance(spec, str) else [str(s) for s in spec]
     bad = [s for s in items if s not in METHODS]
     if not items or bad:
-        raise InputError(f"methods must be a comma-separated list of {', '.join(METHOD_KEYS)}, got {spec!r}")
+        raise InputError(f"methods must be a comma-separated list of {', '.join(METHODS)}, got {spec!r}")
     return tuple(dict.fromkeys(items))
 
 
@@ -84,15 +90,21 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         "scenario_seed": scenario.seed, "method": m.key, "label": m.label, "planned": m.planned,
         "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
         "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
-        "wind_time": math.nan, "plan_min_separation": math.nan, "max_deviation": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan,
+        "wind_time": math.nan, "plan_min_separation": math.nan, "max_deviation": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan, "predicted_drones": math.nan,
         "success": False,
     }
     if m.planned:
         problem = windres.Problem(scenario.starts, scenario.goals, arena=scenario.arena)
         t0 = time.perf_counter()
+        extra = {}
+        if m.predict:
+            import torch
+
+            torch.set_num_threads(threads)  # one core per worker process
+            extra["predict"] = True
         try:
             plan = windres.plan(problem, method=m.method, mode=m.mode, assign="identity", seed=scenario.seed,
-                                threads=threads)
+                                threads=threads, **extra)
         except RuntimeError as exc:
             if "no valid ordering" not in str(exc):
                 raise
@@ -102,6 +114,8 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         row["plan_seconds"] = time.perf_counter() - t0
         row["plan_makespan"] = float(plan.makespan)
         row["swaps_kept"] = plan.extra.get("planner", {}).get("swaps_kept", math.nan)
+        if m.predict:  # drones reserved along predicted deviated trajectories
+            row["predicted_drones"] = len(plan.extra.get("prediction", {}).get("deviated_drones", []))
         t0 = time.perf_counter()
         res = simulate(plan, wind=True, seed=scenario.seed)
     else:

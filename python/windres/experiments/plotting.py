@@ -10,6 +10,7 @@ from windres.experiments.methods import METHODS
 
 STYLE = {  # colour, marker: windres variants solid, baselines dashed
     "wr": ("#1f77b4", "o"), "wr-gw": ("#2ca02c", "s"), "wr-ewf": ("#9467bd", "^"), "wr-ewf-gw": ("#d62728", "D"),
+    "wr-ewf-pred": ("#17becf", "<"), "wr-ewf-gw-pred": ("#ff7f0e", ">"),
     "im": ("#7f7f7f", "v"), "bvc": ("#8c564b", "P"), "apf": ("#e377c2", "X"),
 }
 

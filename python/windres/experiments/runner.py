@@ -3,7 +3,6 @@
 only on the options, never on the number of workers or the order in which scenarios finish."""
 from __future__ import annotations
 
-import math
 import sys
 
 from windres.errors import InputError
@@ -79,9 +78,3 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
         bar.close()
     return [row for i in range(len(jobs)) for row in results[i]]
 
-
-def is_finite(x) -> bool:
-    try:
-        return math.isfinite(float(x))
-    except (TypeError, ValueError):
-        return False
