@@ -116,3 +116,16 @@ def test_sequence_depends_only_on_seed_and_index():
     f1, r1 = generate_sequence(cfg, 2)
     f2, r2 = generate_sequence(GeneratorConfig(**{**cfg.__dict__, "sequences": 50}), 2)
     assert np.array_equal(f1, f2) and np.array_equal(r1, r2)
+
+
+def test_rest_to_rest_motion_starts_and_ends_at_rest():
+    cfg = GeneratorConfig(sequences=2, drones=4, duration=5.0, seed=1, motion="rest-to-rest")
+    ds = generate_dataset(cfg, workers=1, progress=False)
+    v = np.linalg.norm(np.diff(ds.references, axis=1), axis=-1) / cfg.dt  # (S, T-1, n)
+    moving = v.max(axis=1) > 0.1
+    assert moving.all()
+    # goTo-like: the speed changes (not constant velocity) and each drone is at rest at one end
+    assert np.all(v.max(axis=1) - v.min(axis=1) > 0.1)
+    assert np.all((v[:, 0] < 1e-3) | (v[:, -1] < 1e-3))
+    with pytest.raises(InputError, match="motion must be"):
+        GeneratorConfig(motion="zigzag").validate()

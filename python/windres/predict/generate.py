@@ -46,6 +46,8 @@ class GeneratorConfig:
     min_separation: float = 0.2      # no two references closer than this horizontally unless
     min_vertical_gap: float = 0.14   # ... they are this far apart vertically
     aligned_fraction: float = 0.3    # groups whose members fly about the same way (overtaking)
+    motion: str = "constant"         # "constant", "rest-to-rest" (goTo-like 7th-order
+    #                                  polynomial, peak speed drawn as above, 2.5-4 s long) or "mixed"
     wind: bool = True
     noise_std: float = 0.02          # simulator acceleration noise (m/s^2)
     profile: str = "crazyflie21"
@@ -59,6 +61,8 @@ class GeneratorConfig:
         lo, hi = np.asarray(self.arena_min, float), np.asarray(self.arena_max, float)
         if lo.shape != (3,) or hi.shape != (3,) or np.any(hi - lo <= 2 * self.margin):
             raise InputError(f"arena {tuple(lo)}..{tuple(hi)} is too small for margin {self.margin}")
+        if self.motion not in ("constant", "rest-to-rest", "mixed"):
+            raise InputError(f"motion must be constant, rest-to-rest or mixed, got {self.motion!r}")
         if not (0 < self.speed_range[0] <= self.speed_range[1]):
             raise InputError(f"speed_range must be 0 < lo <= hi, got {self.speed_range}")
         return self
@@ -93,6 +97,18 @@ def _reference(anchor: np.ndarray, vel: np.ndarray, t_anchor: float, cfg: Genera
     return out
 
 
+PEAK = 35.0 / 16.0  # peak of s'(u) for s(u) = 35u^4 - 84u^5 + 70u^6 - 20u^7
+
+
+def _rest_to_rest(anchor: np.ndarray, vel: np.ndarray, t_anchor: float, duration: float,
+                  times: np.ndarray) -> np.ndarray:
+    """A goTo-like flight: at rest, then the 7th-order rest-to-rest polynomial through `anchor`
+    at its midpoint `t_anchor` with peak velocity `vel`, then at rest."""
+    u = np.clip((times - (t_anchor - duration / 2)) / duration, 0.0, 1.0)
+    s = u ** 4 * (35 - 84 * u + 70 * u ** 2 - 20 * u ** 3)
+    return anchor[None] + (vel * duration / PEAK)[None] * (s - 0.5)[:, None]
+
+
 def _inside(path: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
     return bool(np.all(path >= lo) and np.all(path <= hi))
 
@@ -116,6 +132,12 @@ def sample_references(rng: np.random.Generator, cfg: GeneratorConfig) -> np.ndar
     hi = np.asarray(cfg.arena_max, float) - cfg.margin
     lo[2] = max(lo[2], np.asarray(cfg.arena_min, float)[2] + cfg.z_min)
     paths: list[np.ndarray] = []
+
+    def make_path(anchor, vel, t_anchor):
+        rest = cfg.motion == "rest-to-rest" or (cfg.motion == "mixed" and rng.uniform() < 0.5)
+        if rest:
+            return _rest_to_rest(anchor, vel, t_anchor, rng.uniform(2.5, 4.0), times)
+        return _reference(anchor, vel, t_anchor, cfg, times)
 
     def draw_velocity():
         speed = rng.uniform(*cfg.speed_range)
@@ -150,7 +172,7 @@ def sample_references(rng: np.random.Generator, cfg: GeneratorConfig) -> np.ndar
                     h = heading0 + rng.uniform(-0.35, 0.35)
                     sp = np.hypot(vel[0], vel[1])
                     vel[:2] = sp * np.cos(h), sp * np.sin(h)
-                path = _reference(anchor, vel, t_meet + rng.uniform(-0.1, 0.1), cfg, times)
+                path = make_path(anchor, vel, t_meet + rng.uniform(-0.1, 0.1))
                 if _inside(path, lo, hi) and _compatible(path, paths + group, cfg):
                     group.append(path)
                     ok = True
@@ -163,7 +185,7 @@ def sample_references(rng: np.random.Generator, cfg: GeneratorConfig) -> np.ndar
     while len(paths) < n:
         for _ in range(2000):
             anchor = rng.uniform(lo, hi)
-            path = _reference(anchor, draw_velocity(), rng.uniform(0, cfg.duration), cfg, times)
+            path = make_path(anchor, draw_velocity(), rng.uniform(0, cfg.duration))
             if _inside(path, lo, hi) and _compatible(path, paths, cfg):
                 break
         else:
@@ -259,6 +281,8 @@ def main(argv=None) -> int:
     p.add_argument("--arena", default="0,0,0,5,5,3", help="xmin,ymin,zmin,xmax,ymax,zmax (m)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-wind", action="store_true")
+    p.add_argument("--motion", choices=("constant", "rest-to-rest", "mixed"), default="constant",
+                   help="constant-velocity flights (default, the paper's), goTo-like rest-to-rest ones, or both")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: min(2, CPUs))")
     p.add_argument("--ray", action="store_true", help="run on Ray (ray.init(); RAY_ADDRESS selects a cluster)")
     p.add_argument("--force", action="store_true", help="overwrite the output file")
@@ -274,7 +298,7 @@ def main(argv=None) -> int:
             raise InputError(f"--arena needs 6 numbers, got {args.arena!r}")
         cfg = GeneratorConfig(sequences=args.sequences, drones=args.drones, duration=args.duration, dt=args.dt,
                               arena_min=tuple(arena[:3]), arena_max=tuple(arena[3:]), seed=args.seed,
-                              wind=not args.no_wind)
+                              wind=not args.no_wind, motion=args.motion)
         ds = generate_dataset(cfg, workers=args.workers, use_ray=args.ray)
         ds.save(out)
     except InputError as exc:
