@@ -11,7 +11,7 @@ pytest.importorskip("windres._core")
 from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
-from windres.predict.predictor import DEFAULT_MODEL, OBSERVED_ONLY_MODEL, models_dir  # noqa: E402
+from windres.predict.predictor import DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, models_dir  # noqa: E402
 
 torch.set_num_threads(2)
 
@@ -22,7 +22,7 @@ def fixed_set():
     return generate_dataset(GeneratorConfig(sequences=12, seed=777), workers=1, progress=False)
 
 
-@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL])
+@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
 def test_shipped_files_are_small_and_documented(name):
     path = models_dir() / name
     assert path.exists() and path.stat().st_size < 3e6
@@ -30,8 +30,10 @@ def test_shipped_files_are_small_and_documented(name):
     pred = DeviationPredictor.load(path)
     meta = pred.metadata
     assert len(meta["dataset"]["hash"]) == 64 and meta["train_config"]["seed"] == 0
+    motion = meta["dataset"]["config"]["generator"]["motion"] if name == MIXED_MODEL else "constant"
+    assert motion == ("mixed" if name == MIXED_MODEL else "constant")
     assert meta["metrics"]["sim_held_out"]["results"]["nominal line"]["in_wind"]["drones"] > 0
-    assert pred.uses_intended == (name == DEFAULT_MODEL)
+    assert pred.uses_intended == (name != OBSERVED_ONLY_MODEL)
     assert pred.dt == pytest.approx(0.1) and pred.observe_steps == 6 and pred.horizon_steps == 45
 
 
@@ -95,3 +97,11 @@ def test_shipped_model_equals_the_eager_model_rebuilt_from_its_weights(fixed_set
         b = pred.module(o, i, None).numpy()
     assert np.abs(a - w.intended[:4]).max() > 1e-3  # it predicts deviations
     assert np.allclose(a, b, atol=1e-5)
+
+
+def test_mixed_model_beats_the_nominal_line_on_rest_to_rest_flights():
+    flights = generate_dataset(GeneratorConfig(sequences=12, seed=778, motion="rest-to-rest"), workers=1, progress=False)
+    pred = DeviationPredictor.load_default(motion="mixed")
+    r = evaluate(pred.module, pred.metadata["model"], flights)
+    assert r["model"]["in_wind"]["ade"] < 0.7 * r["nominal line"]["in_wind"]["ade"]
+    assert r["model"]["all"]["ade"] < r["nominal line"]["all"]["ade"]

@@ -12,6 +12,7 @@ from windres.predict.export import load_scripted
 
 DEFAULT_MODEL = "deviation-intended.pt"
 OBSERVED_ONLY_MODEL = "deviation-observed.pt"
+MIXED_MODEL = "deviation-mixed.pt"
 
 
 def models_dir() -> Path:
@@ -46,10 +47,16 @@ class DeviationPredictor:
         return cls(module, meta)
 
     @classmethod
-    def load_default(cls, uses_intended: bool = True) -> "DeviationPredictor":
-        """The shipped model: trained on the default simulated dataset; uses_intended=False loads
-        the paper's variant that reads only the observation."""
-        name = DEFAULT_MODEL if uses_intended else OBSERVED_ONLY_MODEL
+    def load_default(cls, uses_intended: bool = True, motion: str = "constant") -> "DeviationPredictor":
+        """The shipped model: trained on the default simulated dataset (constant-velocity flights);
+        uses_intended=False loads the paper's variant that reads only the observation;
+        motion="mixed" the intended-path model trained on constant-velocity and goTo-like
+        rest-to-rest flights (better for rest-to-rest plans, docs/predictor.md)."""
+        if motion not in ("constant", "mixed"):
+            raise InputError(f"motion must be 'constant' or 'mixed', got {motion!r}")
+        if motion == "mixed" and not uses_intended:
+            raise InputError("the mixed-motion model reads the intended path (uses_intended=True)")
+        name = MIXED_MODEL if motion == "mixed" else (DEFAULT_MODEL if uses_intended else OBSERVED_ONLY_MODEL)
         path = models_dir() / name
         if not path.exists():
             raise InputError(f"the shipped model {name} is missing from {models_dir()}")
