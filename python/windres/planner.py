@@ -75,7 +75,7 @@ def plan(
         intervals of this length (s); 0 keeps the paper's tile-only delays.
     predict: partial mode only: reserve drones that enter another's wind buffer along their
         predicted deviated trajectories (windres.predict; `predictor` defaults to the shipped
-        model), rescheduling until no new drone enters a wind buffer.
+        model trained on rest-to-rest flights), rescheduling until no new drone enters a wind buffer.
     Raises InputError for bad options and RuntimeError naming the blocking drones when no valid
     ordering exists.
     """
@@ -162,7 +162,8 @@ def _reserve_predicted_deviations(problem, formation, plan, compat, options, pre
     if predictor is None:
         from windres.predict import DeviationPredictor
 
-        predictor = DeviationPredictor.load_default()
+        # windres plans are rest-to-rest flights: the model trained on such flights fits them best.
+        predictor = DeviationPredictor.load_default(motion="mixed")
     deviated: set[int] = set()
     schedule = None
     rounds = 0
