@@ -27,8 +27,8 @@ def predicted_positions(plan: TimedPlan, predictor, seed: int = 0) -> tuple[np.n
     k = 1
     while k < len(times):
         h = min(predictor.horizon_steps, len(times) - k)
-        future = intended[k : k + h] if h >= 2 else intended[k - 1 : k + 1]
-        pred = predictor.predict(observed, future, seed=seed)[-h:] if h >= 2 else predictor.predict(observed, future, seed=seed)[-1:]
+        lo = k if h >= 2 else k - 1  # the predictor reads at least two intended samples
+        pred = predictor.predict(observed, intended[lo : k + h], seed=seed)[-h:]
         out.extend(pred)
         observed = np.concatenate([observed, pred])[-predictor.observe_steps :]
         k += h

@@ -113,7 +113,7 @@ def plan(
     pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
     result = _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, method, assign, seed, goal_index)
     if predict:
-        schedule, result = _reserve_predicted_deviations(problem, formation, result, compat, options, predictor, seed)
+        schedule = _reserve_predicted_deviations(formation, result, schedule, compat, options, predictor, seed)
     t3 = time.perf_counter()
     result.extra["planner"] = {
         "lower_bound": schedule.lower_bound,
@@ -153,9 +153,9 @@ def _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, me
 MAX_PREDICTION_ROUNDS = 4
 
 
-def _reserve_predicted_deviations(problem, formation, plan, compat, options, predictor, seed):
+def _reserve_predicted_deviations(formation, plan, schedule, compat, options, predictor, seed):
     """Paper Sec. VI: reserve the drones that enter a wind buffer along their predicted deviated
-    trajectories and reschedule, until the set of such drones stops growing."""
+    trajectories and reschedule, until the set of such drones stops growing. Updates `plan`."""
     from windres import deviation_planning as dev
     from windres.validation import validate
 
@@ -165,28 +165,21 @@ def _reserve_predicted_deviations(problem, formation, plan, compat, options, pre
         # windres plans are rest-to-rest flights: the model trained on such flights fits them best.
         predictor = DeviationPredictor.load_default(motion="mixed")
     deviated: set[int] = set()
-    schedule = None
     rounds = 0
     for rounds in range(1, MAX_PREDICTION_ROUNDS + 1):
         entering = dev.entering_drones(validate(plan, "partial"))
-        if rounds > 1 and entering <= deviated:
+        if not entering - deviated:
             break
         deviated |= entering
-        if not deviated:
-            break
         times, predicted = dev.predicted_positions(plan, predictor, seed=seed)
-        plan.reserved = {}
+        reserved = {}
         for i in sorted(deviated):
             flight = dev.deviated_flight(plan, i, times, predicted)
             formation.set_sampled_trajectory(i, flight, dev.SAMPLE_DT)
-            plan.reserved[i] = (dev.SAMPLE_DT, flight)
+            reserved[i] = (dev.SAMPLE_DT, flight)
         schedule = formation.schedule(compat, options)
-        reserved = plan.reserved
-        plan = _timed_plan(problem, plan.goals, schedule, plan.pieces, _core.GridSpec(plan.grid["cell"], plan.grid["dt"]),
-                           plan.grid["exact_interval"], plan.mode, plan.method, plan.assign, plan.seed, plan.goal_index)
+        plan.start_times = np.asarray(schedule.start_steps, dtype=float) * plan.grid["dt"]
         plan.reserved = reserved
-    if schedule is None:  # nobody enters a wind buffer: the nominal plan stands
-        schedule = formation.schedule(compat, options)
     plan.extra["prediction"] = {
         "deviated_drones": sorted(deviated),
         "rounds": rounds,
@@ -195,4 +188,4 @@ def _reserve_predicted_deviations(problem, formation, plan, compat, options, pre
             for i, (dt, pos) in plan.reserved.items()
         },
     }
-    return schedule, plan
+    return schedule
