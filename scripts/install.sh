@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 debian_packages="g++ make libeigen3-dev libfcl-dev liboctomap-dev libgtest-dev"
 missing=""
 for p in $debian_packages; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-python3 -m venv --help >/dev/null 2>&1 || missing="$missing python3-venv"
+# Debian's python3 creates virtual environments only with python3-venv (it provides ensurepip).
+python3 -c "import ensurepip, venv" >/dev/null 2>&1 || missing="$missing python3-venv"
 if [ -n "$missing" ]; then
   echo "installing Debian packages:$missing"
   apt-get update -qq
