@@ -48,9 +48,9 @@ def _convert(v, kind_of) -> Violation:
     return Violation((v.drone_a, v.drone_b), float(v.time), tuple(float(c) for c in v.place), kind_of(v))
 
 
-def formation_of(plan: TimedPlan):
+def formation_of(plan: TimedPlan, profile=None):
     """The plan's formation: straight lines, except drones reserved along predicted deviations."""
-    profile = build_profile(plan.profile, "plan profile")
+    profile = profile if profile is not None else build_profile(plan.profile, "plan profile")
     grid = grid_spec(float(plan.grid["cell"]), float(plan.grid["dt"]))
     formation = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
     for i, (sample_dt, positions) in plan.reserved.items():
@@ -65,10 +65,10 @@ def trajectories_of(plan: TimedPlan) -> list:
     ]
 
 
-def is_straight_line_plan(plan: TimedPlan, formation) -> bool:
+def is_straight_line_plan(plan: TimedPlan, profile) -> bool:
     """True when every drone's pieces are the profile's straight-line flight (as windres plans are)."""
     for i in range(plan.n):
-        motion = formation.motion(i)
+        motion = _core.StraightLineMotion(np.asarray(plan.starts[i], float), np.asarray(plan.goals[i], float), profile.limits)
         if abs(motion.duration - plan.durations[i]) > 1e-6:
             return False
         times = np.linspace(0.0, motion.duration, 9)
@@ -91,19 +91,18 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
     """
     mode = mode or plan.mode
     compat = compatibility(mode)
-    formation = formation_of(plan)
+    profile = build_profile(plan.profile, "plan profile")
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
-    if sample_dt is None and is_straight_line_plan(plan, formation):
+    if sample_dt is None and is_straight_line_plan(plan, profile):
         interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
         if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
             raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
-        report = formation.validate(list(map(float, plan.start_times)), compat, float(interval))
+        report = formation_of(plan, profile).validate(list(map(float, plan.start_times)), compat, float(interval))
         method = "grid"
     else:
         dt = 0.01 if sample_dt is None else float(sample_dt)
         if not (np.isfinite(dt) and dt > 0):
             raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
-        profile = build_profile(plan.profile, "plan profile")
         report = _core.validate_continuous(profile, trajectories_of(plan), list(map(float, plan.start_times)), dt, compat, True)
         method = "continuous"
     return ValidationReport(
