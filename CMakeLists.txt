@@ -21,7 +21,8 @@ file(GLOB_RECURSE WINDRES_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 list(FILTER WINDRES_CORE_SOURCES EXCLUDE REGEX ".*/cpp/src/bindings/.*")
 add_library(windres_core STATIC ${WINDRES_CORE_SOURCES})
 target_include_directories(windres_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(windres_core PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} fcl)
+find_package(Threads REQUIRED)
+target_link_libraries(windres_core PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} fcl Threads::Threads)
 target_compile_options(windres_core PRIVATE -Wall -Wextra)
 
 if(WINDRES_PYTHON)

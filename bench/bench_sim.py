@@ -1,5 +1,7 @@
 """Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 1000
-drones, neighbour search by the column grid vs the all-pairs reference, measured in the same run.
+drones: the column grid with automatic threads and with one thread, and the all-pairs reference
+(one thread), measured in the same run, taking turns; then a check of how much the machine's two
+cores slow each other when both are busy (which bounds what threads can gain).
 
 Scenes (constant density), all drones flying a straight line 1.5 m sideways and 0.3 m up at the
 same time (sampled references, 100 Hz), trajectories recorded every step as in a normal run:
@@ -44,22 +46,47 @@ def references(n: int, seconds: float, dt=0.01, scene: str = "lattice") -> np.nd
     return start[None] + s[:, None, None] * (goal - start)[None]
 
 
-def measure(refs: np.ndarray, seconds: float, mode: str, repeats: int) -> tuple[float, float, object]:
-    """(sim-s per wall-s of the simulation loop, sim-s per CPU-s of the whole call, result), best
-    of `repeats` runs of `seconds`. The loop time excludes converting the references and the
-    result (what a long in-memory run or the CLI amortises)."""
-    cfg = default_config(neighbors=mode)
+def run_once(refs: np.ndarray, seconds: float, mode: str, threads: int):
+    cfg = default_config(neighbors=mode, threads=threads)
     cfg.max_time = seconds
     cfg.stop_when_done = False
-    drone = sim_drone("crazyflie21")
-    best_wall = best_cpu = float("inf")
-    res = None
+    return _core.sim_run_references(sim_drone("crazyflie21"), refs, 0.01, [], cfg)
+
+
+def measure(refs: np.ndarray, configs: dict, repeats: int) -> dict:
+    """Best simulated-s per wall-s of the simulation loop (it excludes converting the references
+    and the result, which a long in-memory run or the CLI amortises) for each configuration
+    (name -> (seconds, neighbours, threads)), the configurations taking turns so that load from
+    elsewhere on the machine hits them alike. Returns name -> (rate, last result)."""
+    best = {name: (0.0, None) for name in configs}
     for _ in range(repeats):
-        c0 = time.process_time()
-        res = _core.sim_run_references(drone, refs, 0.01, [], cfg)
-        best_wall = min(best_wall, res.wall_seconds)
-        best_cpu = min(best_cpu, time.process_time() - c0)
-    return seconds / best_wall, seconds / max(best_cpu, 1e-9), res
+        for name, (seconds, mode, threads) in configs.items():
+            res = run_once(refs, seconds, mode, threads)
+            best[name] = (max(best[name][0], seconds / res.wall_seconds), res)
+    return best
+
+
+def _alone(args) -> float:
+    """Worker of the machine check: best rate of a one-thread n = 100 run, repeated."""
+    seconds, repeats = args
+    refs = references(100, seconds, scene="show")
+    rates = [seconds / run_once(refs, seconds, "grid", 1).wall_seconds for _ in range(repeats)]
+    return float(np.median(rates))
+
+
+def machine_check(seconds: float, repeats: int) -> None:
+    """How much two busy cores slow each other: the same one-thread simulation alone, then in two
+    processes at once. On a VM whose two vCPUs share a physical core (or its caches and power
+    budget) threads cannot gain more than the side-by-side total."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(2) as pool:
+        pool.map(_alone, [(0.2, 1)] * 2)  # import and warm up both workers
+        alone = pool.apply(_alone, ((seconds, repeats),))
+        both = pool.map(_alone, [(seconds, repeats)] * 2)
+    print(f"machine check (show, n = 100, 1 thread, median of {repeats}): alone {alone:.0f}x; two processes at once "
+          f"{both[0]:.0f}x and {both[1]:.0f}x, together {sum(both) / alone:.2f} times one alone")
 
 
 def main() -> None:
@@ -67,22 +94,28 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="shorter runs")
     ap.add_argument("--scene", choices=("lattice", "show", "both"), default="both")
     args = ap.parse_args()
-    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 3), (1000, 2.0, 0.5, 1)]
+    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 4), (1000, 1.0, 0.2, 2)]
     if args.quick:
-        cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 1), (1000, 0.5, 0.2, 1)]
-    print("simulated seconds per second, wind on; wall: wall clock of the simulation loop; cpu: process CPU time of the")
-    print("whole call incl. reference conversion (the machine is shared: wall suffers from other load)")
-    print(f"{'scene':>8} {'n':>5} {'grid wall':>10} {'grid cpu':>10} {'pairs wall':>11} {'pairs cpu':>10} {'grid/pairs':>11} {'max |diff| m':>13}")
+        cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 2), (1000, 0.3, 0.1, 1)]
+    auto = _core.sim_threads_for(0, 1000)
+    print(f"simulated seconds per wall-clock second of the simulation loop, wind on, best of the repeats; grid: column")
+    print(f"grid neighbours, pairs: all-pairs reference; threads: 1, or automatic ({auto} on this machine from 64 drones)")
+    print(f"{'scene':>8} {'n':>5} {'grid auto':>10} {'grid 1':>8} {'pairs 1':>8} {'auto/1':>7} {'grid/pairs':>11} {'max |diff| m':>13}")
     scenes = ("lattice", "show") if args.scene == "both" else (args.scene,)
     for scene, (n, sim_s, ref_s, repeats) in [(sc, c) for sc in scenes for c in cases]:
         refs = references(n, sim_s, scene=scene)
-        gw, gc, g = measure(refs, sim_s, "grid", repeats)
-        pw, pc, p = measure(refs, ref_s, "all_pairs", repeats)
-        # the two neighbour searches give the same trajectories (compare the common prefix)
-        k = min(len(g.times), len(p.times))
-        diff = float(np.abs(np.asarray(g.positions)[:k] - np.asarray(p.positions)[:k]).max())
-        print(f"{scene:>8} {n:>5} {gw:>10.0f} {gc:>10.0f} {pw:>11.0f} {pc:>10.0f} {gc / pc:>10.1f}x {diff:>13.1e}")
+        best = measure(refs, {"auto": (sim_s, "grid", 0), "one": (sim_s, "grid", 1), "pairs": (ref_s, "all_pairs", 1)}, repeats)
+        # every configuration gives the same trajectories (compare the common prefix)
+        ref = np.asarray(best["one"][1].positions)
+        diff = 0.0
+        for name in ("auto", "pairs"):
+            other = np.asarray(best[name][1].positions)
+            k = min(len(ref), len(other))
+            diff = max(diff, float(np.abs(ref[:k] - other[:k]).max()))
+        ga, g1, p1 = best["auto"][0], best["one"][0], best["pairs"][0]
+        print(f"{scene:>8} {n:>5} {ga:>10.0f} {g1:>8.0f} {p1:>8.0f} {ga / g1:>6.2f}x {g1 / p1:>10.1f}x {diff:>13.1e}")
     print("target: >= 1000 simulated seconds per wall second at n = 100 (grid, wind on)")
+    machine_check(2.0 if args.quick else 5.0, 3 if args.quick else 8)
 
 
 if __name__ == "__main__":

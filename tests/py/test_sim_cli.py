@@ -52,6 +52,7 @@ def test_plan_mode(tmp_path, capsys):
         (["simulate", "--controller", "apf", "{s}", "{s}", "-o", "{o}", "--option", "nope"], "KEY=NUMBER"),
         (["simulate", "--controller", "apf", "{s}", "{s}", "-o", "{o}", "--option", "nope=1"], "unknown option"),
         (["simulate", "{tmp}/missing.json", "-o", "{o}"], "missing.json"),
+        (["simulate", "--controller", "apf", "{s}", "{s}", "-o", "{o}", "--threads", "-2"], "threads must be"),
     ],
 )
 def test_bad_input_is_one_line(tmp_path, capsys, argv, message):

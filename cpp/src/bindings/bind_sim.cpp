@@ -15,6 +15,7 @@
 #include "windres/sim/plan_follower.hpp"
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
+#include "windres/sim/worker_team.hpp"
 
 namespace py = pybind11;
 
@@ -108,6 +109,8 @@ void bind_sim(py::module_& m) {
       .def("check", &sim::DroneParams::check)
       .def("copy", [](const sim::DroneParams& d) { return d; }, "An independent copy");
   m.def("sim_drone_from_profile", &sim::params_from_profile, py::arg("profile"));
+  m.def("sim_threads_for", &sim::WorkerTeam::choose, py::arg("threads"), py::arg("drones"),
+        "threads a simulation of `drones` drones uses when SimConfig.threads = `threads` (0: automatic)");
 
   py::class_<sim::DownwashParams>(m, "DownwashParams", "Jet model parameters (docs/simulator.md)")
       .def(py::init<>())
@@ -171,6 +174,7 @@ void bind_sim(py::module_& m) {
       .def_readwrite("record", &sim::SimConfig::record)
       .def_readwrite("separation_radius", &sim::SimConfig::separation_radius)
       .def_readwrite("neighbors", &sim::SimConfig::neighbors)
+      .def_readwrite("threads", &sim::SimConfig::threads, "threads that share each step (0: automatic)")
       .def_readwrite("rejection_time_constant", &sim::SimConfig::rejection_time_constant)
       .def_readwrite("rejection_reserve_horizontal", &sim::SimConfig::rejection_reserve_horizontal)
       .def_readwrite("rejection_reserve_vertical", &sim::SimConfig::rejection_reserve_vertical)

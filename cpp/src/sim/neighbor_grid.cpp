@@ -81,4 +81,18 @@ void ColumnGrid::build(const std::vector<Eigen::Vector3d>& positions, double min
   }
 }
 
+void ColumnGrid::split(int parts, std::vector<int>& bounds) const {
+  parts = std::max(1, parts);
+  bounds.assign(parts + 1, cells());
+  bounds[0] = 0;
+  if (cells() == 0) return;
+  const int n = static_cast<int>(items_.size());
+  // First cell whose prefix count reaches the member's share (start_ is non-decreasing).
+  for (int m = 1; m < parts; ++m) {
+    const int target = static_cast<int>((static_cast<long>(n) * m + parts / 2) / parts);
+    bounds[m] = static_cast<int>(std::lower_bound(start_.begin(), start_.end() - 1, target) - start_.begin());
+    bounds[m] = std::max(bounds[m], bounds[m - 1]);
+  }
+}
+
 }  // namespace windres::sim

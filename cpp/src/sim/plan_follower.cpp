@@ -25,24 +25,25 @@ void PlanFollower::command(const WorldState& world, std::vector<Command>& out) {
   if (static_cast<int>(starts_.size()) != world.size())
     throw std::invalid_argument("plan follower: plan has " + std::to_string(starts_.size()) + " drones, world " +
                                 std::to_string(world.size()));
-  for (int i = 0; i < world.size(); ++i) {
-    Command& c = out[i];
-    c.track_position = true;
-    const double local = world.t - start_times_[i];
-    const auto& traj = trajectories_[i];
-    if (local < 0.0) {
-      c.position = starts_[i];
-      c.velocity.setZero();
-      c.acceleration.setZero();
-    } else if (local >= traj.duration()) {
-      c.position = traj.pieces().empty() ? starts_[i] : traj.position(traj.duration());
-      c.velocity.setZero();
-      c.acceleration.setZero();
-    } else {
-      c.position = traj.position(local);
-      c.velocity = traj.velocity(local);
-      c.acceleration = traj.acceleration(local);
-    }
+  for (int i = 0; i < world.size(); ++i) command_one(world.t, i, out[i]);
+}
+
+void PlanFollower::command_one(double t, int i, Command& c) const {
+  c.track_position = true;
+  const double local = t - start_times_[i];
+  const auto& traj = trajectories_[i];
+  if (local < 0.0) {
+    c.position = starts_[i];
+    c.velocity.setZero();
+    c.acceleration.setZero();
+  } else if (local >= traj.duration()) {
+    c.position = traj.pieces().empty() ? starts_[i] : traj.position(traj.duration());
+    c.velocity.setZero();
+    c.acceleration.setZero();
+  } else {
+    c.position = traj.position(local);
+    c.velocity = traj.velocity(local);
+    c.acceleration = traj.acceleration(local);
   }
 }
 

@@ -17,11 +17,7 @@ void ReferenceFollower::command(const WorldState& world, std::vector<Command>& o
   if (static_cast<int>(refs_.size()) != world.size())
     throw std::invalid_argument("reference follower: " + std::to_string(refs_.size()) + " references for " +
                                 std::to_string(world.size()) + " drones");
-  for (int i = 0; i < world.size(); ++i) {
-    const auto& r = refs_[i];
-    r.sample(world.t, out[i].position, out[i].velocity, out[i].acceleration);
-    out[i].track_position = true;
-  }
+  for (int i = 0; i < world.size(); ++i) command_one(world.t, i, out[i]);
 }
 
 }  // namespace windres::sim

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "windres/sim/neighbor_grid.hpp"
+#include "windres/sim/worker_team.hpp"
 
 namespace windres::sim {
 
@@ -27,6 +28,7 @@ void SimConfig::check() const {
   if (!(settle_time >= 0.0) || !(record_interval >= 0.0) || !(deadlock_distance >= 0.0))
     throw std::invalid_argument("simulation config: settle_time, record_interval and deadlock_distance must be >= 0");
   positive(rejection_time_constant, "rejection_time_constant");
+  if (threads < 0) throw std::invalid_argument("simulation config: threads must be >= 0 (0: automatic), got " + std::to_string(threads));
   if (!(rejection_reserve_horizontal >= 0.0) || !(rejection_reserve_vertical >= 0.0))
     throw std::invalid_argument("simulation config: rejection reserves must be >= 0");
   gains.check();
@@ -57,6 +59,32 @@ struct OpenCollision {
   long last_step;
 };
 
+struct ClosePair {
+  int i, j;
+  double dist;
+  bool collide;  // bodies overlap
+};
+
+// A drone's next state, handed from the member that integrated it to the others.
+struct Handoff {
+  Eigen::Vector3d p, v, disturbance;
+  int drone;
+};
+
+// One member's view of the swarm: a full replica of the state, its grid, its share of the step's
+// results, and its outboxes; on cache lines of its own.
+struct alignas(64) Replica {
+  std::vector<Eigen::Vector3d> p, v, disturbance;
+  std::vector<long> wind_steps;  // steps each drone it owned spent in a wind buffer
+  ColumnGrid grid;
+  std::vector<int> bounds, slots;  // member m owns cells [bounds[m], bounds[m+1]), slots [slots[m], slots[m+1])
+  const std::vector<int>* drone_of = nullptr;  // slot -> drone
+  std::vector<Eigen::Vector3d> air;  // by slot (only its own slots are written)
+  std::vector<char> in_wind;         // by slot
+  std::vector<ClosePair> close;
+  std::vector<Handoff> outbox[2];
+};
+
 }  // namespace
 
 RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& cfg) {
@@ -73,19 +101,17 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   res.controller = controller.name();
   res.wind_time.assign(n, 0.0);
 
-  std::vector<Eigen::Vector3d> p = sc.starts, v(n, Eigen::Vector3d::Zero()), air(n), snapshot;
-  std::vector<Eigen::Vector3d> disturbance(n, Eigen::Vector3d::Zero());  // estimated external acceleration
+  std::vector<Eigen::Vector3d> starts = sc.starts, start_velocities(n, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> noise(cfg.noise_std > 0.0 ? n : 0, Eigen::Vector3d::Zero());
   const double rejection_gain = std::min(1.0, dt / cfg.rejection_time_constant);
   const bool rejection = cfg.rejection_reserve_horizontal > 0.0 || cfg.rejection_reserve_vertical > 0.0;
-  std::vector<char> scripted(n, 0), in_wind(n, 0);
+  std::vector<char> scripted(n, 0);
   for (int i = 0; i < n; ++i)
     if (!sc.scripted.empty() && !sc.scripted[i].empty()) {
       scripted[i] = 1;
-      p[i] = sc.scripted[i].position(0.0);
-      v[i] = sc.scripted[i].velocity(0.0);
+      starts[i] = sc.scripted[i].position(0.0);
+      start_velocities[i] = sc.scripted[i].velocity(0.0);
     }
-  std::vector<Command> cmds(n);
-  for (int i = 0; i < n; ++i) cmds[i].position = p[i];
 
   const bool use_grid = cfg.neighbors == NeighborMode::Grid || (cfg.neighbors == NeighborMode::Auto && n > 24);
   const bool shape = !drone.wind_shape.empty();
@@ -93,8 +119,72 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const double shape_zlo = shape ? drone.wind_shape.z_min() : 0.0, shape_zhi = shape ? drone.wind_shape.z_max() : 0.0;
   const double collide_r = 2.0 * drone.body_radius, collide_h = drone.body_height;
   const double sep_r = std::max(cfg.separation_radius, std::max(collide_r, collide_h));
-  ColumnGrid grid;
   const double cell = std::max(sep_r, cfg.wind ? model.reach_radius_hover() : 0.0);
+
+  // The team shares every step by receiver. Each member keeps a replica of the whole state and
+  // its own neighbour grid (built from identical data, so identical), owns the drones of the grid
+  // cells [bounds[m], bounds[m+1]) (all pairs: the drone indices in that range) and the close pairs
+  // whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair triangle), and hands
+  // its drones' next states to the others through an outbox. A member thus reads only its own
+  // memory plus the others' outboxes, front to back: state written on one core and read at random
+  // on another costs a cache-line transfer per drone (~100 ns on a VM), more than the step itself.
+  // Every drone sums its sources in index order and every pair is seen once, so the result does
+  // not depend on the number of threads.
+  WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
+  const int members = team.size();
+  std::vector<int> rows(members + 1, 0);
+  for (int m = 0; m <= members; ++m) {
+    const double share = static_cast<double>(m) / members;
+    // Rows [0, r) of the triangle hold r (2n - r - 1) / 2 pairs: r for about that share of them.
+    rows[m] = m == members ? n : static_cast<int>(std::lround(n - 0.5 - std::sqrt((n - 0.5) * (n - 0.5) * (1.0 - share))));
+    rows[m] = std::clamp(rows[m], m == 0 ? 0 : rows[m - 1], n);
+  }
+  std::vector<int> identity(n);
+  for (int i = 0; i < n; ++i) identity[i] = i;
+  std::vector<Replica> replicas(members);
+  for (auto& r : replicas) {
+    r.p = starts;
+    r.v = start_velocities;
+    r.disturbance.assign(n, Eigen::Vector3d::Zero());  // estimated external acceleration
+    r.wind_steps.assign(n, 0);
+    r.bounds.assign(members + 1, 0);
+    r.slots.assign(members + 1, 0);
+    r.air.resize(n);
+    r.in_wind.assign(n, 0);
+  }
+  // Member 0 runs on the calling thread; its replica is the state the controller, the recording
+  // and the stopping rules see.
+  const std::vector<Eigen::Vector3d>& p = replicas[0].p;
+  const std::vector<Eigen::Vector3d>& v = replicas[0].v;
+  std::vector<Eigen::Vector3d> snapshot;
+  std::vector<Command> cmds(n);
+  for (int i = 0; i < n; ++i) cmds[i].position = p[i];
+
+  // The next states handed over by every member (slot order), double-buffered by step parity.
+  auto apply_outboxes = [&](Replica& r, int parity, double t) {
+    for (const Replica& q : replicas)
+      for (const Handoff& h : q.outbox[parity]) {
+        r.p[h.drone] = h.p;
+        r.v[h.drone] = h.v;
+        r.disturbance[h.drone] = h.disturbance;
+      }
+    for (int i = 0; i < n; ++i)
+      if (scripted[i]) {
+        r.p[i] = sc.scripted[i].position(t);
+        r.v[i] = sc.scripted[i].velocity(t);
+      }
+  };
+  auto partition = [&](Replica& r) {
+    if (use_grid) {
+      r.grid.build(r.p, cell);
+      r.grid.split(members, r.bounds);
+      for (int m = 0; m <= members; ++m) r.slots[m] = r.grid.begin(r.bounds[m]);
+      r.drone_of = &r.grid.items();
+    } else {
+      for (int m = 0; m <= members; ++m) r.slots[m] = r.bounds[m] = static_cast<int>(static_cast<long>(n) * m / members);
+      r.drone_of = &identity;
+    }
+  };
 
   const long record_every = cfg.record_interval > 0.0 ? std::max(1L, std::lround(cfg.record_interval / dt)) : 1L;
   auto record = [&](double t) {
@@ -118,56 +208,69 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::normal_distribution<double> normal(0.0, 1.0);
   std::unordered_map<std::uint64_t, OpenCollision> open;
 
-  // Pair metrics at the current state (collisions, minimum separation).
-  auto pair_metrics = [&](double t, long step) {
+  // Pair metrics at the current state (collisions, minimum separation): the members collect the
+  // pairs closer than sep_r, then they are booked in one thread (the outcome does not depend on
+  // the order: ties in distance go to the smaller pair).
+  auto collect_pairs = [&](Replica& r, int m) {
+    auto& out = r.close;
+    out.clear();
+    const auto& q = r.p;
     auto visit = [&](int i, int j) {
-      const Eigen::Vector3d d = p[j] - p[i];
+      const Eigen::Vector3d d = q[j] - q[i];
       const double dist2 = d.squaredNorm();
       if (dist2 >= sep_r * sep_r) return;
-      const double dist = std::sqrt(dist2);
-      if (dist < res.min_separation ||
-          (dist == res.min_separation && res.min_separation_time == t &&
-           (i < res.min_separation_i || (i == res.min_separation_i && j < res.min_separation_j)))) {
-        res.min_separation = dist;
-        res.min_separation_i = i;
-        res.min_separation_j = j;
-        res.min_separation_time = t;
-      }
-      if (d.x() * d.x() + d.y() * d.y() < collide_r * collide_r && std::abs(d.z()) < collide_h) {
-        const auto key = pair_key(i, j);
+      const bool collide = d.x() * d.x() + d.y() * d.y() < collide_r * collide_r && std::abs(d.z()) < collide_h;
+      out.push_back(ClosePair{i, j, std::sqrt(dist2), collide});
+    };
+    if (use_grid) {
+      r.grid.for_each_close_pair(sep_r, r.bounds[m], r.bounds[m + 1], visit);
+    } else {
+      for (int i = rows[m]; i < rows[m + 1]; ++i)
+        for (int j = i + 1; j < n; ++j) visit(i, j);
+    }
+  };
+  auto book_pairs = [&](double t, long step) {
+    for (const Replica& r : replicas)
+      for (const ClosePair& c : r.close) {
+        if (c.dist < res.min_separation ||
+            (c.dist == res.min_separation && res.min_separation_time == t &&
+             (c.i < res.min_separation_i || (c.i == res.min_separation_i && c.j < res.min_separation_j)))) {
+          res.min_separation = c.dist;
+          res.min_separation_i = c.i;
+          res.min_separation_j = c.j;
+          res.min_separation_time = t;
+        }
+        if (!c.collide) continue;
+        const auto key = pair_key(c.i, c.j);
         auto it = open.find(key);
         if (it == open.end()) {
-          res.collisions.push_back(Collision{i, j, t, t, dist});
+          res.collisions.push_back(Collision{c.i, c.j, t, t, c.dist});
           open.emplace(key, OpenCollision{static_cast<int>(res.collisions.size()) - 1, step});
         } else {
-          Collision& c = res.collisions[it->second.index];
-          c.t_end = t;
-          c.min_distance = std::min(c.min_distance, dist);
+          Collision& col = res.collisions[it->second.index];
+          col.t_end = t;
+          col.min_distance = std::min(col.min_distance, c.dist);
           it->second.last_step = step;
         }
       }
-    };
-    if (use_grid) {
-      grid.for_each_close_pair(sep_r, visit);
-    } else {
-      for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) visit(i, j);
-    }
     if (!open.empty())
       for (auto it = open.begin(); it != open.end();)
         it = it->second.last_step != step ? open.erase(it) : std::next(it);
   };
 
-  // Downwash (air velocity at every controlled drone) and wind-buffer flags at the current state.
-  // Source-major: each receiver sums its sources in index order in both neighbour modes, so the
-  // grid and the all-pairs reference give identical results.
-  auto wind_pass = [&]() {
-    std::fill(air.begin(), air.end(), Eigen::Vector3d::Zero());
-    std::fill(in_wind.begin(), in_wind.end(), 0);
+  // Downwash (air velocity at every controlled drone) and wind-buffer flags at the current state,
+  // for the drones member m owns (by slot). Source-major: each receiver sums its sources in index
+  // order in both neighbour modes, so the grid and the all-pairs reference give identical results.
+  auto wind_pass = [&](Replica& r, int m) {
+    const std::vector<int>& drone_at = *r.drone_of;
+    const auto& q = r.p;
+    const auto& u = r.v;
+    std::fill(r.air.begin() + r.slots[m], r.air.begin() + r.slots[m + 1], Eigen::Vector3d::Zero());
+    std::fill(r.in_wind.begin() + r.slots[m], r.in_wind.begin() + r.slots[m + 1], 0);
     if (!cfg.wind && !shape) return;
     Eigen::Vector3d slo = Eigen::Vector3d::Zero(), shi = Eigen::Vector3d::Zero();
     for (int j = 0; j < n; ++j) {
-      const double speed = shape ? v[j].norm() : 0.0;
+      const double speed = shape ? u[j].norm() : 0.0;
       if (shape) {
         const double scale = 1.0 + drone.wind_growth_per_speed * speed;
         slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
@@ -179,7 +282,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
       Eigen::Vector3d ulo = slo, uhi = shi;
       if (cfg.wind) {
-        for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, v[j], blo[k], bhi[k]);
+        for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, u[j], blo[k], bhi[k]);
         Eigen::Vector3d jlo = blo[0], jhi = bhi[0];
         for (int k = 1; k < DownwashModel::kSlabs; ++k) {
           jlo = jlo.cwiseMin(blo[k]);
@@ -188,25 +291,86 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         ulo = shape ? jlo.cwiseMin(slo) : jlo;
         uhi = shape ? jhi.cwiseMax(shi) : jhi;
       }
-      auto visit = [&](int i) {
+      auto visit = [&](int slot) {
+        const int i = drone_at[slot];
         if (i == j) return;
-        const Eigen::Vector3d d = p[i] - p[j];
+        const Eigen::Vector3d d = q[i] - q[j];
         if (cfg.wind && !scripted[i] && d.z() > blo[0].z() && d.z() <= bhi[DownwashModel::kSlabs - 1].z()) {
           int k = DownwashModel::kSlabs - 1;
           while (k > 0 && !(d.z() > blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
           if (d.x() >= blo[k].x() && d.x() <= bhi[k].x() && d.y() >= blo[k].y() && d.y() <= bhi[k].y())
-            air[i] += model.air_velocity(p[j], v[j], p[i]);
+            r.air[slot] += model.air_velocity(q[j], u[j], q[i]);
         }
-        if (shape && !in_wind[i] && d.x() >= slo.x() && d.x() <= shi.x() && d.y() >= slo.y() && d.y() <= shi.y() &&
+        if (shape && !r.in_wind[slot] && d.x() >= slo.x() && d.x() <= shi.x() && d.y() >= slo.y() && d.y() <= shi.y() &&
             d.z() >= slo.z() && d.z() <= shi.z() && drone.in_wind_buffer(d, speed))
-          in_wind[i] = 1;
+          r.in_wind[slot] = 1;
       };
       if (use_grid) {
-        grid.for_each_in_box(p[j].x() + ulo.x(), p[j].x() + uhi.x(), p[j].y() + ulo.y(), p[j].y() + uhi.y(),
-                             p[j].z() + ulo.z(), p[j].z() + uhi.z(), visit);
+        r.grid.for_each_slot_in_box(q[j].x() + ulo.x(), q[j].x() + uhi.x(), q[j].y() + ulo.y(), q[j].y() + uhi.y(),
+                                    q[j].z() + ulo.z(), q[j].z() + uhi.z(), r.bounds[m], r.bounds[m + 1], visit);
       } else {
-        for (int i = 0; i < n; ++i) visit(i);  // the all-pairs reference: the same test for every pair
+        for (int slot = r.slots[m]; slot < r.slots[m + 1]; ++slot) visit(slot);  // the all-pairs reference
       }
+    }
+  };
+
+  // Trackers give each drone's command on the thread that integrates it; other controllers
+  // command the whole swarm at once, on the calling thread.
+  const bool independent = controller.independent() && members > 1;
+  double t_now = 0.0;
+  long step_now = 0;
+
+  // One step of the controlled drones member m owns, from the current state into its outbox.
+  auto integrate = [&](Replica& r, int m, int parity) {
+    const std::vector<int>& drone_at = *r.drone_of;
+    auto& out = r.outbox[parity];
+    out.clear();
+    for (int k = r.slots[m]; k < r.slots[m + 1]; ++k) {
+      const int i = drone_at[k];
+      if (r.in_wind[k]) ++r.wind_steps[i];
+      if (scripted[i]) continue;
+      Command own;
+      const Command* cmd = &cmds[i];
+      if (independent && step_now > 0) {  // step 0: command() has checked the drone count
+        controller.command_one(t_now, i, own);
+        cmd = &own;
+      }
+      const Eigen::Vector3d& pi = r.p[i];
+      const Eigen::Vector3d& vi = r.v[i];
+      const Eigen::Vector3d& di = r.disturbance[i];
+      Eigen::Vector3d a = tracking_acceleration(*cmd, pi, vi, drone.limits, cfg.gains, dt);
+      Eigen::Vector3d external = Eigen::Vector3d::Zero();
+      if (cfg.wind) external += model.push(r.air[k]);
+      if (cfg.noise_std > 0.0) external += noise[i];
+      if (rejection) a -= clamp_split(di, cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
+      a += external;
+      Handoff h;
+      h.drone = i;
+      h.disturbance = rejection ? Eigen::Vector3d(di + rejection_gain * (external - di)) : di;
+      h.v = vi + a * dt;
+      h.p = pi + h.v * dt;
+      if (members == 1) {  // alone: nobody else reads the state during the step, update in place
+        r.p[i] = h.p;
+        r.v[i] = h.v;
+        r.disturbance[i] = h.disturbance;
+      } else {
+        out.push_back(h);
+      }
+    }
+  };
+
+  // What every member does in a step: catch up with the others' hand-overs (member 0 did on the
+  // calling thread), rebuild its grid, then the pair metrics of this state and the next state.
+  bool collect = true, advance = true, caught_up = true;
+  int parity = 0;
+  auto job = [&](int m) {
+    Replica& r = replicas[m];
+    if (m > 0 && !caught_up) apply_outboxes(r, parity ^ 1, t_now);
+    partition(r);
+    if (collect) collect_pairs(r, m);
+    if (advance) {
+      wind_pass(r, m);
+      integrate(r, m, parity);
     }
   };
 
@@ -225,8 +389,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   long period_start = 0;
   snapshot = p;
 
-  if (use_grid) grid.build(p, cell);
-  pair_metrics(0.0, 0);
   record(0.0);
   if (all_at_goal() && controller.done(0.0)) {
     in_period = true;
@@ -237,33 +399,22 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   while (step < max_steps) {
     const double t = step * dt;
     const WorldState world{t, p, v, sc.goals, scripted, drone};
-    controller.command(world, cmds);
-    wind_pass();
-    for (int i = 0; i < n; ++i) {
-      if (scripted[i]) continue;
-      Eigen::Vector3d a = tracking_acceleration(cmds[i], p[i], v[i], drone.limits, cfg.gains, dt);
-      Eigen::Vector3d external = Eigen::Vector3d::Zero();
-      if (cfg.wind) external += model.push(air[i]);
-      if (cfg.noise_std > 0.0) external += cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-      if (rejection) a -= clamp_split(disturbance[i], cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
-      a += external;
-      if (rejection) disturbance[i] += rejection_gain * (external - disturbance[i]);
-      v[i] += a * dt;
-      p[i] += v[i] * dt;
-      if (in_wind[i]) res.wind_time[i] += dt;
-    }
+    if (!independent || step == 0) controller.command(world, cmds);
+    if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
+      for (int i = 0; i < n; ++i)
+        if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t_now = t;
+    step_now = step;
+    team.run(job);  // the pair metrics of this state, and the next state
+    book_pairs(t, step);
     ++step;
     const double t1 = step * dt;
-    for (int i = 0; i < n; ++i)
-      if (scripted[i]) {
-        if (in_wind[i]) res.wind_time[i] += dt;
-        p[i] = sc.scripted[i].position(t1);
-        v[i] = sc.scripted[i].velocity(t1);
-      }
+    apply_outboxes(replicas[0], parity, t1);
+    caught_up = false;
+    t_now = t1;
+    parity ^= 1;
     for (int i = 0; i < n; ++i)
       if (!p[i].allFinite()) throw std::runtime_error("simulation diverged: drone " + std::to_string(i) + " at t = " + std::to_string(t1));
-    if (use_grid) grid.build(p, cell);
-    pair_metrics(t1, step);
     if (step % record_every == 0) record(t1);
 
     if (controller.done(t1) && all_at_goal()) {
@@ -287,6 +438,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       snapshot = p;
     }
   }
+  advance = false;  // the pair metrics of the final state
+  t_now = step * dt;
+  team.run(job);
+  book_pairs(step * dt, step);
+  for (const Replica& r : replicas)
+    for (int i = 0; i < n; ++i) res.wind_time[i] += static_cast<double>(r.wind_steps[i]);
+  for (int i = 0; i < n; ++i) res.wind_time[i] *= dt;
   // Deterministic order whatever the neighbour search: by start time, then pair.
   std::sort(res.collisions.begin(), res.collisions.end(), [](const Collision& a, const Collision& b) {
     return a.t_begin != b.t_begin ? a.t_begin < b.t_begin : (a.i != b.i ? a.i < b.i : a.j < b.j);

@@ -29,6 +29,8 @@ def register(sub) -> None:
     p.add_argument("--noise", type=float, default=0.0, help="white acceleration noise, m/s^2 per axis (default 0)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     p.add_argument("--tolerance", type=float, default=0.1, help="goal tolerance for the makespan, m (default 0.1)")
+    p.add_argument("--threads", type=int, default=0,
+                   help="threads that share each step (default 0: automatic); the run is the same for any count")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="controller option, e.g. sidestep_threshold=0 (bvc), k_repulse=0.5 (apf), lookahead_scale=2 (im)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -61,7 +63,7 @@ def run(args) -> int:
     if out.resolve() == metrics.resolve():
         raise InputError("the metrics file must differ from the trajectory file")
     common = dict(wind=args.wind == "on", dt=args.dt, max_time=args.max_time, noise_std=args.noise, seed=args.seed,
-                  goal_tolerance=args.tolerance)
+                  goal_tolerance=args.tolerance, threads=args.threads)
     if args.controller == "plan":
         if len(args.inputs) != 1:
             raise InputError("controller plan takes one plan.json (use --controller im|bvc|apf for START.csv GOAL.csv)")

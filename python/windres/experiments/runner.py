@@ -68,7 +68,11 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor, as_completed
 
-            with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn")) as pool:
+            from windres.sim import set_default_threads
+
+            # The workers run side by side: one thread per simulation.
+            with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
+                                     initializer=set_default_threads, initargs=(1,)) as pool:
                 futures = {pool.submit(run_scenario, job): i for i, job in enumerate(jobs)}
                 for fut in as_completed(futures):
                     results[futures[fut]] = fut.result()

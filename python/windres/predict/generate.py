@@ -209,7 +209,11 @@ def generate_sequence(cfg: GeneratorConfig, index: int) -> tuple[np.ndarray, np.
 
 
 def _chunk(args):
-    cfg_dict, indices = args
+    cfg_dict, indices, side_by_side = args
+    if side_by_side:  # a Ray task holds one CPU: one thread per simulation
+        from windres.sim import set_default_threads
+
+        set_default_threads(1)
     cfg = GeneratorConfig.from_dict(cfg_dict)
     out = [generate_sequence(cfg, i) for i in indices]
     return indices[0], np.stack([o[0] for o in out]), np.stack([o[1] for o in out])
@@ -247,7 +251,7 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
         if not ray.is_initialized():
             ray.init(address=os.environ.get("RAY_ADDRESS") or None, ignore_reinit_error=True, log_to_driver=False)
         remote = ray.remote(_chunk)
-        pending = [remote.remote((cfg_dict, c)) for c in chunks]
+        pending = [remote.remote((cfg_dict, c, True)) for c in chunks]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             store(*ray.get(done[0]))
@@ -255,13 +259,17 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
         workers = int(workers if workers is not None else min(2, os.cpu_count() or 1))
         if workers <= 1:
             for c in chunks:
-                store(*_chunk((cfg_dict, c)))
+                store(*_chunk((cfg_dict, c, False)))
         else:
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor, as_completed
 
-            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-                futures = [ex.submit(_chunk, (cfg_dict, c)) for c in chunks]
+            from windres.sim import set_default_threads
+
+            # The workers run side by side: one thread per simulation.
+            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                     initializer=set_default_threads, initargs=(1,)) as ex:
+                futures = [ex.submit(_chunk, (cfg_dict, c, False)) for c in chunks]
                 for fut in as_completed(futures):
                     store(*fut.result())
     bar.close()

@@ -40,16 +40,36 @@ def sim_drone(profile: Any = "crazyflie21"):
 _BUILT_IN_DRONES: dict = {}
 
 
+_default_threads = 0
+
+
+def set_default_threads(threads: int) -> None:
+    """Threads each simulation of this process uses unless told otherwise (0: automatic, one per
+    hardware thread from 64 drones on). Process pools that run simulations side by side set 1."""
+    global _default_threads
+    _default_threads = _threads(threads)
+
+
+def _threads(value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise InputError(f"threads must be a whole number >= 0 (0: automatic), got {value!r}")
+    return int(value)
+
+
 def default_config(dt: float = 0.01, wind: bool = True, noise_std: float = 0.0, seed: int = 0, **overrides):
     """A SimConfig with the calibrated downwash and controller parameters; keyword overrides set
-    any SimConfig field (e.g. max_time=60, goal_tolerance=0.1, neighbors='all_pairs')."""
+    any SimConfig field (e.g. max_time=60, goal_tolerance=0.1, neighbors='all_pairs', threads=1).
+    Results do not depend on the number of threads."""
     core = _core()
     cfg = core.SimConfig()
     cfg.dt = float(dt)
     cfg.wind = bool(wind)
     cfg.noise_std = float(noise_std)
     cfg.seed = int(seed)
+    cfg.threads = _default_threads
     for key, value in overrides.items():
+        if key == "threads":
+            value = _threads(value)
         if key == "neighbors" and isinstance(value, str):
             try:
                 value = getattr(core.NeighborMode, value)

@@ -17,54 +17,78 @@ class ColumnGrid {
   void build(const std::vector<Eigen::Vector3d>& positions, double min_cell);
 
   double cell() const { return cell_; }
-  // Calls f(i) for every drone i inside [xlo, xhi] x [ylo, yhi] x [zlo, zhi] (positions as of the
-  // last build). Within a column drones are sorted by height, so the height window costs a
-  // binary search.
+  // Calls f(k) for every slot k (the drone is items()[k]) inside [xlo, xhi] x [ylo, yhi] x
+  // [zlo, zhi] (positions as of the last build) whose column lies in the cell range [cbeg, cend)
+  // (cells are numbered row by row; the slots of a cell range are consecutive, see split).
+  // Within a column drones are sorted by height, so the height window costs a search.
   template <class F>
-  void for_each_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, F&& f) const {
+  void for_each_slot_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, int cbeg, int cend,
+                            F&& f) const {
     if (nx_ == 0) return;
     const int ix0 = std::max(0, cell_index(xlo, x0_)), ix1 = std::min(nx_ - 1, cell_index(xhi, x0_));
-    const int iy0 = std::max(0, cell_index(ylo, y0_)), iy1 = std::min(ny_ - 1, cell_index(yhi, y0_));
-    for (int iy = iy0; iy <= iy1; ++iy)
-      for (int ix = ix0; ix <= ix1; ++ix) {
-        const int c = iy * nx_ + ix;
+    const int iy0 = std::max({0, cell_index(ylo, y0_), cbeg / nx_});
+    const int iy1 = std::min({ny_ - 1, cell_index(yhi, y0_), (cend - 1) / nx_});
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const int row = iy * nx_;
+      const int jx0 = std::max(ix0, cbeg - row), jx1 = std::min(ix1, cend - 1 - row);
+      for (int ix = jx0; ix <= jx1; ++ix) {
+        const int c = row + ix;
         const int e = start_[c + 1];
         for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k)
-          if (xs_[k] >= xlo && xs_[k] <= xhi && ys_[k] >= ylo && ys_[k] <= yhi) f(items_[k]);
+          if (xs_[k] >= xlo && xs_[k] <= xhi && ys_[k] >= ylo && ys_[k] <= yhi) f(k);
       }
+    }
+  }
+  // Calls f(i) for every drone i inside the box.
+  template <class F>
+  void for_each_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, F&& f) const {
+    for_each_slot_in_box(xlo, xhi, ylo, yhi, zlo, zhi, 0, cells(), [&](int k) { f(items_[k]); });
   }
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
     for_each_in_box(xlo, xhi, ylo, yhi, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), f);
   }
   // Calls f(i, j), i < j, exactly for the pairs whose coordinate differences are all <= r
-  // (r <= cell()): each unordered pair once (half-shell of columns).
+  // (r <= cell()): each unordered pair once (half-shell of columns), for the pairs whose home
+  // column (the lower one in the half-shell order) lies in [cbeg, cend).
   template <class F>
-  void for_each_close_pair(double r, F&& f) const {
+  void for_each_close_pair(double r, int cbeg, int cend, F&& f) const {
     static constexpr int kShell[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-    for (int iy = 0; iy < ny_; ++iy)
-      for (int ix = 0; ix < nx_; ++ix) {
-        const int c = iy * nx_ + ix;
-        const int b = start_[c], e = start_[c + 1];
-        if (b == e) continue;
-        for (int k = b; k < e; ++k)
-          for (int l = k + 1; l < e && zs_[l] - zs_[k] <= r; ++l)
+    for (int c = std::max(0, cbeg); c < std::min(cend, cells()); ++c) {
+      const int iy = c / nx_, ix = c - iy * nx_;
+      const int b = start_[c], e = start_[c + 1];
+      if (b == e) continue;
+      for (int k = b; k < e; ++k)
+        for (int l = k + 1; l < e && zs_[l] - zs_[k] <= r; ++l)
+          if (std::abs(xs_[l] - xs_[k]) <= r && std::abs(ys_[l] - ys_[k]) <= r) emit(items_[k], items_[l], f);
+      for (const auto& o : kShell) {
+        const int jx = ix + o[0], jy = iy + o[1];
+        if (jx < 0 || jx >= nx_ || jy >= ny_) continue;
+        const int d = jy * nx_ + jx;
+        const int db = start_[d], de = start_[d + 1];
+        if (db == de) continue;
+        int lo = db;
+        for (int k = b; k < e; ++k) {
+          while (lo < de && zs_[lo] < zs_[k] - r) ++lo;
+          for (int l = lo; l < de && zs_[l] <= zs_[k] + r; ++l)
             if (std::abs(xs_[l] - xs_[k]) <= r && std::abs(ys_[l] - ys_[k]) <= r) emit(items_[k], items_[l], f);
-        for (const auto& o : kShell) {
-          const int jx = ix + o[0], jy = iy + o[1];
-          if (jx < 0 || jx >= nx_ || jy >= ny_) continue;
-          const int d = jy * nx_ + jx;
-          const int db = start_[d], de = start_[d + 1];
-          if (db == de) continue;
-          int lo = db;
-          for (int k = b; k < e; ++k) {
-            while (lo < de && zs_[lo] < zs_[k] - r) ++lo;
-            for (int l = lo; l < de && zs_[l] <= zs_[k] + r; ++l)
-              if (std::abs(xs_[l] - xs_[k]) <= r && std::abs(ys_[l] - ys_[k]) <= r) emit(items_[k], items_[l], f);
-          }
         }
       }
+    }
   }
+  template <class F>
+  void for_each_close_pair(double r, F&& f) const {
+    for_each_close_pair(r, 0, cells(), f);
+  }
+
+  int cells() const { return nx_ * ny_; }
+  // Cell bounds b[0] = 0 <= b[1] <= ... <= b[parts] = cells() cutting the drones into `parts`
+  // runs of consecutive cells with about n / parts drones each.
+  void split(int parts, std::vector<int>& bounds) const;
+  // The slots of cells [cbeg, cend) are begin(cbeg) .. begin(cend) - 1; slot k holds drone items()[k].
+  int begin(int c) const { return start_[c]; }
+  const std::vector<int>& items() const { return items_; }
+
 
  private:
   int cell_index(double v, double origin) const {

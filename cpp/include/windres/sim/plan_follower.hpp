@@ -15,6 +15,8 @@ class PlanFollower : public Controller {
                std::vector<PolynomialTrajectory> trajectories);
   std::string name() const override { return "plan"; }
   void command(const WorldState& world, std::vector<Command>& out) override;
+  bool independent() const override { return true; }
+  void command_one(double t, int drone, Command& out) const override;
   bool done(double t) const override { return t >= end_time_; }
   double plan_makespan() const { return end_time_; }
 

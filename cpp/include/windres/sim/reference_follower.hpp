@@ -14,6 +14,11 @@ class ReferenceFollower : public Controller {
   explicit ReferenceFollower(std::vector<SampledTrajectory> references);
   std::string name() const override { return "reference"; }
   void command(const WorldState& world, std::vector<Command>& out) override;
+  bool independent() const override { return true; }
+  void command_one(double t, int drone, Command& out) const override {
+    refs_[drone].sample(t, out.position, out.velocity, out.acceleration);
+    out.track_position = true;
+  }
   bool done(double t) const override { return t >= end_time_; }
 
  private:

@@ -34,6 +34,9 @@ struct SimConfig {
   bool record = true;
   double separation_radius = 0.5;  // m: pairs closer than this are examined for the metrics
   NeighborMode neighbors = NeighborMode::Auto;
+  // Threads that share each step (0: automatic, one per hardware thread for 64 drones or more).
+  // Results are identical for every thread count.
+  int threads = 0;
   // Disturbance rejection with the thrust reserve (docs/simulator.md): the drone's own motion
   // command stays within the profile's limits; on top, a first-order estimate (time constant
   // `rejection_time_constant`) of the external acceleration (wind, noise) is cancelled, saturated

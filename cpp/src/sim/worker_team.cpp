@@ -1,0 +1,106 @@
+#include "windres/sim/worker_team.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define WINDRES_CPU_RELAX() _mm_pause()
+#else
+#define WINDRES_CPU_RELAX() std::this_thread::yield()
+#endif
+
+namespace windres::sim {
+
+namespace {
+// How long a waiting thread spins before it yields or sleeps: longer than the serial part of a
+// step of a large swarm, short enough not to starve other processes when the machine is busy.
+constexpr auto kSpin = std::chrono::microseconds(50);
+
+// Spins until ready() or kSpin has passed (the clock is read every 64 pauses); true if ready.
+template <class Ready>
+bool spin_until(Ready&& ready) {
+  const auto start = std::chrono::steady_clock::now();
+  for (unsigned k = 1;; ++k) {
+    if (ready()) return true;
+    WINDRES_CPU_RELAX();
+    if ((k & 63) == 0 && std::chrono::steady_clock::now() - start > kSpin) return ready();
+  }
+}
+}  // namespace
+
+int WorkerTeam::choose(int requested, int n) {
+  if (requested < 0) throw std::invalid_argument("simulation config: threads must be >= 0, got " + std::to_string(requested));
+  if (requested > 0) return std::max(1, std::min(requested, std::max(1, n)));
+  if (n < 64) return 1;
+  const int hw = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(hw, 1, 8);
+}
+
+WorkerTeam::WorkerTeam(int size) : size_(std::max(1, size)) {
+  threads_.reserve(size_ - 1);
+  try {
+    for (int m = 1; m < size_; ++m) threads_.emplace_back([this, m] { worker(m); });
+  } catch (...) {
+    size_ = 1 + static_cast<int>(threads_.size());  // run with the threads that did start
+  }
+}
+
+WorkerTeam::~WorkerTeam() {
+  if (threads_.empty()) return;
+  stop_ = true;
+  generation_.fetch_add(1, std::memory_order_seq_cst);
+  generation_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+void WorkerTeam::call(int member) noexcept {
+  try {
+    fn_(ctx_, member);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    if (!error_) error_ = std::current_exception();
+  }
+}
+
+void WorkerTeam::run_erased(Erased fn, void* ctx) {
+  if (size_ == 1) {
+    fn(ctx, 0);
+    return;
+  }
+  fn_ = fn;
+  ctx_ = ctx;
+  pending_.store(size_ - 1, std::memory_order_relaxed);
+  generation_.fetch_add(1, std::memory_order_seq_cst);  // publishes fn_, ctx_ (release)
+  if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
+  call(0);
+  auto finished = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+  if (!spin_until(finished))
+    while (!finished()) std::this_thread::yield();  // a member was preempted: give it the core
+  if (error_) {
+    std::exception_ptr e;
+    std::swap(e, error_);
+    std::rethrow_exception(e);
+  }
+}
+
+void WorkerTeam::worker(int member) {
+  std::uint32_t seen = 0;
+  while (true) {
+    auto posted = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+    while (!spin_until(posted)) {
+      // Dekker with run_erased (all seq_cst): either it sees the sleeper, or we see the new job.
+      sleepers_.fetch_add(1, std::memory_order_seq_cst);
+      if (generation_.load(std::memory_order_seq_cst) == seen) generation_.wait(seen, std::memory_order_seq_cst);
+      sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+    }
+    seen = generation_.load(std::memory_order_acquire);
+    if (stop_) return;
+    call(member);
+    pending_.fetch_sub(1, std::memory_order_release);
+  }
+}
+
+}  // namespace windres::sim

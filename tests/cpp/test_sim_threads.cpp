@@ -1,0 +1,188 @@
+// Threads in the simulator: the worker team, and runs that do not depend on the thread count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "windres/sim/controllers.hpp"
+#include "windres/sim/reference_follower.hpp"
+#include "windres/sim/simulator.hpp"
+#include "windres/sim/worker_team.hpp"
+
+using namespace windres;
+using namespace windres::sim;
+
+namespace {
+
+DroneParams crazyflie() {
+  DroneParams d;
+  d.limits = MotionLimits{1.0, 0.5, 1.0, 0.5};
+  d.body_radius = 0.065;
+  d.body_height = 0.03;
+  d.wind_shape = VerticalSolid::cylinder(0.15, 0.6);  // the wind-buffer metric is exercised too
+  d.wind_growth_per_speed = 0.5;
+  return d;
+}
+
+void expect_same_run(const RunResult& a, const RunResult& b, const std::string& what) {
+  ASSERT_EQ(a.positions.size(), b.positions.size()) << what;
+  for (size_t k = 0; k < a.positions.size(); ++k) ASSERT_EQ(a.positions[k], b.positions[k]) << what << " at " << k;
+  for (size_t k = 0; k < a.velocities.size(); ++k) ASSERT_EQ(a.velocities[k], b.velocities[k]) << what << " at " << k;
+  ASSERT_EQ(a.collisions.size(), b.collisions.size()) << what;
+  for (size_t k = 0; k < a.collisions.size(); ++k) {
+    EXPECT_EQ(a.collisions[k].i, b.collisions[k].i) << what;
+    EXPECT_EQ(a.collisions[k].j, b.collisions[k].j) << what;
+    EXPECT_EQ(a.collisions[k].t_begin, b.collisions[k].t_begin) << what;
+    EXPECT_EQ(a.collisions[k].t_end, b.collisions[k].t_end) << what;
+    EXPECT_EQ(a.collisions[k].min_distance, b.collisions[k].min_distance) << what;
+  }
+  EXPECT_EQ(a.min_separation, b.min_separation) << what;
+  EXPECT_EQ(a.min_separation_i, b.min_separation_i) << what;
+  EXPECT_EQ(a.min_separation_j, b.min_separation_j) << what;
+  EXPECT_EQ(a.wind_time, b.wind_time) << what;
+  EXPECT_EQ(a.steps, b.steps) << what;
+}
+
+}  // namespace
+
+TEST(worker_team, EveryMemberRunsOncePerJob) {
+  for (int size : {1, 2, 3}) {
+    WorkerTeam team(size);
+    ASSERT_EQ(team.size(), size);
+    std::vector<long> counts(size, 0);
+    std::atomic<long> total{0};
+    auto job = [&](int m) {
+      ++counts[m];  // each member writes only its own entry
+      total.fetch_add(m + 1, std::memory_order_relaxed);
+    };
+    const int runs = size <= 2 ? 20000 : 2000;  // 3 members on a 2-core machine wait for the core
+    for (int r = 0; r < runs; ++r) team.run(job);
+    for (int m = 0; m < size; ++m) EXPECT_EQ(counts[m], runs) << "member " << m;
+    EXPECT_EQ(total.load(), static_cast<long>(runs) * size * (size + 1) / 2);
+  }
+}
+
+TEST(worker_team, WorkersThatSleptWakeUpForTheNextJob) {
+  WorkerTeam team(2);
+  std::vector<int> seen(2, 0);
+  auto job = [&](int m) { ++seen[m]; };
+  team.run(job);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // long past the spinning: asleep
+  team.run(job);
+  EXPECT_EQ(seen[0], 2);
+  EXPECT_EQ(seen[1], 2);
+}
+
+TEST(worker_team, AMembersExceptionReachesTheCaller) {
+  WorkerTeam team(2);
+  auto job = [](int m) {
+    if (m == 1) throw std::runtime_error("member one failed");
+  };
+  try {
+    team.run(job);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "member one failed");
+  }
+  int calls = 0;
+  auto fine = [&](int m) {
+    if (m == 0) ++calls;
+  };
+  team.run(fine);  // the team still works
+  EXPECT_EQ(calls, 1);
+}
+
+TEST(worker_team, ChoosesThreadsForTheSwarm) {
+  EXPECT_EQ(WorkerTeam::choose(0, 10), 1);  // automatic: a small swarm's step is too short to share
+  EXPECT_GE(WorkerTeam::choose(0, 500), 1);
+  EXPECT_LE(WorkerTeam::choose(0, 500), 8);
+  EXPECT_EQ(WorkerTeam::choose(3, 500), 3);
+  EXPECT_EQ(WorkerTeam::choose(4, 2), 2);  // never more members than drones
+  EXPECT_THROW(WorkerTeam::choose(-1, 10), std::invalid_argument);
+  SimConfig cfg;
+  cfg.threads = -2;
+  try {
+    cfg.check();
+    FAIL() << "accepted threads = -2";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+  }
+}
+
+// A swarm crossing a 3 m box (wind, noise, disturbance rejection, two scripted drones, and a
+// head-on pair that collides): identical for every thread count in both neighbour modes.
+TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 3.0);
+  const int n = 90;
+  std::vector<Eigen::Vector3d> a(n), b(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 2.0);
+    b[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 2.0);
+  }
+  a[0] = {0.0, 5.0, 1.0};  // 0 and 1 meet head-on at (1, 5, 1)
+  b[0] = {2.0, 5.0, 1.0};
+  a[1] = {2.0, 5.0, 1.0};
+  b[1] = {0.0, 5.0, 1.0};
+  std::vector<SampledTrajectory> refs;
+  for (int i = 0; i < n; ++i) {
+    std::vector<Eigen::Vector3d> s(301);
+    for (int k = 0; k <= 300; ++k) s[k] = a[i] + (b[i] - a[i]) * (k / 300.0);
+    refs.emplace_back(0.0, 0.01, s);
+  }
+  Scenario sc;
+  sc.drone = crazyflie();
+  sc.starts = a;
+  sc.goals = b;
+  sc.scripted.resize(n);
+  sc.scripted[5] = refs[5];
+  sc.scripted[17] = refs[17];
+  SimConfig cfg;
+  cfg.max_time = 3.0;
+  cfg.stop_when_done = false;
+  cfg.noise_std = 0.2;
+  cfg.seed = 3;
+  for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs}) {
+    cfg.neighbors = mode;
+    cfg.threads = 1;
+    ReferenceFollower f1(refs);
+    const RunResult one = simulate(sc, f1, cfg);
+    ASSERT_FALSE(one.collisions.empty());  // the scene does exercise the collision bookkeeping
+    double in_wind = 0.0;
+    for (double w : one.wind_time) in_wind += w;
+    ASSERT_GT(in_wind, 0.0);
+    for (int threads : {2, 3, 5}) {
+      cfg.threads = threads;
+      ReferenceFollower f(refs);
+      expect_same_run(one, simulate(sc, f, cfg),
+                      std::string(mode == NeighborMode::Grid ? "grid" : "all pairs") + ", " + std::to_string(threads) + " threads");
+    }
+  }
+}
+
+// Reactive controllers command the whole swarm on the calling thread; the rest is shared.
+TEST(sim_threads, ReactiveRunsDoNotDependOnTheThreadCount) {
+  std::vector<Eigen::Vector3d> s, g;
+  for (int k = 0; k < 6; ++k) {
+    s.emplace_back(0.0, 0.5 * k, 1.0);
+    g.emplace_back(2.0, 0.5 * (5 - k), 1.0);
+  }
+  Scenario sc;
+  sc.drone = crazyflie();
+  sc.starts = s;
+  sc.goals = g;
+  SimConfig cfg;
+  cfg.max_time = 30.0;
+  for (const std::string name : {"apf", "im"}) {
+    cfg.threads = 1;
+    auto c1 = make_reactive_controller(name, sc.drone, {});
+    const RunResult one = simulate(sc, *c1, cfg);
+    cfg.threads = 3;
+    auto c3 = make_reactive_controller(name, sc.drone, {});
+    expect_same_run(one, simulate(sc, *c3, cfg), name);
+  }
+}
