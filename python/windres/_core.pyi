@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__ = ['BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PolynomialTrajectory', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SimConfig', 'SimDrone', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WindReadings', 'compute_footprint', 'fit_wind_shape', 'optimize_by_goal_swapping', 'schedule_from_order', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+__all__ = ['BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PolynomialTrajectory', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SimConfig', 'SimDrone', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WindReadings', 'compute_footprint', 'fit_wind_shape', 'optimize_by_goal_swapping', 'schedule_from_order', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
 class BufferKind:
     """
     Members:
@@ -873,6 +873,14 @@ class SimConfig:
     @settle_time.setter
     def settle_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def threads(self) -> int:
+        """
+        threads that share each step (0: automatic)
+        """
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class SimDrone:
     """
     Physical data of a simulated drone (from a DroneProfile)
@@ -1155,6 +1163,10 @@ def sim_run_reactive(drone: SimDrone, controller: str, starts: typing.Annotated[
 def sim_run_references(drone: SimDrone, references: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt: typing.SupportsFloat | typing.SupportsIndex, scripted: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = [], config: SimConfig = ...) -> RunResult:
     """
     Every drone tracks its sampled reference (T, n, 3) (or replays it exactly where scripted[i])
+    """
+def sim_threads_for(threads: typing.SupportsInt | typing.SupportsIndex, drones: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    threads a simulation of `drones` drones uses when SimConfig.threads = `threads` (0: automatic)
     """
 def straight_line_durations(starts: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], goals: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], limits: MotionLimits) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
