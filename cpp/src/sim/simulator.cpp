@@ -11,6 +11,12 @@
 #include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/worker_team.hpp"
 
+#if defined(__GNUC__)
+#define WINDRES_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define WINDRES_ALWAYS_INLINE
+#endif
+
 namespace windres::sim {
 
 void SimConfig::check() const {
@@ -215,7 +221,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     auto& out = r.close;
     out.clear();
     const auto& q = r.p;
-    auto visit = [&](int i, int j) {
+    auto visit = [&](int i, int j) WINDRES_ALWAYS_INLINE {
       const Eigen::Vector3d d = q[j] - q[i];
       const double dist2 = d.squaredNorm();
       if (dist2 >= sep_r * sep_r) return;
@@ -291,7 +297,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         ulo = shape ? jlo.cwiseMin(slo) : jlo;
         uhi = shape ? jhi.cwiseMax(shi) : jhi;
       }
-      auto visit = [&](int slot) {
+      // Inlined into the grid's column loop (as a call it costs a fifth of the wind pass).
+      auto visit = [&](int slot) WINDRES_ALWAYS_INLINE {
         const int i = drone_at[slot];
         if (i == j) return;
         const Eigen::Vector3d d = q[i] - q[j];

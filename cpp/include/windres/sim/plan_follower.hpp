@@ -9,7 +9,7 @@
 
 namespace windres::sim {
 
-class PlanFollower : public Controller {
+class PlanFollower final : public Controller {
  public:
   PlanFollower(std::vector<Eigen::Vector3d> starts, std::vector<double> start_times,
                std::vector<PolynomialTrajectory> trajectories);

@@ -9,7 +9,7 @@
 
 namespace windres::sim {
 
-class ReferenceFollower : public Controller {
+class ReferenceFollower final : public Controller {
  public:
   explicit ReferenceFollower(std::vector<SampledTrajectory> references);
   std::string name() const override { return "reference"; }
