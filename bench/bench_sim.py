@@ -1,6 +1,6 @@
-"""Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 1000
-drones: the column grid with automatic threads and with one thread, and the all-pairs reference
-(one thread), measured in the same run, taking turns; then a check of how much the machine's two
+"""Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 300, 1000
+drones: the column grid with one thread and with the machine's threads, and the all-pairs
+reference (one thread), measured in the same run, taking turns; then a check of how much the machine's two
 cores slow each other when both are busy (which bounds what threads can gain).
 
 Scenes (constant density), all drones flying a straight line 1.5 m sideways and 0.3 m up at the
@@ -94,26 +94,29 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="shorter runs")
     ap.add_argument("--scene", choices=("lattice", "show", "both"), default="both")
     args = ap.parse_args()
-    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 4), (1000, 1.0, 0.2, 2)]
+    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 6), (300, 3.0, 0.5, 4), (1000, 1.0, 0.2, 3)]
     if args.quick:
-        cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 2), (1000, 0.3, 0.1, 1)]
-    auto = _core.sim_threads_for(0, 1000)
-    print(f"simulated seconds per wall-clock second of the simulation loop, wind on, best of the repeats; grid: column")
-    print(f"grid neighbours, pairs: all-pairs reference; threads: 1, or automatic ({auto} on this machine from 64 drones)")
-    print(f"{'scene':>8} {'n':>5} {'grid auto':>10} {'grid 1':>8} {'pairs 1':>8} {'auto/1':>7} {'grid/pairs':>11} {'max |diff| m':>13}")
+        cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 2), (300, 0.5, 0.2, 1), (1000, 0.3, 0.1, 1)]
+    many = _core.sim_threads_for(0, 100000)  # what automatic gives a large swarm: the hardware threads, up to 8
+    share_from = next((n for n in range(1, 100000) if _core.sim_threads_for(0, n) > 1), None)
+    print("simulated seconds per wall-clock second of the simulation loop, wind on, best of the repeats; grid: column")
+    print(f"grid neighbours with 1 thread and with {many} (the automatic setting uses {many} from "
+          f"{share_from} drones on, 1 below); pairs: the all-pairs reference, 1 thread")
+    print(f"{'scene':>8} {'n':>5} {'grid 1':>8} {f'grid {many}':>8} {'pairs 1':>8} {f'{many}/1':>7} {'grid/pairs':>11} {'max |diff| m':>13}")
     scenes = ("lattice", "show") if args.scene == "both" else (args.scene,)
     for scene, (n, sim_s, ref_s, repeats) in [(sc, c) for sc in scenes for c in cases]:
         refs = references(n, sim_s, scene=scene)
-        best = measure(refs, {"auto": (sim_s, "grid", 0), "one": (sim_s, "grid", 1), "pairs": (ref_s, "all_pairs", 1)}, repeats)
+        best = measure(refs, {"one": (sim_s, "grid", 1), "many": (sim_s, "grid", many), "pairs": (ref_s, "all_pairs", 1)},
+                       repeats)
         # every configuration gives the same trajectories (compare the common prefix)
         ref = np.asarray(best["one"][1].positions)
         diff = 0.0
-        for name in ("auto", "pairs"):
+        for name in ("many", "pairs"):
             other = np.asarray(best[name][1].positions)
             k = min(len(ref), len(other))
             diff = max(diff, float(np.abs(ref[:k] - other[:k]).max()))
-        ga, g1, p1 = best["auto"][0], best["one"][0], best["pairs"][0]
-        print(f"{scene:>8} {n:>5} {ga:>10.0f} {g1:>8.0f} {p1:>8.0f} {ga / g1:>6.2f}x {g1 / p1:>10.1f}x {diff:>13.1e}")
+        g1, gm, p1 = best["one"][0], best["many"][0], best["pairs"][0]
+        print(f"{scene:>8} {n:>5} {g1:>8.0f} {gm:>8.0f} {p1:>8.0f} {gm / g1:>6.2f}x {g1 / p1:>10.1f}x {diff:>13.1e}")
     print("target: >= 1000 simulated seconds per wall second at n = 100 (grid, wind on)")
     machine_check(2.0 if args.quick else 5.0, 3 if args.quick else 8)
 

@@ -98,6 +98,7 @@ TEST(worker_team, AMembersExceptionReachesTheCaller) {
 
 TEST(worker_team, ChoosesThreadsForTheSwarm) {
   EXPECT_EQ(WorkerTeam::choose(0, 10), 1);  // automatic: a small swarm's step is too short to share
+  EXPECT_EQ(WorkerTeam::choose(0, WorkerTeam::kShareFrom - 1), 1);
   EXPECT_GE(WorkerTeam::choose(0, 500), 1);
   EXPECT_LE(WorkerTeam::choose(0, 500), 8);
   EXPECT_EQ(WorkerTeam::choose(3, 500), 3);

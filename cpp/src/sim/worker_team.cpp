@@ -34,7 +34,7 @@ bool spin_until(Ready&& ready) {
 int WorkerTeam::choose(int requested, int n) {
   if (requested < 0) throw std::invalid_argument("simulation config: threads must be >= 0, got " + std::to_string(requested));
   if (requested > 0) return std::max(1, std::min(requested, std::max(1, n)));
-  if (n < 64) return 1;
+  if (n < kShareFrom) return 1;
   const int hw = static_cast<int>(std::thread::hardware_concurrency());
   return std::clamp(hw, 1, 8);
 }

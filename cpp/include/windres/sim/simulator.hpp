@@ -34,7 +34,7 @@ struct SimConfig {
   bool record = true;
   double separation_radius = 0.5;  // m: pairs closer than this are examined for the metrics
   NeighborMode neighbors = NeighborMode::Auto;
-  // Threads that share each step (0: automatic, one per hardware thread for 64 drones or more).
+  // Threads that share each step (0: automatic, one per hardware thread for 200 drones or more).
   // Results are identical for every thread count.
   int threads = 0;
   // Disturbance rejection with the thrust reserve (docs/simulator.md): the drone's own motion

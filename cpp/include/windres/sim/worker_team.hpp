@@ -29,8 +29,10 @@ class WorkerTeam {
   }
 
   // Threads for a simulation of n drones with `requested` threads (0: automatic, one per hardware
-  // thread up to 8, and 1 below 64 drones, where a step is too short to share).
+  // thread up to 8 from kShareFrom drones on, 1 below, where sharing a step did not pay in
+  // bench/bench_sim.py; explicit counts are capped at n).
   static int choose(int requested, int n);
+  static constexpr int kShareFrom = 200;
 
  private:
   using Erased = void (*)(void*, int);
