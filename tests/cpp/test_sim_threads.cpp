@@ -1,6 +1,7 @@
 // Threads in the simulator: the worker team, and runs that do not depend on the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <thread>
 
 #include "windres/sim/controllers.hpp"
+#include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
 #include "windres/sim/worker_team.hpp"
@@ -111,6 +113,59 @@ TEST(worker_team, ChoosesThreadsForTheSwarm) {
     FAIL() << "accepted threads = -2";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+  }
+}
+
+// The members' cell ranges cut the drones, the box queries and the close pairs into disjoint parts
+// that together give the whole.
+TEST(sim_threads, GridSplitPartitionsDronesBoxesAndPairs) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 4.0);
+  std::vector<Eigen::Vector3d> pts(300);
+  for (auto& p : pts) p = Eigen::Vector3d(U(rng), U(rng), U(rng) / 2.0);
+  ColumnGrid g;
+  g.build(pts, 0.5);
+  for (int parts : {1, 2, 3, 7}) {
+    std::vector<int> bounds;
+    g.split(parts, bounds);
+    ASSERT_EQ(bounds.size(), static_cast<size_t>(parts + 1));
+    EXPECT_EQ(bounds.front(), 0);
+    EXPECT_EQ(bounds.back(), g.cells());
+    std::vector<int> owner(pts.size(), -1);
+    for (int m = 0; m < parts; ++m) {
+      ASSERT_LE(bounds[m], bounds[m + 1]);
+      const int share = g.begin(bounds[m + 1]) - g.begin(bounds[m]);
+      EXPECT_LE(std::abs(share - static_cast<int>(pts.size()) / parts), 40) << parts << " parts, member " << m;
+      for (int k = g.begin(bounds[m]); k < g.begin(bounds[m + 1]); ++k) {
+        ASSERT_EQ(owner[g.items()[k]], -1);
+        owner[g.items()[k]] = m;
+      }
+    }
+    for (int o : owner) ASSERT_GE(o, 0);
+    for (int q = 0; q < 20; ++q) {
+      const double x = U(rng), y = U(rng), z = U(rng) / 2.0;
+      std::vector<int> whole, parts_seen;
+      g.for_each_in_box(x - 0.8, x + 0.8, y - 0.3, y + 0.3, z - 1.0, z + 0.2, [&](int i) { whole.push_back(i); });
+      for (int m = 0; m < parts; ++m)
+        g.for_each_slot_in_box(x - 0.8, x + 0.8, y - 0.3, y + 0.3, z - 1.0, z + 0.2, bounds[m], bounds[m + 1], [&](int k) {
+          EXPECT_EQ(owner[g.items()[k]], m);
+          parts_seen.push_back(g.items()[k]);
+        });
+      std::sort(whole.begin(), whole.end());
+      std::sort(parts_seen.begin(), parts_seen.end());
+      EXPECT_EQ(whole, parts_seen);
+    }
+    std::vector<std::pair<int, int>> whole, parts_seen;
+    g.for_each_close_pair(0.4, 0, g.cells(), [&](int i, int j) { whole.emplace_back(i, j); });
+    for (int m = 0; m < parts; ++m)
+      g.for_each_close_pair(0.4, bounds[m], bounds[m + 1], [&](int i, int j) { parts_seen.emplace_back(i, j); });
+    std::sort(whole.begin(), whole.end());
+    std::sort(parts_seen.begin(), parts_seen.end());
+    EXPECT_EQ(whole, parts_seen);
+    size_t expected = 0;  // and the whole is every pair within 0.4 per coordinate
+    for (size_t i = 0; i < pts.size(); ++i)
+      for (size_t j = i + 1; j < pts.size(); ++j) expected += ((pts[i] - pts[j]).cwiseAbs().maxCoeff() <= 0.4);
+    EXPECT_EQ(whole.size(), expected);
   }
 }
 

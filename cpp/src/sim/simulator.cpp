@@ -133,7 +133,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair triangle), and hands
   // its drones' next states to the others through an outbox. A member thus reads only its own
   // memory plus the others' outboxes, front to back: state written on one core and read at random
-  // on another costs a cache-line transfer per drone (~100 ns on a VM), more than the step itself.
+  // on another costs a cache-line transfer per drone (150-220 ns here: bench/bench_worker_team.cpp).
   // Every drone sums its sources in index order and every pair is seen once, so the result does
   // not depend on the number of threads.
   WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
@@ -166,7 +166,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::vector<Command> cmds(n);
   for (int i = 0; i < n; ++i) cmds[i].position = p[i];
 
-  // The next states handed over by every member (slot order), double-buffered by step parity.
+  // Copies every member's hand-overs of one parity (the outboxes alternate between steps, so one
+  // is read while the next is written) into replica r, and sets the scripted drones at time t.
   auto apply_outboxes = [&](Replica& r, int parity, double t) {
     for (const Replica& q : replicas)
       for (const Handoff& h : q.outbox[parity]) {

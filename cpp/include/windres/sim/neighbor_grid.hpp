@@ -76,10 +76,6 @@ class ColumnGrid {
       }
     }
   }
-  template <class F>
-  void for_each_close_pair(double r, F&& f) const {
-    for_each_close_pair(r, 0, cells(), f);
-  }
 
   int cells() const { return nx_ * ny_; }
   // Cell bounds b[0] = 0 <= b[1] <= ... <= b[parts] = cells() cutting the drones into `parts`
@@ -88,7 +84,6 @@ class ColumnGrid {
   // The slots of cells [cbeg, cend) are begin(cbeg) .. begin(cend) - 1; slot k holds drone items()[k].
   int begin(int c) const { return start_[c]; }
   const std::vector<int>& items() const { return items_; }
-
 
  private:
   int cell_index(double v, double origin) const {

@@ -41,7 +41,7 @@ class WorkerTeam {
   void call(int member) noexcept;
 
   // Written by the caller, read by the members (one cache line), and written by the members, read
-  // by the caller (another): a line that crosses between cores costs ~100 ns on a VM.
+  // by the caller (another): a line that crosses between cores costs 150-220 ns here.
   alignas(64) std::atomic<std::uint32_t> generation_{0};  // bumped once per job; 32 bits: a futex word
   bool stop_ = false;  // written before the last generation bump
   Erased fn_ = nullptr;
