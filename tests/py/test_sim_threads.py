@@ -1,8 +1,11 @@
 """Threads in the simulator through the Python API: the same run for every thread count (with the
 profile's wind shape, so the wind-buffer metric too), and bad thread counts refused by name."""
+import copy
+
 import numpy as np
 import pytest
 
+import windres
 from windres import sim
 from windres.errors import InputError
 
@@ -26,6 +29,24 @@ def test_run_is_the_same_for_every_thread_count(controller):
         np.testing.assert_array_equal(other.wind_time, runs[0].wind_time)
         assert other.collisions == runs[0].collisions
         assert other.min_separation == runs[0].min_separation
+
+
+def test_plan_follower_run_is_the_same_for_every_thread_count():
+    from windres.formations import demo_scenario
+
+    starts, goals, arena = demo_scenario()
+    timed = windres.plan(windres.Problem(starts, goals, profile="crazyflie21", arena=arena), assign="identity")
+    naive = copy.deepcopy(timed)
+    naive.start_times[:] = 0.0  # all at once: close passes to book
+    for p in (timed, naive):
+        one = sim.simulate(p, wind=True, noise_std=0.05, seed=1, threads=1)
+        for t in (2, 4):
+            other = sim.simulate(p, wind=True, noise_std=0.05, seed=1, threads=t)
+            np.testing.assert_array_equal(other.positions, one.positions)
+            np.testing.assert_array_equal(other.wind_time, one.wind_time)
+            assert other.collisions == one.collisions
+            assert other.min_separation == one.min_separation
+    assert one.min_separation < 0.3  # the naive plan did bring drones close
 
 
 def test_fly_references_uses_the_process_default_threads():
