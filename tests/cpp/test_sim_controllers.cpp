@@ -8,20 +8,13 @@
 #include "windres/sim/controllers.hpp"
 #include "windres/sim/intersection_manager.hpp"
 #include "windres/sim/simulator.hpp"
+#include "sim_fixtures.hpp"
 
 using namespace windres;
 using namespace windres::sim;
 
 namespace {
-DroneParams crazyflie() {
-  DroneParams d;
-  d.limits = MotionLimits{1.0, 0.5, 1.0, 0.5};
-  d.body_radius = 0.065;
-  d.body_height = 0.03;
-  d.safety_radius = 0.1;
-  d.safety_height = 0.12;
-  return d;
-}
+using fixtures::crazyflie;
 
 RunResult run(const std::string& name, std::vector<Eigen::Vector3d> starts, std::vector<Eigen::Vector3d> goals,
               std::map<std::string, double> options = {}) {

@@ -10,19 +10,14 @@
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
 #include "windres/sim/tracking_controller.hpp"
+#include "sim_fixtures.hpp"
 
 using namespace windres;
 using namespace windres::sim;
 
 namespace {
 
-DroneParams crazyflie() {
-  DroneParams d;  // defaults are the Crazyflie 2.1 rotor data
-  d.limits = MotionLimits{1.0, 0.5, 1.0, 0.5};
-  d.body_radius = 0.065;
-  d.body_height = 0.03;
-  return d;
-}
+using fixtures::crazyflie;
 
 std::vector<SampledTrajectory> hold(const std::vector<Eigen::Vector3d>& pts, int samples, double dt) {
   std::vector<SampledTrajectory> out;
@@ -190,20 +185,9 @@ TEST(sim_physics, DroneBelowSinksDroneAboveDoesNot) {
 }
 
 TEST(sim_physics, GridAndAllPairsGiveTheSameRun) {
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> U(0.0, 3.0);
-  const int n = 60;
-  std::vector<Eigen::Vector3d> a(n), b(n);
-  for (int i = 0; i < n; ++i) {
-    a[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 3.0);
-    b[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 3.0);
-  }
-  std::vector<SampledTrajectory> refs;
-  for (int i = 0; i < n; ++i) {
-    std::vector<Eigen::Vector3d> s(301);
-    for (int k = 0; k <= 300; ++k) s[k] = a[i] + (b[i] - a[i]) * (k / 300.0);
-    refs.emplace_back(0.0, 0.01, s);
-  }
+  std::vector<Eigen::Vector3d> a, b;
+  fixtures::random_endpoints(60, 4, 3.0, 0.5, 1.0, a, b);
+  const std::vector<SampledTrajectory> refs = fixtures::straight_lines(a, b);
   Scenario sc;
   sc.drone = crazyflie();
   sc.starts = a;

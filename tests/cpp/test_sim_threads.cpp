@@ -14,6 +14,7 @@
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
 #include "windres/sim/worker_team.hpp"
+#include "sim_fixtures.hpp"
 
 using namespace windres;
 using namespace windres::sim;
@@ -21,10 +22,7 @@ using namespace windres::sim;
 namespace {
 
 DroneParams crazyflie() {
-  DroneParams d;
-  d.limits = MotionLimits{1.0, 0.5, 1.0, 0.5};
-  d.body_radius = 0.065;
-  d.body_height = 0.03;
+  DroneParams d = fixtures::crazyflie();
   d.wind_shape = VerticalSolid::cylinder(0.15, 0.6);  // the wind-buffer metric is exercised too
   d.wind_growth_per_speed = 0.5;
   return d;
@@ -172,24 +170,14 @@ TEST(sim_threads, GridSplitPartitionsDronesBoxesAndPairs) {
 // A swarm crossing a 3 m box (wind, noise, disturbance rejection, two scripted drones, and a
 // head-on pair that collides): identical for every thread count in both neighbour modes.
 TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(0.0, 3.0);
   const int n = 90;
-  std::vector<Eigen::Vector3d> a(n), b(n);
-  for (int i = 0; i < n; ++i) {
-    a[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 2.0);
-    b[i] = Eigen::Vector3d(U(rng), U(rng), 0.5 + U(rng) / 2.0);
-  }
+  std::vector<Eigen::Vector3d> a, b;
+  fixtures::random_endpoints(n, 11, 3.0, 0.5, 1.5, a, b);
   a[0] = {0.0, 5.0, 1.0};  // 0 and 1 meet head-on at (1, 5, 1)
   b[0] = {2.0, 5.0, 1.0};
   a[1] = {2.0, 5.0, 1.0};
   b[1] = {0.0, 5.0, 1.0};
-  std::vector<SampledTrajectory> refs;
-  for (int i = 0; i < n; ++i) {
-    std::vector<Eigen::Vector3d> s(301);
-    for (int k = 0; k <= 300; ++k) s[k] = a[i] + (b[i] - a[i]) * (k / 300.0);
-    refs.emplace_back(0.0, 0.01, s);
-  }
+  const std::vector<SampledTrajectory> refs = fixtures::straight_lines(a, b);
   Scenario sc;
   sc.drone = crazyflie();
   sc.starts = a;

@@ -1,0 +1,47 @@
+#pragma once
+// Shared fixtures for the simulator's C++ tests: a Crazyflie-like point mass, and random straight
+// flights sampled at 100 Hz.
+#include <random>
+#include <vector>
+
+#include "windres/sim/drone_params.hpp"
+#include "windres/sim/sampled_trajectory.hpp"
+
+namespace windres::sim::fixtures {
+
+inline DroneParams crazyflie() {
+  DroneParams d;  // defaults are the Crazyflie 2.1 rotor data
+  d.limits = MotionLimits{1.0, 0.5, 1.0, 0.5};
+  d.body_radius = 0.065;
+  d.body_height = 0.03;
+  d.safety_radius = 0.1;
+  d.safety_height = 0.12;
+  return d;
+}
+
+// n start and goal points uniformly in [0, side]^2 x [z0, z0 + height] (a, then b, per drone).
+inline void random_endpoints(int n, unsigned seed, double side, double z0, double height,
+                             std::vector<Eigen::Vector3d>& a, std::vector<Eigen::Vector3d>& b) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, side);
+  a.resize(n);
+  b.resize(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = Eigen::Vector3d(U(rng), U(rng), z0 + U(rng) / side * height);
+    b[i] = Eigen::Vector3d(U(rng), U(rng), z0 + U(rng) / side * height);
+  }
+}
+
+// Drone i flies from a[i] to b[i] at constant speed in (samples - 1) steps of 10 ms.
+inline std::vector<SampledTrajectory> straight_lines(const std::vector<Eigen::Vector3d>& a,
+                                                     const std::vector<Eigen::Vector3d>& b, int samples = 301) {
+  std::vector<SampledTrajectory> refs;
+  for (size_t i = 0; i < a.size(); ++i) {
+    std::vector<Eigen::Vector3d> s(samples);
+    for (int k = 0; k < samples; ++k) s[k] = a[i] + (b[i] - a[i]) * (k / static_cast<double>(samples - 1));
+    refs.emplace_back(0.0, 0.01, s);
+  }
+  return refs;
+}
+
+}  // namespace windres::sim::fixtures
