@@ -1,7 +1,7 @@
-"""Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 300, 1000
-drones: the column grid with one thread and with the machine's threads, and the all-pairs
-reference (one thread), measured in the same run, taking turns; then a check of how much the machine's two
-cores slow each other when both are busy (which bounds what threads can gain).
+"""Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 300,
+1000 drones: the column grid with one thread and with the machine's threads, and the all-pairs
+reference (one thread), measured in the same run, taking turns; then a check of how much the
+machine's two cores slow each other when both are busy (which bounds what threads can gain).
 
 Scenes (constant density), all drones flying a straight line 1.5 m sideways and 0.3 m up at the
 same time (sampled references, 100 Hz), trajectories recorded every step as in a normal run:
@@ -15,7 +15,6 @@ same time (sampled references, 100 Hz), trajectories recorded every step as in a
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
