@@ -714,6 +714,11 @@ class RunResult:
     def n(self) -> int:
         ...
     @property
+    def neighbor_builds(self) -> int:
+        """
+        steps that rebuilt the neighbour grid and candidate lists (grid mode; the lists are reused while the skin lasts)
+        """
+    @property
     def positions(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
     @property
@@ -824,6 +829,12 @@ class SimConfig:
         ...
     @max_time.setter
     def max_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def neighbor_skin(self) -> float:
+        ...
+    @neighbor_skin.setter
+    def neighbor_skin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def noise_std(self) -> float:

@@ -213,6 +213,111 @@ TEST(sim_physics, GridAndAllPairsGiveTheSameRun) {
   EXPECT_GT(moved, 1e-3);
 }
 
+// The grid's candidate lists are reused while the skin lasts. Stacked drones that zig-zag
+// (the reference reverses every 0.4 s, so velocities and the trailing wakes swing hard) must get
+// exactly the all-pairs run, and the lists must be rebuilt as they swing but not every step.
+TEST(sim_physics, ReusedNeighbourListsMissNothing) {
+  const int n = 48;
+  std::vector<SampledTrajectory> refs;
+  std::vector<Eigen::Vector3d> starts, goals;
+  for (int i = 0; i < n; ++i) {
+    // a row of six columns 0.5 m apart, eight drones per column 0.35 m apart: everybody sits in
+    // the jets above, and the far wakes (trailing up to seconds behind) swing into the next columns
+    const Eigen::Vector3d base(0.5 * (i / 8), 0.0, 0.6 + 0.35 * (i % 8));
+    const Eigen::Vector3d swing = (i % 2 ? 1.0 : -1.0) * Eigen::Vector3d(0.38, 0.1, 0.0);
+    std::vector<Eigen::Vector3d> s(301);
+    for (int k = 0; k < 301; ++k) {
+      const double phase = std::fmod(k * 0.01, 0.8) / 0.4;  // 0..2
+      s[k] = base + swing * (phase < 1.0 ? phase : 2.0 - phase);
+    }
+    refs.emplace_back(0.0, 0.01, s);
+    starts.push_back(s.front());
+    goals.push_back(s.back());
+  }
+  Scenario sc;
+  sc.drone = crazyflie();
+  sc.drone.wind_shape = VerticalSolid::cylinder(0.12, 0.9);  // grows with speed: its box swings too
+  sc.drone.wind_growth_per_speed = 0.8;
+  sc.starts = starts;
+  sc.goals = goals;
+  SimConfig cfg;
+  cfg.max_time = 3.0;
+  cfg.stop_when_done = false;
+  cfg.neighbors = NeighborMode::Grid;
+  ReferenceFollower f1(refs), f2(refs);
+  const RunResult g = simulate(sc, f1, cfg);
+  double in_wind = 0.0;
+  for (double w : g.wind_time) in_wind += w;
+  EXPECT_GT(in_wind, 1.0);
+  cfg.neighbors = NeighborMode::AllPairs;
+  const RunResult p = simulate(sc, f2, cfg);
+  auto expect_same = [&](const RunResult& a, const std::string& what) {
+    ASSERT_EQ(a.positions.size(), p.positions.size()) << what;
+    for (size_t k = 0; k < a.positions.size(); ++k) ASSERT_EQ(a.positions[k], p.positions[k]) << what << ", value " << k;
+    ASSERT_EQ(a.collisions.size(), p.collisions.size()) << what;
+    EXPECT_EQ(a.min_separation, p.min_separation) << what;
+    EXPECT_EQ(a.wind_time, p.wind_time) << what;
+  };
+  expect_same(g, "skin 0.1 m");
+  EXPECT_GT(g.neighbor_builds, 10);
+  EXPECT_LT(g.neighbor_builds, g.steps + 1);
+  EXPECT_EQ(p.neighbor_builds, 0);
+  // A wide skin: rebuilds come from the swinging wakes, not from the distance flown.
+  cfg.neighbors = NeighborMode::Grid;
+  cfg.neighbor_skin = 1.0;
+  ReferenceFollower f4(refs);
+  const RunResult wide = simulate(sc, f4, cfg);
+  expect_same(wide, "skin 1 m");
+  EXPECT_LT(wide.neighbor_builds, g.neighbor_builds);
+  cfg.neighbor_skin = 0.1;
+
+  // Hovering in each other's jets: the lists last for many steps (the drones only sink a little).
+  Scenario still = sc;
+  still.scripted.clear();
+  std::vector<SampledTrajectory> hold;
+  for (const auto& s : starts) hold.emplace_back(0.0, 0.01, std::vector<Eigen::Vector3d>{s});
+  cfg.neighbors = NeighborMode::Grid;
+  ReferenceFollower f3(hold);
+  const RunResult h = simulate(still, f3, cfg);
+  EXPECT_LT(h.neighbor_builds, h.steps / 4);
+}
+
+// Scripted sources that shake on the spot (1 cm, at 0.5 m/s): their wakes swing a metre from side
+// to side while nobody moves, so only the velocity part of the skin rule keeps the lists complete.
+TEST(sim_physics, SwingingWakesRebuildTheLists) {
+  std::vector<Eigen::Vector3d> starts;
+  std::vector<SampledTrajectory> scripted;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<Eigen::Vector3d> s(301);
+    for (int t = 0; t < 301; ++t) s[t] = Eigen::Vector3d(1.0 * k + (t / 2 % 2 ? 0.01 : 0.0), 0.0, 3.2);
+    starts.push_back(s.front());
+    scripted.emplace_back(0.0, 0.01, s);
+  }
+  for (double x = -1.0; x <= 3.01; x += 0.25)
+    for (double z = 0.8; z <= 2.01; z += 0.4) {
+      starts.emplace_back(x, 0.0, z);
+      scripted.emplace_back();
+    }
+  Scenario sc;
+  sc.drone = crazyflie();
+  sc.starts = starts;
+  sc.goals = starts;
+  sc.scripted = scripted;
+  std::vector<SampledTrajectory> hold;
+  for (const auto& s : starts) hold.emplace_back(0.0, 0.01, std::vector<Eigen::Vector3d>{s});
+  SimConfig cfg;
+  cfg.max_time = 3.0;
+  cfg.stop_when_done = false;
+  cfg.neighbors = NeighborMode::AllPairs;
+  ReferenceFollower f1(hold), f2(hold);
+  const RunResult p = simulate(sc, f1, cfg);
+  cfg.neighbors = NeighborMode::Grid;
+  const RunResult g = simulate(sc, f2, cfg);
+  ASSERT_EQ(g.positions.size(), p.positions.size());
+  for (size_t k = 0; k < g.positions.size(); ++k) ASSERT_EQ(g.positions[k], p.positions[k]) << "value " << k;
+  EXPECT_GT(g.neighbor_builds, 50);  // the swings, not the (tiny) motion, trigger the rebuilds
+}
+
 TEST(sim_physics, BadInputNamesTheDrone) {
   Scenario sc;
   sc.drone = crazyflie();

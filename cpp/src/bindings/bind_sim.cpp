@@ -174,6 +174,7 @@ void bind_sim(py::module_& m) {
       .def_readwrite("record", &sim::SimConfig::record)
       .def_readwrite("separation_radius", &sim::SimConfig::separation_radius)
       .def_readwrite("neighbors", &sim::SimConfig::neighbors)
+      .def_readwrite("neighbor_skin", &sim::SimConfig::neighbor_skin)
       .def_readwrite("threads", &sim::SimConfig::threads, "threads that share each step (0: automatic)")
       .def_readwrite("rejection_time_constant", &sim::SimConfig::rejection_time_constant)
       .def_readwrite("rejection_reserve_horizontal", &sim::SimConfig::rejection_reserve_horizontal)
@@ -195,6 +196,8 @@ void bind_sim(py::module_& m) {
       .def_readonly("end_time", &sim::RunResult::end_time)
       .def_readonly("steps", &sim::RunResult::steps)
       .def_readonly("wall_seconds", &sim::RunResult::wall_seconds)
+      .def_readonly("neighbor_builds", &sim::RunResult::neighbor_builds,
+                    "steps that rebuilt the neighbour grid and candidate lists (grid mode; the lists are reused while the skin lasts)")
       .def_property_readonly("collisions",
                              [](const sim::RunResult& r) {
                                py::list out;

@@ -34,6 +34,8 @@ void SimConfig::check() const {
   if (!(settle_time >= 0.0) || !(record_interval >= 0.0) || !(deadlock_distance >= 0.0))
     throw std::invalid_argument("simulation config: settle_time, record_interval and deadlock_distance must be >= 0");
   positive(rejection_time_constant, "rejection_time_constant");
+  if (!(neighbor_skin >= 0.0) || !std::isfinite(neighbor_skin))
+    throw std::invalid_argument("simulation config: neighbor_skin must be finite and >= 0, got " + std::to_string(neighbor_skin));
   if (threads < 0) throw std::invalid_argument("simulation config: threads must be >= 0 (0: automatic), got " + std::to_string(threads));
   if (!(rejection_reserve_horizontal >= 0.0) || !(rejection_reserve_vertical >= 0.0))
     throw std::invalid_argument("simulation config: rejection reserves must be >= 0");
@@ -57,6 +59,9 @@ void Scenario::check() const {
 namespace {
 
 static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "frames are copied as blocks of doubles");
+
+// Keeps rounding in the skin's distance bounds on the safe side (m).
+constexpr double kSkinSlack = 1e-9;
 
 inline std::uint64_t pair_key(int i, int j) { return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j); }
 
@@ -89,6 +94,11 @@ struct alignas(64) Replica {
   std::vector<char> in_wind;         // by slot
   std::vector<ClosePair> close;
   std::vector<Handoff> outbox[2];
+  // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up: for source j
+  // the slots it may reach, wind_slots[wind_begin[j] .. wind_begin[j + 1]), and the pairs that may
+  // come closer than the separation radius.
+  std::vector<int> wind_begin, wind_slots;
+  std::vector<std::pair<int, int>> near_pairs;
 };
 
 }  // namespace
@@ -125,7 +135,18 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const double shape_zlo = shape ? drone.wind_shape.z_min() : 0.0, shape_zhi = shape ? drone.wind_shape.z_max() : 0.0;
   const double collide_r = 2.0 * drone.body_radius, collide_h = drone.body_height;
   const double sep_r = std::max(cfg.separation_radius, std::max(collide_r, collide_h));
-  const double cell = std::max(sep_r, cfg.wind ? model.reach_radius_hover() : 0.0);
+  // Grid mode keeps candidate lists (Verlet lists) built with a skin: every pair that can come
+  // within reach before any drone has moved, or any source's velocity has changed, by more than
+  // the skin allows (see `skin_used`), so the grid and the lists are rebuilt only every few steps.
+  const double skin = use_grid ? cfg.neighbor_skin : 0.0;
+  const double cell = std::max(sep_r + skin, cfg.wind ? model.reach_radius_hover() : 0.0);
+  // How far the reach boxes can shift per unit of velocity change: a jet's wake trails v tau
+  // behind (horizontal velocity, tau <= the largest lag), and the wind shape scales with
+  // 1 + growth |v| (by at most its extent times growth times |dv|).
+  double wake_lag = 0.0, shape_growth = 0.0;
+  if (cfg.wind)
+    for (int k = 0; k < DownwashModel::kSlabs; ++k) wake_lag = std::max(wake_lag, model.slab(k).lag_max);
+  if (shape) shape_growth = drone.wind_growth_per_speed * std::max({shape_r, std::abs(shape_zlo), std::abs(shape_zhi)});
 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
   // its own neighbour grid (built from identical data, so identical), owns the drones of the grid
@@ -183,7 +204,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   auto partition = [&](Replica& r) {
     if (use_grid) {
-      r.grid.build(r.p, cell);
+      r.grid.build(r.p, cell);  // positions as of this build: the reference of the skin
       r.grid.split(members, r.bounds);
       for (int m = 0; m <= members; ++m) r.slots[m] = r.grid.begin(r.bounds[m]);
       r.drone_of = &r.grid.items();
@@ -215,6 +236,62 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::normal_distribution<double> normal(0.0, 1.0);
   std::unordered_map<std::uint64_t, OpenCollision> open;
 
+  // The boxes, relative to source j, outside which it neither pushes nor has in its wind buffer:
+  // the jet's slab boxes (tighter than one box: the far wake trails far behind a moving drone,
+  // the near jet does not; outside them the jet is slower than the cutoff, where air_velocity is
+  // exactly zero), the scaled wind shape's box, and their union.
+  struct SourceReach {
+    Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
+    Eigen::Vector3d slo, shi, ulo, uhi;
+    double speed;
+  };
+  auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s) WINDRES_ALWAYS_INLINE {
+    s.speed = shape ? uj.norm() : 0.0;
+    s.slo = s.shi = Eigen::Vector3d::Zero();
+    if (shape) {
+      const double scale = 1.0 + drone.wind_growth_per_speed * s.speed;
+      s.slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
+      s.shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
+    }
+    s.ulo = s.slo;
+    s.uhi = s.shi;
+    if (cfg.wind) {
+      for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, uj, s.blo[k], s.bhi[k]);
+      Eigen::Vector3d jlo = s.blo[0], jhi = s.bhi[0];
+      for (int k = 1; k < DownwashModel::kSlabs; ++k) {
+        jlo = jlo.cwiseMin(s.blo[k]);
+        jhi = jhi.cwiseMax(s.bhi[k]);
+      }
+      s.ulo = shape ? jlo.cwiseMin(s.slo) : jlo;
+      s.uhi = shape ? jhi.cwiseMax(s.shi) : jhi;
+    }
+  };
+  const bool wind_or_shape = cfg.wind || shape;
+
+  // The candidate lists of member m from its freshly built grid: for every source the owned slots
+  // inside its union box grown by the skin, and the owned pairs within sep_r + skin on every axis.
+  auto build_lists = [&](Replica& r, int m) {
+    r.near_pairs.clear();
+    r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
+                               [&](int i, int j) { r.near_pairs.emplace_back(i, j); });
+    r.wind_begin.assign(n + 1, 0);
+    r.wind_slots.clear();
+    if (!wind_or_shape) return;
+    const std::vector<int>& drone_at = *r.drone_of;
+    SourceReach s;
+    for (int j = 0; j < n; ++j) {
+      r.wind_begin[j] = static_cast<int>(r.wind_slots.size());
+      source_reach(r.v[j], s);
+      const Eigen::Vector3d& qj = r.p[j];
+      r.grid.for_each_slot_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
+                                  qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
+                                  r.bounds[m], r.bounds[m + 1], [&](int slot) {
+                                    if (drone_at[slot] != j) r.wind_slots.push_back(slot);
+                                  });
+    }
+    r.wind_begin[n] = static_cast<int>(r.wind_slots.size());
+  };
+
   // Pair metrics at the current state (collisions, minimum separation): the members collect the
   // pairs closer than sep_r, then they are booked in one thread (the outcome does not depend on
   // the order: ties in distance go to the smaller pair).
@@ -230,7 +307,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       out.push_back(ClosePair{i, j, std::sqrt(dist2), collide});
     };
     if (use_grid) {
-      r.grid.for_each_close_pair(sep_r, r.bounds[m], r.bounds[m + 1], visit);
+      for (const auto& [i, j] : r.near_pairs) visit(i, j);
     } else {
       for (int i = rows[m]; i < rows[m + 1]; ++i)
         for (int j = i + 1; j < n; ++j) visit(i, j);
@@ -274,50 +351,30 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     const auto& u = r.v;
     std::fill(r.air.begin() + r.slots[m], r.air.begin() + r.slots[m + 1], Eigen::Vector3d::Zero());
     std::fill(r.in_wind.begin() + r.slots[m], r.in_wind.begin() + r.slots[m + 1], 0);
-    if (!cfg.wind && !shape) return;
-    Eigen::Vector3d slo = Eigen::Vector3d::Zero(), shi = Eigen::Vector3d::Zero();
+    if (!wind_or_shape) return;
+    SourceReach s;
     for (int j = 0; j < n; ++j) {
-      const double speed = shape ? u[j].norm() : 0.0;
-      if (shape) {
-        const double scale = 1.0 + drone.wind_growth_per_speed * speed;
-        slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
-        shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
-      }
-      // The jet's slab boxes for this source (tighter than one box: the far wake trails far
-      // behind a moving drone, the near jet does not). Everything outside them is slower than
-      // the cutoff, where air_velocity is exactly zero.
-      Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
-      Eigen::Vector3d ulo = slo, uhi = shi;
-      if (cfg.wind) {
-        for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, u[j], blo[k], bhi[k]);
-        Eigen::Vector3d jlo = blo[0], jhi = bhi[0];
-        for (int k = 1; k < DownwashModel::kSlabs; ++k) {
-          jlo = jlo.cwiseMin(blo[k]);
-          jhi = jhi.cwiseMax(bhi[k]);
-        }
-        ulo = shape ? jlo.cwiseMin(slo) : jlo;
-        uhi = shape ? jhi.cwiseMax(shi) : jhi;
-      }
-      // Inlined into the grid's column loop (as a call it costs a fifth of the wind pass).
+      if (use_grid && r.wind_begin[j] == r.wind_begin[j + 1]) continue;  // nobody in reach
+      source_reach(u[j], s);
+      // Inlined into the candidate loop (as a call it costs a fifth of the wind pass).
       auto visit = [&](int slot) WINDRES_ALWAYS_INLINE {
         const int i = drone_at[slot];
-        if (i == j) return;
         const Eigen::Vector3d d = q[i] - q[j];
-        if (cfg.wind && !scripted[i] && d.z() > blo[0].z() && d.z() <= bhi[DownwashModel::kSlabs - 1].z()) {
+        if (cfg.wind && !scripted[i] && d.z() > s.blo[0].z() && d.z() <= s.bhi[DownwashModel::kSlabs - 1].z()) {
           int k = DownwashModel::kSlabs - 1;
-          while (k > 0 && !(d.z() > blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
-          if (d.x() >= blo[k].x() && d.x() <= bhi[k].x() && d.y() >= blo[k].y() && d.y() <= bhi[k].y())
+          while (k > 0 && !(d.z() > s.blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
+          if (d.x() >= s.blo[k].x() && d.x() <= s.bhi[k].x() && d.y() >= s.blo[k].y() && d.y() <= s.bhi[k].y())
             r.air[slot] += model.air_velocity(q[j], u[j], q[i]);
         }
-        if (shape && !r.in_wind[slot] && d.x() >= slo.x() && d.x() <= shi.x() && d.y() >= slo.y() && d.y() <= shi.y() &&
-            d.z() >= slo.z() && d.z() <= shi.z() && drone.in_wind_buffer(d, speed))
+        if (shape && !r.in_wind[slot] && d.x() >= s.slo.x() && d.x() <= s.shi.x() && d.y() >= s.slo.y() &&
+            d.y() <= s.shi.y() && d.z() >= s.slo.z() && d.z() <= s.shi.z() && drone.in_wind_buffer(d, s.speed))
           r.in_wind[slot] = 1;
       };
       if (use_grid) {
-        r.grid.for_each_slot_in_box(q[j].x() + ulo.x(), q[j].x() + uhi.x(), q[j].y() + ulo.y(), q[j].y() + uhi.y(),
-                                    q[j].z() + ulo.z(), q[j].z() + uhi.z(), r.bounds[m], r.bounds[m + 1], visit);
-      } else {
-        for (int slot = r.slots[m]; slot < r.slots[m + 1]; ++slot) visit(slot);  // the all-pairs reference
+        for (int c = r.wind_begin[j]; c < r.wind_begin[j + 1]; ++c) visit(r.wind_slots[c]);
+      } else {  // the all-pairs reference
+        for (int slot = r.slots[m]; slot < r.slots[m + 1]; ++slot)
+          if (drone_at[slot] != j) visit(slot);
       }
     }
   };
@@ -369,16 +426,43 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
 
   // What every member does in a step: catch up with the others' hand-overs (member 0 did on the
   // calling thread), rebuild its grid, then the pair metrics of this state and the next state.
-  bool collect = true, advance = true, caught_up = true;
+  bool collect = true, advance = true, caught_up = true, rebuild = true;
   int parity = 0;
   auto job = [&](int m) {
     Replica& r = replicas[m];
     if (m > 0 && !caught_up) apply_outboxes(r, parity ^ 1, t_now);
-    partition(r);
+    if (rebuild) {
+      partition(r);
+      if (use_grid) build_lists(r, m);
+    }
     if (collect) collect_pairs(r, m);
     if (advance) {
       wind_pass(r, m);
       integrate(r, m, parity);
+    }
+  };
+
+  // Decides, on the calling thread before a step, whether the members rebuild their grids and
+  // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
+  // last build plus the reach boxes' shift from the largest velocity change could exceed it.
+  std::vector<Eigen::Vector3d> built_p, built_v;
+  auto decide_rebuild = [&]() {
+    rebuild = true;
+    if (use_grid && !built_p.empty()) {
+      double moved = 0.0, turned = 0.0, sped = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d dv = v[i] - built_v[i];
+        moved = std::max(moved, (p[i] - built_p[i]).cwiseAbs().maxCoeff());
+        turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
+        if (shape) sped = std::max(sped, dv.squaredNorm());
+      }
+      const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
+      rebuild = !(2.0 * moved + 1.0 * shift < skin - kSkinSlack);
+    }
+    if (rebuild && use_grid) {
+      ++res.neighbor_builds;
+      built_p = p;
+      built_v = v;
     }
   };
 
@@ -413,6 +497,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
     t_now = t;
     step_now = step;
+    decide_rebuild();
     team.run(job);  // the pair metrics of this state, and the next state
     book_pairs(t, step);
     ++step;
@@ -448,6 +533,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   }
   advance = false;  // the pair metrics of the final state
   t_now = step * dt;
+  decide_rebuild();
   team.run(job);
   book_pairs(step * dt, step);
   for (const Replica& r : replicas)

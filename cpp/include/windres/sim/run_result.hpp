@@ -33,6 +33,7 @@ struct RunResult {
   double end_time = 0.0;    // simulated time at the end of the run
   long steps = 0;
   double wall_seconds = 0.0;  // wall-clock time spent in the simulation loop (for benchmarks)
+  long neighbor_builds = 0;   // steps that rebuilt the neighbour grid and candidate lists (grid mode)
 
   std::vector<Collision> collisions;
   // Smallest centre distance between any two drones over the run, if some pair came closer than

@@ -34,6 +34,10 @@ struct SimConfig {
   bool record = true;
   double separation_radius = 0.5;  // m: pairs closer than this are examined for the metrics
   NeighborMode neighbors = NeighborMode::Auto;
+  // Grid mode keeps candidate lists with this margin (m) and rebuilds them only when some drone
+  // may have used it up (moved, or changed velocity so that its wake swung, too far); 0 rebuilds
+  // every step. Results do not depend on it, only the speed does.
+  double neighbor_skin = 0.1;
   // Threads that share each step (0: automatic, one per hardware thread for 200 drones or more).
   // Results are identical for every thread count.
   int threads = 0;
