@@ -245,7 +245,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     Eigen::Vector3d slo, shi, ulo, uhi;
     double speed;
   };
-  auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s) WINDRES_ALWAYS_INLINE {
+  auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s, bool with_union) WINDRES_ALWAYS_INLINE {
     s.speed = shape ? uj.norm() : 0.0;
     s.slo = s.shi = Eigen::Vector3d::Zero();
     if (shape) {
@@ -257,6 +257,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     s.uhi = s.shi;
     if (cfg.wind) {
       for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, uj, s.blo[k], s.bhi[k]);
+      if (!with_union) return;
       Eigen::Vector3d jlo = s.blo[0], jhi = s.bhi[0];
       for (int k = 1; k < DownwashModel::kSlabs; ++k) {
         jlo = jlo.cwiseMin(s.blo[k]);
@@ -268,8 +269,21 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   const bool wind_or_shape = cfg.wind || shape;
 
+  // Whether offset d (receiver minus source) lies within the skin of one of the source's boxes:
+  // a slab box of its jet (if the wind pushes the receiver) or the box of its wind shape.
+  auto may_reach = [&](const SourceReach& s, const Eigen::Vector3d& d, bool pushed) {
+    auto near = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+      return ((d - hi).array() <= skin).all() && ((lo - d).array() <= skin).all();
+    };
+    if (shape && near(s.slo, s.shi)) return true;
+    if (cfg.wind && pushed)
+      for (int k = 0; k < DownwashModel::kSlabs; ++k)
+        if (near(s.blo[k], s.bhi[k])) return true;
+    return false;
+  };
+
   // The candidate lists of member m from its freshly built grid: for every source the owned slots
-  // inside its union box grown by the skin, and the owned pairs within sep_r + skin on every axis.
+  // within the skin of one of its boxes (found in their union grown by the skin), and the owned pairs within sep_r + skin on every axis.
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
@@ -281,12 +295,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     SourceReach s;
     for (int j = 0; j < n; ++j) {
       r.wind_begin[j] = static_cast<int>(r.wind_slots.size());
-      source_reach(r.v[j], s);
+      source_reach(r.v[j], s, true);
       const Eigen::Vector3d& qj = r.p[j];
       r.grid.for_each_slot_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
                                   qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
                                   r.bounds[m], r.bounds[m + 1], [&](int slot) {
-                                    if (drone_at[slot] != j) r.wind_slots.push_back(slot);
+                                    const int i = drone_at[slot];
+                                    if (i != j && may_reach(s, r.p[i] - qj, !scripted[i])) r.wind_slots.push_back(slot);
                                   });
     }
     r.wind_begin[n] = static_cast<int>(r.wind_slots.size());
@@ -355,7 +370,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     SourceReach s;
     for (int j = 0; j < n; ++j) {
       if (use_grid && r.wind_begin[j] == r.wind_begin[j + 1]) continue;  // nobody in reach
-      source_reach(u[j], s);
+      source_reach(u[j], s, false);
       // Inlined into the candidate loop (as a call it costs a fifth of the wind pass).
       auto visit = [&](int slot) WINDRES_ALWAYS_INLINE {
         const int i = drone_at[slot];
