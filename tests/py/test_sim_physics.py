@@ -96,3 +96,23 @@ def test_hover_wind_speeds_shape_and_physics():
     assert np.all(np.diff(w[:4, 0]) > 0)  # faster closer below the drone
     assert np.all(np.diff(w[:4], axis=1) <= 0)  # slower away from the axis
     assert w[5, 0] < 0.1 * w[3, 0]  # little air above the drone
+
+
+def test_neighbour_skin_changes_the_rebuilds_not_the_run():
+    rng = np.random.default_rng(8)
+    starts = np.column_stack([rng.uniform(0, 3, 60), rng.uniform(0, 3, 60), rng.uniform(0.5, 2.0, 60)])
+    goals = starts[rng.permutation(60)]
+    runs = {skin: sim.simulate(starts, goals, controller="apf", max_time=3.0, neighbors="grid", neighbor_skin=skin)
+            for skin in (0.0, 0.1, 0.4)}
+    for skin in (0.1, 0.4):
+        np.testing.assert_array_equal(runs[skin].positions, runs[0.0].positions)
+        np.testing.assert_array_equal(runs[skin].wind_time, runs[0.0].wind_time)
+    steps = len(runs[0.0].times) - 1
+    assert runs[0.0].neighbor_builds == steps + 1  # no skin: every step and the final state
+    assert runs[0.0].neighbor_builds > runs[0.1].neighbor_builds > runs[0.4].neighbor_builds > 0
+
+
+@pytest.mark.parametrize("bad", [-0.1, float("nan"), float("inf"), "0.1", True])
+def test_bad_neighbour_skin_is_refused(bad):
+    with pytest.raises(InputError, match="neighbor_skin must be a finite number of metres >= 0"):
+        sim.default_config(neighbor_skin=bad)

@@ -41,6 +41,7 @@ class SimResult:
     min_separation_time: float = math.nan
     wind_time: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n,) s in others' wind buffers
     plan_makespan: float | None = None
+    neighbor_builds: int = 0  # steps that rebuilt the neighbour grid and lists (grid mode; diagnostics)
 
     @property
     def n(self) -> int:
@@ -72,6 +73,7 @@ class SimResult:
             min_separation_time=float(res.min_separation_time),
             wind_time=np.asarray(res.wind_time, dtype=float),
             plan_makespan=plan_makespan,
+            neighbor_builds=int(res.neighbor_builds),
         )
 
     def metrics(self) -> dict:

@@ -2,6 +2,7 @@
 training data), hover_wind_speeds (the calibrated model's anemometer grid)."""
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -56,10 +57,17 @@ def _threads(value) -> int:
     return int(value)
 
 
+def _skin(value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not (
+            math.isfinite(value) and value >= 0):
+        raise InputError(f"neighbor_skin must be a finite number of metres >= 0, got {value!r}")
+    return float(value)
+
+
 def default_config(dt: float = 0.01, wind: bool = True, noise_std: float = 0.0, seed: int = 0, **overrides):
     """A SimConfig with the calibrated downwash and controller parameters; keyword overrides set
-    any SimConfig field (e.g. max_time=60, goal_tolerance=0.1, neighbors='all_pairs', threads=1).
-    Results do not depend on the number of threads."""
+    any SimConfig field (e.g. max_time=60, goal_tolerance=0.1, neighbors='all_pairs', threads=1,
+    neighbor_skin=0.2). Results depend on neither the number of threads nor the skin."""
     core = _core()
     cfg = core.SimConfig()
     cfg.dt = float(dt)
@@ -70,6 +78,8 @@ def default_config(dt: float = 0.01, wind: bool = True, noise_std: float = 0.0, 
     for key, value in overrides.items():
         if key == "threads":
             value = _threads(value)
+        if key == "neighbor_skin":
+            value = _skin(value)
         if key == "neighbors" and isinstance(value, str):
             try:
                 value = getattr(core.NeighborMode, value)
