@@ -76,28 +76,26 @@ struct ClosePair {
   bool collide;  // bodies overlap
 };
 
-// A drone's next state, handed from the member that integrated it to the others.
-struct Handoff {
-  Eigen::Vector3d p, v, disturbance;
-  int drone;
-};
-
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
-// results, and its outboxes; on cache lines of its own.
+// results, and its outboxes; on cache lines of its own. Member m owns drones [own[m], own[m+1])
+// for the whole run (their wind, disturbance estimate and integration) and the close pairs whose
+// home grid cell lies in [bounds[m], bounds[m+1]).
 struct alignas(64) Replica {
-  std::vector<Eigen::Vector3d> p, v, disturbance;
-  std::vector<long> wind_steps;  // steps each drone it owned spent in a wind buffer
+  std::vector<Eigen::Vector3d> p, v;
+  std::vector<Eigen::Vector3d> disturbance;  // of its own drones (nobody else needs it)
+  std::vector<long> wind_steps;              // steps each own drone spent in a wind buffer
   ColumnGrid grid;
-  std::vector<int> bounds, slots;  // member m owns cells [bounds[m], bounds[m+1]), slots [slots[m], slots[m+1])
-  const std::vector<int>* drone_of = nullptr;  // slot -> drone
-  std::vector<Eigen::Vector3d> air;  // by slot (only its own slots are written)
-  std::vector<char> in_wind;         // by slot
+  std::vector<int> bounds;
+  std::vector<Eigen::Vector3d> air;  // by drone (its own drones)
+  std::vector<char> in_wind;         // by drone (its own drones)
   std::vector<ClosePair> close;
-  std::vector<Handoff> outbox[2];
+  // Next positions and velocities of its own drones, in index order; the two parities alternate
+  // between steps, so one is read while the next is written.
+  std::vector<Eigen::Vector3d> out_p[2], out_v[2];
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up: for source j
-  // the slots it may reach, wind_slots[wind_begin[j] .. wind_begin[j + 1]), and the pairs that may
-  // come closer than the separation radius.
-  std::vector<int> wind_begin, wind_slots;
+  // the own drones it may reach, wind_receivers[wind_begin[j] .. wind_begin[j + 1]), and the pairs
+  // that may come closer than the separation radius.
+  std::vector<int> wind_begin, wind_receivers;
   std::vector<std::pair<int, int>> near_pairs;
 };
 
@@ -149,14 +147,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   if (shape) shape_growth = drone.wind_growth_per_speed * std::max({shape_r, std::abs(shape_zlo), std::abs(shape_zhi)});
 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
-  // its own neighbour grid (built from identical data, so identical), owns the drones of the grid
-  // cells [bounds[m], bounds[m+1]) (all pairs: the drone indices in that range) and the close pairs
-  // whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair triangle), and hands
-  // its drones' next states to the others through an outbox. A member thus reads only its own
-  // memory plus the others' outboxes, front to back: state written on one core and read at random
-  // on another costs a cache-line transfer per drone (150-220 ns here: bench/bench_worker_team.cpp).
-  // Every drone sums its sources in index order and every pair is seen once, so the result does
-  // not depend on the number of threads.
+  // its own neighbour grid (built from identical data, so identical), owns a fixed range of drones
+  // and the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
+  // triangle), and hands its drones' next positions and velocities to the others as one block. A
+  // member thus reads only its own memory plus the others' blocks, front to back: state written on
+  // one core and read at random on another costs a cache-line transfer per drone (150-220 ns here:
+  // bench/bench_worker_team.cpp). Every drone sums its sources in index order and every pair is
+  // seen once, so the result does not depend on the number of threads.
   WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
   const int members = team.size();
   std::vector<int> rows(members + 1, 0);
@@ -166,18 +163,23 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     rows[m] = m == members ? n : static_cast<int>(std::lround(n - 0.5 - std::sqrt((n - 0.5) * (n - 0.5) * (1.0 - share))));
     rows[m] = std::clamp(rows[m], m == 0 ? 0 : rows[m - 1], n);
   }
-  std::vector<int> identity(n);
-  for (int i = 0; i < n; ++i) identity[i] = i;
+  std::vector<int> own(members + 1);
+  for (int m = 0; m <= members; ++m) own[m] = static_cast<int>(static_cast<long>(n) * m / members);
   std::vector<Replica> replicas(members);
-  for (auto& r : replicas) {
+  for (int m = 0; m < members; ++m) {
+    Replica& r = replicas[m];
     r.p = starts;
     r.v = start_velocities;
     r.disturbance.assign(n, Eigen::Vector3d::Zero());  // estimated external acceleration
     r.wind_steps.assign(n, 0);
     r.bounds.assign(members + 1, 0);
-    r.slots.assign(members + 1, 0);
     r.air.resize(n);
     r.in_wind.assign(n, 0);
+    if (members > 1)
+      for (int k = 0; k < 2; ++k) {
+        r.out_p[k].resize(own[m + 1] - own[m]);
+        r.out_v[k].resize(own[m + 1] - own[m]);
+      }
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
   // and the stopping rules see.
@@ -187,14 +189,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::vector<Command> cmds(n);
   for (int i = 0; i < n; ++i) cmds[i].position = p[i];
 
-  // Copies every member's hand-overs of one parity (the outboxes alternate between steps, so one
-  // is read while the next is written) into replica r, and sets the scripted drones at time t.
+  // Copies every member's block of one parity into replica r (with one member the state is
+  // updated in place), and sets the scripted drones at time t.
   auto apply_outboxes = [&](Replica& r, int parity, double t) {
-    for (const Replica& q : replicas)
-      for (const Handoff& h : q.outbox[parity]) {
-        r.p[h.drone] = h.p;
-        r.v[h.drone] = h.v;
-        r.disturbance[h.drone] = h.disturbance;
+    if (members > 1)
+      for (int m = 0; m < members; ++m) {
+        std::copy(replicas[m].out_p[parity].begin(), replicas[m].out_p[parity].end(), r.p.begin() + own[m]);
+        std::copy(replicas[m].out_v[parity].begin(), replicas[m].out_v[parity].end(), r.v.begin() + own[m]);
       }
     for (int i = 0; i < n; ++i)
       if (scripted[i]) {
@@ -203,15 +204,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       }
   };
   auto partition = [&](Replica& r) {
-    if (use_grid) {
-      r.grid.build(r.p, cell);  // positions as of this build: the reference of the skin
-      r.grid.split(members, r.bounds);
-      for (int m = 0; m <= members; ++m) r.slots[m] = r.grid.begin(r.bounds[m]);
-      r.drone_of = &r.grid.items();
-    } else {
-      for (int m = 0; m <= members; ++m) r.slots[m] = r.bounds[m] = static_cast<int>(static_cast<long>(n) * m / members);
-      r.drone_of = &identity;
-    }
+    r.grid.build(r.p, cell);  // positions as of this build: the reference of the skin
+    r.grid.split(members, r.bounds);
   };
 
   const long record_every = cfg.record_interval > 0.0 ? std::max(1L, std::lround(cfg.record_interval / dt)) : 1L;
@@ -282,29 +276,33 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     return false;
   };
 
-  // The candidate lists of member m from its freshly built grid: for every source the owned slots
+  // The candidate lists of member m from its freshly built grid: for every source the own drones
   // within the skin of one of its boxes (found in their union grown by the skin), and the owned pairs within sep_r + skin on every axis.
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
                                [&](int i, int j) { r.near_pairs.emplace_back(i, j); });
     r.wind_begin.assign(n + 1, 0);
-    r.wind_slots.clear();
+    r.wind_receivers.clear();
     if (!wind_or_shape) return;
-    const std::vector<int>& drone_at = *r.drone_of;
+    const std::vector<int>& drone_at = r.grid.items();
     SourceReach s;
     for (int j = 0; j < n; ++j) {
-      r.wind_begin[j] = static_cast<int>(r.wind_slots.size());
+      r.wind_begin[j] = static_cast<int>(r.wind_receivers.size());
       source_reach(r.v[j], s, true);
       const Eigen::Vector3d& qj = r.p[j];
       r.grid.for_each_slot_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
                                   qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
-                                  r.bounds[m], r.bounds[m + 1], [&](int slot) {
+                                  0, r.grid.cells(), [&](int slot) {
                                     const int i = drone_at[slot];
-                                    if (i != j && may_reach(s, r.p[i] - qj, !scripted[i])) r.wind_slots.push_back(slot);
+                                    if (i >= own[m] && i < own[m + 1] && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
+                                      r.wind_receivers.push_back(i);
                                   });
+      // by index, as the all-pairs reference visits them (only the order of sources matters for
+      // the sums, but this keeps memory access in order)
+      std::sort(r.wind_receivers.begin() + r.wind_begin[j], r.wind_receivers.end());
     }
-    r.wind_begin[n] = static_cast<int>(r.wind_slots.size());
+    r.wind_begin[n] = static_cast<int>(r.wind_receivers.size());
   };
 
   // Pair metrics at the current state (collisions, minimum separation): the members collect the
@@ -358,38 +356,36 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
 
   // Downwash (air velocity at every controlled drone) and wind-buffer flags at the current state,
-  // for the drones member m owns (by slot). Source-major: each receiver sums its sources in index
+  // for the drones member m owns. Source-major: each receiver sums its sources in index
   // order in both neighbour modes, so the grid and the all-pairs reference give identical results.
   auto wind_pass = [&](Replica& r, int m) {
-    const std::vector<int>& drone_at = *r.drone_of;
     const auto& q = r.p;
     const auto& u = r.v;
-    std::fill(r.air.begin() + r.slots[m], r.air.begin() + r.slots[m + 1], Eigen::Vector3d::Zero());
-    std::fill(r.in_wind.begin() + r.slots[m], r.in_wind.begin() + r.slots[m + 1], 0);
+    std::fill(r.air.begin() + own[m], r.air.begin() + own[m + 1], Eigen::Vector3d::Zero());
+    std::fill(r.in_wind.begin() + own[m], r.in_wind.begin() + own[m + 1], 0);
     if (!wind_or_shape) return;
     SourceReach s;
     for (int j = 0; j < n; ++j) {
       if (use_grid && r.wind_begin[j] == r.wind_begin[j + 1]) continue;  // nobody in reach
       source_reach(u[j], s, false);
       // Inlined into the candidate loop (as a call it costs a fifth of the wind pass).
-      auto visit = [&](int slot) WINDRES_ALWAYS_INLINE {
-        const int i = drone_at[slot];
+      auto visit = [&](int i) WINDRES_ALWAYS_INLINE {
         const Eigen::Vector3d d = q[i] - q[j];
         if (cfg.wind && !scripted[i] && d.z() > s.blo[0].z() && d.z() <= s.bhi[DownwashModel::kSlabs - 1].z()) {
           int k = DownwashModel::kSlabs - 1;
           while (k > 0 && !(d.z() > s.blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
           if (d.x() >= s.blo[k].x() && d.x() <= s.bhi[k].x() && d.y() >= s.blo[k].y() && d.y() <= s.bhi[k].y())
-            r.air[slot] += model.air_velocity(q[j], u[j], q[i]);
+            r.air[i] += model.air_velocity(q[j], u[j], q[i]);
         }
-        if (shape && !r.in_wind[slot] && d.x() >= s.slo.x() && d.x() <= s.shi.x() && d.y() >= s.slo.y() &&
+        if (shape && !r.in_wind[i] && d.x() >= s.slo.x() && d.x() <= s.shi.x() && d.y() >= s.slo.y() &&
             d.y() <= s.shi.y() && d.z() >= s.slo.z() && d.z() <= s.shi.z() && drone.in_wind_buffer(d, s.speed))
-          r.in_wind[slot] = 1;
+          r.in_wind[i] = 1;
       };
       if (use_grid) {
-        for (int c = r.wind_begin[j]; c < r.wind_begin[j + 1]; ++c) visit(r.wind_slots[c]);
+        for (int c = r.wind_begin[j]; c < r.wind_begin[j + 1]; ++c) visit(r.wind_receivers[c]);
       } else {  // the all-pairs reference
-        for (int slot = r.slots[m]; slot < r.slots[m + 1]; ++slot)
-          if (drone_at[slot] != j) visit(slot);
+        for (int i = own[m]; i < own[m + 1]; ++i)
+          if (i != j) visit(i);
       }
     }
   };
@@ -400,41 +396,42 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   double t_now = 0.0;
   long step_now = 0;
 
-  // One step of the controlled drones member m owns, from the current state into its outbox.
+  // One step of the controlled drones member m owns, from the current state into its outbox
+  // (scripted drones keep their state there; the script sets it afterwards).
   auto integrate = [&](Replica& r, int m, int parity) {
-    const std::vector<int>& drone_at = *r.drone_of;
-    auto& out = r.outbox[parity];
-    out.clear();
-    for (int k = r.slots[m]; k < r.slots[m + 1]; ++k) {
-      const int i = drone_at[k];
-      if (r.in_wind[k]) ++r.wind_steps[i];
-      if (scripted[i]) continue;
-      Command own;
+    for (int i = own[m]; i < own[m + 1]; ++i) {
+      if (r.in_wind[i]) ++r.wind_steps[i];
+      if (scripted[i]) {
+        if (members > 1) {
+          r.out_p[parity][i - own[m]] = r.p[i];
+          r.out_v[parity][i - own[m]] = r.v[i];
+        }
+        continue;
+      }
+      Command mine;
       const Command* cmd = &cmds[i];
       if (independent && step_now > 0) {  // step 0: command() has checked the drone count
-        controller.command_one(t_now, i, own);
-        cmd = &own;
+        controller.command_one(t_now, i, mine);
+        cmd = &mine;
       }
       const Eigen::Vector3d& pi = r.p[i];
       const Eigen::Vector3d& vi = r.v[i];
       const Eigen::Vector3d& di = r.disturbance[i];
       Eigen::Vector3d a = tracking_acceleration(*cmd, pi, vi, drone.limits, cfg.gains, dt);
       Eigen::Vector3d external = Eigen::Vector3d::Zero();
-      if (cfg.wind) external += model.push(r.air[k]);
+      if (cfg.wind) external += model.push(r.air[i]);
       if (cfg.noise_std > 0.0) external += noise[i];
       if (rejection) a -= clamp_split(di, cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
       a += external;
-      Handoff h;
-      h.drone = i;
-      h.disturbance = rejection ? Eigen::Vector3d(di + rejection_gain * (external - di)) : di;
-      h.v = vi + a * dt;
-      h.p = pi + h.v * dt;
+      if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);  // only its owner reads it
+      const Eigen::Vector3d v_next = vi + a * dt;
+      const Eigen::Vector3d p_next = pi + v_next * dt;
       if (members == 1) {  // alone: nobody else reads the state during the step, update in place
-        r.p[i] = h.p;
-        r.v[i] = h.v;
-        r.disturbance[i] = h.disturbance;
+        r.p[i] = p_next;
+        r.v[i] = v_next;
       } else {
-        out.push_back(h);
+        r.out_p[parity][i - own[m]] = p_next;
+        r.out_v[parity][i - own[m]] = v_next;
       }
     }
   };
@@ -446,9 +443,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto job = [&](int m) {
     Replica& r = replicas[m];
     if (m > 0 && !caught_up) apply_outboxes(r, parity ^ 1, t_now);
-    if (rebuild) {
+    if (rebuild && use_grid) {
       partition(r);
-      if (use_grid) build_lists(r, m);
+      build_lists(r, m);
     }
     if (collect) collect_pairs(r, m);
     if (advance) {
