@@ -77,8 +77,8 @@ struct ClosePair {
 };
 
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
-// results, and its outboxes; on cache lines of its own. Member m owns drones [own[m], own[m+1])
-// for the whole run (their wind, disturbance estimate and integration) and the close pairs whose
+// results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
+// m + 2M, ... for the whole run (their wind, disturbance estimate and integration) and the close pairs whose
 // home grid cell lies in [bounds[m], bounds[m+1]).
 struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> p, v;
@@ -89,7 +89,7 @@ struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> air;  // by drone (its own drones)
   std::vector<char> in_wind;         // by drone (its own drones)
   std::vector<ClosePair> close;
-  // Next positions and velocities of its own drones, in index order; the two parities alternate
+  // Next positions and velocities of its own drones (drone m + k M at k); the two parities alternate
   // between steps, so one is read while the next is written.
   std::vector<Eigen::Vector3d> out_p[2], out_v[2];
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up: for source j
@@ -163,8 +163,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     rows[m] = m == members ? n : static_cast<int>(std::lround(n - 0.5 - std::sqrt((n - 0.5) * (n - 0.5) * (1.0 - share))));
     rows[m] = std::clamp(rows[m], m == 0 ? 0 : rows[m - 1], n);
   }
-  std::vector<int> own(members + 1);
-  for (int m = 0; m <= members; ++m) own[m] = static_cast<int>(static_cast<long>(n) * m / members);
+  // Member m owns every members-th drone from m on: interleaved, so that each gets a like share
+  // of every region of the formation (receivers below others take far more wind work).
+  auto owned_count = [&](int m) { return m < n ? (n - m + members - 1) / members : 0; };
   std::vector<Replica> replicas(members);
   for (int m = 0; m < members; ++m) {
     Replica& r = replicas[m];
@@ -177,8 +178,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.in_wind.assign(n, 0);
     if (members > 1)
       for (int k = 0; k < 2; ++k) {
-        r.out_p[k].resize(own[m + 1] - own[m]);
-        r.out_v[k].resize(own[m + 1] - own[m]);
+        r.out_p[k].resize(owned_count(m));
+        r.out_v[k].resize(owned_count(m));
       }
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
@@ -194,8 +195,12 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto apply_outboxes = [&](Replica& r, int parity, double t) {
     if (members > 1)
       for (int m = 0; m < members; ++m) {
-        std::copy(replicas[m].out_p[parity].begin(), replicas[m].out_p[parity].end(), r.p.begin() + own[m]);
-        std::copy(replicas[m].out_v[parity].begin(), replicas[m].out_v[parity].end(), r.v.begin() + own[m]);
+        const auto& bp = replicas[m].out_p[parity];
+        const auto& bv = replicas[m].out_v[parity];
+        for (size_t k = 0, i = m; k < bp.size(); ++k, i += members) {
+          r.p[i] = bp[k];
+          r.v[i] = bv[k];
+        }
       }
     for (int i = 0; i < n; ++i)
       if (scripted[i]) {
@@ -295,7 +300,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
                                   qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
                                   0, r.grid.cells(), [&](int slot) {
                                     const int i = drone_at[slot];
-                                    if (i >= own[m] && i < own[m + 1] && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
+                                    if (i % members == m && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
                                       r.wind_receivers.push_back(i);
                                   });
       // by index, as the all-pairs reference visits them (only the order of sources matters for
@@ -361,8 +366,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto wind_pass = [&](Replica& r, int m) {
     const auto& q = r.p;
     const auto& u = r.v;
-    std::fill(r.air.begin() + own[m], r.air.begin() + own[m + 1], Eigen::Vector3d::Zero());
-    std::fill(r.in_wind.begin() + own[m], r.in_wind.begin() + own[m + 1], 0);
+    for (int i = m; i < n; i += members) {
+      r.air[i] = Eigen::Vector3d::Zero();
+      r.in_wind[i] = 0;
+    }
     if (!wind_or_shape) return;
     SourceReach s;
     for (int j = 0; j < n; ++j) {
@@ -384,7 +391,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       if (use_grid) {
         for (int c = r.wind_begin[j]; c < r.wind_begin[j + 1]; ++c) visit(r.wind_receivers[c]);
       } else {  // the all-pairs reference
-        for (int i = own[m]; i < own[m + 1]; ++i)
+        for (int i = m; i < n; i += members)
           if (i != j) visit(i);
       }
     }
@@ -399,12 +406,12 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // One step of the controlled drones member m owns, from the current state into its outbox
   // (scripted drones keep their state there; the script sets it afterwards).
   auto integrate = [&](Replica& r, int m, int parity) {
-    for (int i = own[m]; i < own[m + 1]; ++i) {
+    for (int i = m; i < n; i += members) {
       if (r.in_wind[i]) ++r.wind_steps[i];
       if (scripted[i]) {
         if (members > 1) {
-          r.out_p[parity][i - own[m]] = r.p[i];
-          r.out_v[parity][i - own[m]] = r.v[i];
+          r.out_p[parity][i / members] = r.p[i];
+          r.out_v[parity][i / members] = r.v[i];
         }
         continue;
       }
@@ -430,8 +437,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         r.p[i] = p_next;
         r.v[i] = v_next;
       } else {
-        r.out_p[parity][i - own[m]] = p_next;
-        r.out_v[parity][i - own[m]] = v_next;
+        r.out_p[parity][i / members] = p_next;
+        r.out_v[parity][i / members] = v_next;
       }
     }
   };
