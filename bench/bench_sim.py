@@ -1,14 +1,15 @@
 """Simulator speed: simulated seconds per wall-clock second with wind on, for n = 10, 100, 300,
-1000 drones: the column grid with one thread and with the machine's threads, and the all-pairs
-reference (one thread), measured in the same run, taking turns; then a check of how much the
-machine's two cores slow each other when both are busy (which bounds what threads can gain).
+1000 drones: the column grid with its reused candidate lists (SimConfig.neighbor_skin, default
+0.1 m) with one thread and with the machine's threads, and the all-pairs reference (one thread),
+measured in the same run, taking turns; then a check of how much the machine's two cores slow each
+other when both are busy (which bounds what threads can gain).
 
 Scenes (constant density), all drones flying a straight line 1.5 m sideways and 0.3 m up at the
 same time (sampled references, 100 Hz), trajectories recorded every step as in a normal run:
-- lattice: 0.6 m apart horizontally and 0.4 m vertically (stacked columns, so nearly every drone
-  sits in jets: the worst case for the downwash);
-- show: a light-show sheet, one vertical plane, 0.5 m apart (each drone has the one above it in
-  reach, like a picture formation).
+- lattice: 0.6 m apart horizontally and 0.4 m vertically (stacked layers: many drones in reach of
+  a jet, 1.7 of them inside a jet's slab per drone);
+- show: a light-show sheet, one vertical plane, 0.5 m apart (like a picture formation: each drone
+  has the five above it in reach, 5.7 jets evaluated per drone, the heavier scene).
 
     PYTHONPATH=python .venv/bin/python bench/bench_sim.py [--quick]
 """
@@ -101,7 +102,9 @@ def main() -> None:
     print("simulated seconds per wall-clock second of the simulation loop, wind on, best of the repeats; grid: column")
     print(f"grid neighbours with 1 thread and with {many} (the automatic setting uses {many} from "
           f"{share_from} drones on, 1 below); pairs: the all-pairs reference, 1 thread")
-    print(f"{'scene':>8} {'n':>5} {'grid 1':>8} {f'grid {many}':>8} {'pairs 1':>8} {f'{many}/1':>7} {'grid/pairs':>11} {'max |diff| m':>13}")
+    print("steps/build: steps per rebuild of the grid and candidate lists (grid, 1 thread)")
+    print(f"{'scene':>8} {'n':>5} {'grid 1':>8} {f'grid {many}':>8} {'pairs 1':>8} {f'{many}/1':>7} {'grid/pairs':>11} "
+          f"{'steps/build':>12} {'max |diff| m':>13}")
     scenes = ("lattice", "show") if args.scene == "both" else (args.scene,)
     for scene, (n, sim_s, ref_s, repeats) in [(sc, c) for sc in scenes for c in cases]:
         refs = references(n, sim_s, scene=scene)
@@ -115,7 +118,10 @@ def main() -> None:
             k = min(len(ref), len(other))
             diff = max(diff, float(np.abs(ref[:k] - other[:k]).max()))
         g1, gm, p1 = best["one"][0], best["many"][0], best["pairs"][0]
-        print(f"{scene:>8} {n:>5} {g1:>8.0f} {gm:>8.0f} {p1:>8.0f} {gm / g1:>6.2f}x {g1 / p1:>10.1f}x {diff:>13.1e}")
+        one = best["one"][1]
+        per_build = one.steps / max(1, one.neighbor_builds)
+        print(f"{scene:>8} {n:>5} {g1:>8.0f} {gm:>8.0f} {p1:>8.0f} {gm / g1:>6.2f}x {g1 / p1:>10.1f}x {per_build:>12.1f} "
+              f"{diff:>13.1e}")
     print("target: >= 1000 simulated seconds per wall second at n = 100 (grid, wind on)")
     machine_check(2.0 if args.quick else 5.0, 3 if args.quick else 8)
 
