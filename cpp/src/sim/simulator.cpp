@@ -78,8 +78,8 @@ struct ClosePair {
 
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
 // results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
-// m + 2M, ... for the whole run (their wind, disturbance estimate and integration) and the close pairs whose
-// home grid cell lies in [bounds[m], bounds[m+1]).
+// m + 2M, ... for the whole run (their wind, disturbance estimate and integration) and the close
+// pairs whose home grid cell lies in [bounds[m], bounds[m+1]).
 struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> p, v;
   std::vector<Eigen::Vector3d> disturbance;  // of its own drones (nobody else needs it)
@@ -135,7 +135,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const double sep_r = std::max(cfg.separation_radius, std::max(collide_r, collide_h));
   // Grid mode keeps candidate lists (Verlet lists) built with a skin: every pair that can come
   // within reach before any drone has moved, or any source's velocity has changed, by more than
-  // the skin allows (see `skin_used`), so the grid and the lists are rebuilt only every few steps.
+  // the skin allows (see `decide_rebuild`), so the grid and the lists are rebuilt only every few
+  // steps.
   const double skin = use_grid ? cfg.neighbor_skin : 0.0;
   const double cell = std::max(sep_r + skin, cfg.wind ? model.reach_radius_hover() : 0.0);
   // How far the reach boxes can shift per unit of velocity change: a jet's wake trails v tau
@@ -147,7 +148,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   if (shape) shape_growth = drone.wind_growth_per_speed * std::max({shape_r, std::abs(shape_zlo), std::abs(shape_zhi)});
 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
-  // its own neighbour grid (built from identical data, so identical), owns a fixed range of drones
+  // its own neighbour grid (built from identical data, so identical), owns every M-th drone
   // and the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
   // triangle), and hands its drones' next positions and velocities to the others as one block. A
   // member thus reads only its own memory plus the others' blocks, front to back: state written on
@@ -282,7 +283,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
 
   // The candidate lists of member m from its freshly built grid: for every source the own drones
-  // within the skin of one of its boxes (found in their union grown by the skin), and the owned pairs within sep_r + skin on every axis.
+  // within the skin of one of its boxes (found in their union grown by the skin), and the owned
+  // pairs within sep_r + skin on every axis.
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
@@ -476,7 +478,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         if (shape) sped = std::max(sped, dv.squaredNorm());
       }
       const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
-      rebuild = !(2.0 * moved + 1.0 * shift < skin - kSkinSlack);
+      rebuild = !(2.0 * moved + shift < skin - kSkinSlack);
     }
     if (rebuild && use_grid) {
       ++res.neighbor_builds;
