@@ -1,10 +1,14 @@
 #pragma once
-// Shared fixtures for the simulator's C++ tests: a Crazyflie-like point mass, and random straight
-// flights sampled at 100 Hz.
+// Shared fixtures for the simulator's C++ tests: a Crazyflie-like point mass, random straight
+// flights sampled at 100 Hz, and the check that two runs are the same to the bit.
+#include <gtest/gtest.h>
+
 #include <random>
+#include <string>
 #include <vector>
 
 #include "windres/sim/drone_params.hpp"
+#include "windres/sim/run_result.hpp"
 #include "windres/sim/sampled_trajectory.hpp"
 
 namespace windres::sim::fixtures {
@@ -42,6 +46,26 @@ inline std::vector<SampledTrajectory> straight_lines(const std::vector<Eigen::Ve
     refs.emplace_back(0.0, 0.01, s);
   }
   return refs;
+}
+
+// Trajectories, collisions, minimum separation, wind time and step count all equal.
+inline void expect_same_run(const RunResult& a, const RunResult& b, const std::string& what) {
+  ASSERT_EQ(a.positions.size(), b.positions.size()) << what;
+  for (size_t k = 0; k < a.positions.size(); ++k) ASSERT_EQ(a.positions[k], b.positions[k]) << what << " at " << k;
+  for (size_t k = 0; k < a.velocities.size(); ++k) ASSERT_EQ(a.velocities[k], b.velocities[k]) << what << " at " << k;
+  ASSERT_EQ(a.collisions.size(), b.collisions.size()) << what;
+  for (size_t k = 0; k < a.collisions.size(); ++k) {
+    EXPECT_EQ(a.collisions[k].i, b.collisions[k].i) << what;
+    EXPECT_EQ(a.collisions[k].j, b.collisions[k].j) << what;
+    EXPECT_EQ(a.collisions[k].t_begin, b.collisions[k].t_begin) << what;
+    EXPECT_EQ(a.collisions[k].t_end, b.collisions[k].t_end) << what;
+    EXPECT_EQ(a.collisions[k].min_distance, b.collisions[k].min_distance) << what;
+  }
+  EXPECT_EQ(a.min_separation, b.min_separation) << what;
+  EXPECT_EQ(a.min_separation_i, b.min_separation_i) << what;
+  EXPECT_EQ(a.min_separation_j, b.min_separation_j) << what;
+  EXPECT_EQ(a.wind_time, b.wind_time) << what;
+  EXPECT_EQ(a.steps, b.steps) << what;
 }
 
 }  // namespace windres::sim::fixtures

@@ -200,10 +200,7 @@ TEST(sim_physics, GridAndAllPairsGiveTheSameRun) {
   RunResult g = simulate(sc, f1, cfg);
   cfg.neighbors = NeighborMode::AllPairs;
   RunResult p = simulate(sc, f2, cfg);
-  ASSERT_EQ(g.positions.size(), p.positions.size());
-  for (size_t k = 0; k < g.positions.size(); ++k) ASSERT_DOUBLE_EQ(g.positions[k], p.positions[k]);
-  EXPECT_EQ(g.collisions.size(), p.collisions.size());
-  EXPECT_DOUBLE_EQ(g.min_separation, p.min_separation);
+  fixtures::expect_same_run(g, p, "grid and all pairs");
   double moved = 0.0;  // the wind actually did something in this scene
   SimConfig calm = cfg;
   calm.wind = false;
@@ -251,14 +248,7 @@ TEST(sim_physics, ReusedNeighbourListsMissNothing) {
   EXPECT_GT(in_wind, 1.0);
   cfg.neighbors = NeighborMode::AllPairs;
   const RunResult p = simulate(sc, f2, cfg);
-  auto expect_same = [&](const RunResult& a, const std::string& what) {
-    ASSERT_EQ(a.positions.size(), p.positions.size()) << what;
-    for (size_t k = 0; k < a.positions.size(); ++k) ASSERT_EQ(a.positions[k], p.positions[k]) << what << ", value " << k;
-    ASSERT_EQ(a.collisions.size(), p.collisions.size()) << what;
-    EXPECT_EQ(a.min_separation, p.min_separation) << what;
-    EXPECT_EQ(a.wind_time, p.wind_time) << what;
-  };
-  expect_same(g, "skin 0.1 m");
+  fixtures::expect_same_run(g, p, "skin 0.1 m");
   EXPECT_GT(g.neighbor_builds, 10);
   EXPECT_LT(g.neighbor_builds, g.steps + 1);
   EXPECT_EQ(p.neighbor_builds, 0);
@@ -267,18 +257,14 @@ TEST(sim_physics, ReusedNeighbourListsMissNothing) {
   cfg.neighbor_skin = 1.0;
   ReferenceFollower f4(refs);
   const RunResult wide = simulate(sc, f4, cfg);
-  expect_same(wide, "skin 1 m");
+  fixtures::expect_same_run(wide, p, "skin 1 m");
   EXPECT_LT(wide.neighbor_builds, g.neighbor_builds);
   cfg.neighbor_skin = 0.1;
 
   // Hovering in each other's jets: the lists last for many steps (the drones only sink a little).
-  Scenario still = sc;
-  still.scripted.clear();
-  std::vector<SampledTrajectory> hold;
-  for (const auto& s : starts) hold.emplace_back(0.0, 0.01, std::vector<Eigen::Vector3d>{s});
   cfg.neighbors = NeighborMode::Grid;
-  ReferenceFollower f3(hold);
-  const RunResult h = simulate(still, f3, cfg);
+  ReferenceFollower f3(hold(starts, 1, 0.01));
+  const RunResult h = simulate(sc, f3, cfg);
   EXPECT_LT(h.neighbor_builds, h.steps / 4);
 }
 
@@ -303,18 +289,15 @@ TEST(sim_physics, SwingingWakesRebuildTheLists) {
   sc.starts = starts;
   sc.goals = starts;
   sc.scripted = scripted;
-  std::vector<SampledTrajectory> hold;
-  for (const auto& s : starts) hold.emplace_back(0.0, 0.01, std::vector<Eigen::Vector3d>{s});
   SimConfig cfg;
   cfg.max_time = 3.0;
   cfg.stop_when_done = false;
   cfg.neighbors = NeighborMode::AllPairs;
-  ReferenceFollower f1(hold), f2(hold);
+  ReferenceFollower f1(hold(starts, 1, 0.01)), f2(hold(starts, 1, 0.01));
   const RunResult p = simulate(sc, f1, cfg);
   cfg.neighbors = NeighborMode::Grid;
   const RunResult g = simulate(sc, f2, cfg);
-  ASSERT_EQ(g.positions.size(), p.positions.size());
-  for (size_t k = 0; k < g.positions.size(); ++k) ASSERT_EQ(g.positions[k], p.positions[k]) << "value " << k;
+  fixtures::expect_same_run(g, p, "shaking sources");
   EXPECT_GT(g.neighbor_builds, 50);  // the swings, not the (tiny) motion, trigger the rebuilds
 }
 

@@ -28,25 +28,6 @@ DroneParams crazyflie() {
   return d;
 }
 
-void expect_same_run(const RunResult& a, const RunResult& b, const std::string& what) {
-  ASSERT_EQ(a.positions.size(), b.positions.size()) << what;
-  for (size_t k = 0; k < a.positions.size(); ++k) ASSERT_EQ(a.positions[k], b.positions[k]) << what << " at " << k;
-  for (size_t k = 0; k < a.velocities.size(); ++k) ASSERT_EQ(a.velocities[k], b.velocities[k]) << what << " at " << k;
-  ASSERT_EQ(a.collisions.size(), b.collisions.size()) << what;
-  for (size_t k = 0; k < a.collisions.size(); ++k) {
-    EXPECT_EQ(a.collisions[k].i, b.collisions[k].i) << what;
-    EXPECT_EQ(a.collisions[k].j, b.collisions[k].j) << what;
-    EXPECT_EQ(a.collisions[k].t_begin, b.collisions[k].t_begin) << what;
-    EXPECT_EQ(a.collisions[k].t_end, b.collisions[k].t_end) << what;
-    EXPECT_EQ(a.collisions[k].min_distance, b.collisions[k].min_distance) << what;
-  }
-  EXPECT_EQ(a.min_separation, b.min_separation) << what;
-  EXPECT_EQ(a.min_separation_i, b.min_separation_i) << what;
-  EXPECT_EQ(a.min_separation_j, b.min_separation_j) << what;
-  EXPECT_EQ(a.wind_time, b.wind_time) << what;
-  EXPECT_EQ(a.steps, b.steps) << what;
-}
-
 }  // namespace
 
 TEST(worker_team, EveryMemberRunsOncePerJob) {
@@ -202,7 +183,7 @@ TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
     for (int threads : {2, 3, 5}) {
       cfg.threads = threads;
       ReferenceFollower f(refs);
-      expect_same_run(one, simulate(sc, f, cfg),
+      fixtures::expect_same_run(one, simulate(sc, f, cfg),
                       std::string(mode == NeighborMode::Grid ? "grid" : "all pairs") + ", " + std::to_string(threads) + " threads");
     }
   }
@@ -227,6 +208,6 @@ TEST(sim_threads, ReactiveRunsDoNotDependOnTheThreadCount) {
     const RunResult one = simulate(sc, *c1, cfg);
     cfg.threads = 3;
     auto c3 = make_reactive_controller(name, sc.drone, {});
-    expect_same_run(one, simulate(sc, *c3, cfg), name);
+    fixtures::expect_same_run(one, simulate(sc, *c3, cfg), name);
   }
 }
