@@ -5,7 +5,8 @@ measured in the same run, taking turns; then a check of how much the machine's t
 other when both are busy (which bounds what threads can gain).
 
 Scenes (constant density), all drones flying a straight line 1.5 m sideways and 0.3 m up at the
-same time (sampled references, 100 Hz), trajectories recorded every step as in a normal run:
+same time, a smooth 10 s move (20 s at n = 10; sampled references, 100 Hz), trajectories recorded
+every step as in a normal run; the all-pairs reference flies a prefix of it:
 - lattice: 0.6 m apart horizontally and 0.4 m vertically (stacked layers: many drones in reach of
   a jet, 1.7 of them inside a jet's slab per drone);
 - show: a light-show sheet, one vertical plane, 0.5 m apart (like a picture formation: each drone
@@ -94,7 +95,8 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="shorter runs")
     ap.add_argument("--scene", choices=("lattice", "show", "both"), default="both")
     args = ap.parse_args()
-    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 6), (300, 3.0, 0.5, 4), (1000, 1.0, 0.2, 3)]
+    # (n, simulated seconds = length of the move, all-pairs seconds (a prefix), repeats)
+    cases = [(10, 20.0, 20.0, 5), (100, 10.0, 5.0, 6), (300, 10.0, 0.5, 3), (1000, 10.0, 0.2, 2)]
     if args.quick:
         cases = [(10, 5.0, 5.0, 2), (100, 2.0, 1.0, 2), (300, 0.5, 0.2, 1), (1000, 0.3, 0.1, 1)]
     many = _core.sim_threads_for(0, 100000)  # what automatic gives a large swarm: the hardware threads, up to 8
