@@ -38,6 +38,13 @@ class SampledTrajectory {
     const size_t k = static_cast<size_t>(u);
     const double f = u - static_cast<double>(k), g = 1.0 - f;
     const double* x = packed_.data() + 9 * k;
+    // The next step reads the sample after these two: fetch it now. A swarm's references are one
+    // stream per drone, too many for the hardware prefetcher (perf: without this, the reference
+    // follower waits on these loads for most of its time).
+    if (k + 2 < count_) {
+      __builtin_prefetch(x + 18);
+      __builtin_prefetch(x + 26);
+    }
     p = Eigen::Vector3d(g * x[0] + f * x[9], g * x[1] + f * x[10], g * x[2] + f * x[11]);
     v = Eigen::Vector3d(g * x[3] + f * x[12], g * x[4] + f * x[13], g * x[5] + f * x[14]);
     a = Eigen::Vector3d(g * x[6] + f * x[15], g * x[7] + f * x[16], g * x[8] + f * x[17]);
