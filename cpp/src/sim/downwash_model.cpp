@@ -86,7 +86,8 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
     sl.radius = sl.radius * 1.02 + 1e-6;
   }
   exp_table_.resize(kExpSamples + 1);
-  for (int i = 0; i <= kExpSamples; ++i) exp_table_[i] = std::exp(-kExpRange * i / kExpSamples);
+  for (int i = 0; i <= kExpSamples; ++i) exp_table_[i].value = std::exp(-kExpRange * i / kExpSamples);
+  for (int i = 0; i < kExpSamples; ++i) exp_table_[i].step = exp_table_[i + 1].value - exp_table_[i].value;
   // Table of the axial functions over [-reach_above, reach_below] (about 1 mm spacing).
   const int count = 4096;
   table_lo_ = -reach_above_;
@@ -98,7 +99,15 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
     const double z = table_lo_ + step * i;
     const double rh = half_width(z);
     const double uc = centreline_speed(z);
-    table_[i] = Sample{uc, kLn2 / (rh * rh), travel_time(z), uc > 0.0 ? std::log(uc / cut) : -1e300};
+    table_[i] = Sample{uc, kLn2 / (rh * rh), travel_time(z), uc > 0.0 ? std::log(uc / cut) : -1e300, 0.0, 0.0, 0.0, 0.0};
+  }
+  for (int i = 0; i < count; ++i) {
+    Sample& a = table_[i];
+    const Sample& b = table_[i + 1];
+    a.d_speed = b.speed - a.speed;
+    a.d_inv_width2 = b.inv_width2 - a.inv_width2;
+    a.d_lag = b.lag - a.lag;
+    a.d_log_ratio = b.log_ratio - a.log_ratio;
   }
 }
 

@@ -54,19 +54,18 @@ class DownwashModel {
     const double s = source.z() - point.z();
     const double x = (s - table_lo_) * table_inv_step_;
     if (!(x >= 0.0 && x < table_last_)) return air_velocity_exact(source, source_velocity, point);
-    const size_t k = static_cast<size_t>(x);
+    const int k = static_cast<int>(x);  // 0 <= x < table_last_: no unsigned conversion needed
     const double f = x - static_cast<double>(k);
-    const Sample& a = table_[k];
-    const Sample& b = table_[k + 1];
-    const double uc = a.speed + f * (b.speed - a.speed);
-    const double inv_w2 = a.inv_width2 + f * (b.inv_width2 - a.inv_width2);
-    const double tau = a.lag + f * (b.lag - a.lag);
+    const Sample& a = table_[k];  // a + f (next - a), the step to the next row stored with it
+    const double uc = a.speed + f * a.d_speed;
+    const double inv_w2 = a.inv_width2 + f * a.d_inv_width2;
+    const double tau = a.lag + f * a.d_lag;
     const double dx = point.x() - (source.x() - source_velocity.x() * tau);
     const double dy = point.y() - (source.y() - source_velocity.y() * tau);
     const double arg = (dx * dx + dy * dy) * inv_w2;
     // Truncation with a continuous taper: only the speed above the cutoff counts (u < cut
     // <=>  arg > ln(u_c / cut) gives zero, without computing the exponential).
-    if (arg > a.log_ratio + f * (b.log_ratio - a.log_ratio)) return Eigen::Vector3d::Zero();
+    if (arg > a.log_ratio + f * a.d_log_ratio) return Eigen::Vector3d::Zero();
     const double u = uc * neg_exp(arg) - params_.cutoff_speed;
     return Eigen::Vector3d(0.0, 0.0, u > 0.0 ? -u : 0.0);
   }
@@ -140,11 +139,17 @@ class DownwashModel {
     if (!(t < static_cast<double>(kExpSamples))) return std::exp(-x);
     const int k = static_cast<int>(t);
     const double f = t - k;
-    return exp_table_[k] + f * (exp_table_[k + 1] - exp_table_[k]);
+    return exp_table_[k].value + f * exp_table_[k].step;
   }
-  std::vector<double> exp_table_;
-  struct Sample {
+  // Each row holds its values and the steps to the next row, so that an interpolation reads one
+  // cache line (the steps are the differences the interpolation would compute: same results).
+  struct ExpSample {
+    double value, step;
+  };
+  std::vector<ExpSample> exp_table_;
+  struct alignas(64) Sample {
     double speed, inv_width2, lag, log_ratio;  // u_c(s), ln2 / r_1/2(s)^2, tau(s), ln(u_c / cutoff)
+    double d_speed, d_inv_width2, d_lag, d_log_ratio;
   };
   DownwashParams params_;
   std::vector<Sample> table_;
