@@ -86,7 +86,7 @@ struct alignas(64) Replica {
   std::vector<long> wind_steps;              // steps each own drone spent in a wind buffer
   ColumnGrid grid;
   std::vector<int> bounds;
-  std::vector<Eigen::Vector3d> air;  // by drone (its own drones)
+  std::vector<double> air;           // vertical air velocity by drone (its own drones; jets blow down)
   std::vector<char> in_wind;         // by drone (its own drones)
   std::vector<ClosePair> close;
   // Next positions and velocities of its own drones (drone m + k M at k); the two parities alternate
@@ -369,7 +369,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     const auto& q = r.p;
     const auto& u = r.v;
     for (int i = m; i < n; i += members) {
-      r.air[i] = Eigen::Vector3d::Zero();
+      r.air[i] = 0.0;
       r.in_wind[i] = 0;
     }
     if (!wind_or_shape) return;
@@ -384,7 +384,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
           int k = DownwashModel::kSlabs - 1;
           while (k > 0 && !(d.z() > s.blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
           if (d.x() >= s.blo[k].x() && d.x() <= s.bhi[k].x() && d.y() >= s.blo[k].y() && d.y() <= s.bhi[k].y())
-            r.air[i] += model.air_velocity(q[j], u[j], q[i]);
+            r.air[i] += model.air_velocity(q[j], u[j], q[i]).z();
         }
         if (shape && !r.in_wind[i] && d.x() >= s.slo.x() && d.x() <= s.shi.x() && d.y() >= s.slo.y() &&
             d.y() <= s.shi.y() && d.z() >= s.slo.z() && d.z() <= s.shi.z() && drone.in_wind_buffer(d, s.speed))
@@ -428,7 +428,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       const Eigen::Vector3d& di = r.disturbance[i];
       Eigen::Vector3d a = tracking_acceleration(*cmd, pi, vi, drone.limits, cfg.gains, dt);
       Eigen::Vector3d external = Eigen::Vector3d::Zero();
-      if (cfg.wind) external += model.push(r.air[i]);
+      if (cfg.wind) external += model.push(Eigen::Vector3d(0.0, 0.0, r.air[i]));
       if (cfg.noise_std > 0.0) external += noise[i];
       if (rejection) a -= clamp_split(di, cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
       a += external;
