@@ -302,7 +302,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
                                   qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
                                   0, r.grid.cells(), [&](int slot) {
                                     const int i = drone_at[slot];
-                                    if (i % members == m && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
+                                    if ((members == 1 || i % members == m) && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
                                       r.wind_receivers.push_back(i);
                                   });
       // by index, as the all-pairs reference visits them (only the order of sources matters for
