@@ -9,6 +9,7 @@
 
 #include "windres/sim/drone_params.hpp"
 #include "windres/sim/run_result.hpp"
+#include "windres/sim/simulator.hpp"
 #include "windres/sim/sampled_trajectory.hpp"
 
 namespace windres::sim::fixtures {
@@ -21,6 +22,24 @@ inline DroneParams crazyflie() {
   d.safety_radius = 0.1;
   d.safety_height = 0.12;
   return d;
+}
+
+// A scene of one drone type flying from starts to goals.
+inline Scenario scene(const DroneParams& drone, const std::vector<Eigen::Vector3d>& starts,
+                      const std::vector<Eigen::Vector3d>& goals) {
+  Scenario sc;
+  sc.drone = drone;
+  sc.starts = starts;
+  sc.goals = goals;
+  return sc;
+}
+
+// A configuration that flies exactly `seconds` (no early stop at the goals).
+inline SimConfig fixed_length(double seconds) {
+  SimConfig cfg;
+  cfg.max_time = seconds;
+  cfg.stop_when_done = false;
+  return cfg;
 }
 
 // n start and goal points uniformly in [0, side]^2 x [z0, z0 + height] (a, then b, per drone).

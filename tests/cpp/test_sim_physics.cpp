@@ -26,10 +26,7 @@ std::vector<SampledTrajectory> hold(const std::vector<Eigen::Vector3d>& pts, int
 }
 
 RunResult run_hold(const std::vector<Eigen::Vector3d>& pts, double seconds, SimConfig cfg) {
-  Scenario sc;
-  sc.drone = crazyflie();
-  sc.starts = pts;
-  sc.goals = pts;
+  const Scenario sc = fixtures::scene(crazyflie(), pts, pts);
   ReferenceFollower f(hold(pts, static_cast<int>(seconds / 0.01) + 1, 0.01));
   cfg.max_time = seconds;
   cfg.stop_when_done = false;
@@ -188,13 +185,8 @@ TEST(sim_physics, GridAndAllPairsGiveTheSameRun) {
   std::vector<Eigen::Vector3d> a, b;
   fixtures::random_endpoints(60, 4, 3.0, 0.5, 1.0, a, b);
   const std::vector<SampledTrajectory> refs = fixtures::straight_lines(a, b);
-  Scenario sc;
-  sc.drone = crazyflie();
-  sc.starts = a;
-  sc.goals = b;
-  SimConfig cfg;
-  cfg.max_time = 3.0;
-  cfg.stop_when_done = false;
+  const Scenario sc = fixtures::scene(crazyflie(), a, b);
+  SimConfig cfg = fixtures::fixed_length(3.0);
   cfg.neighbors = NeighborMode::Grid;
   ReferenceFollower f1(refs), f2(refs);
   RunResult g = simulate(sc, f1, cfg);
@@ -231,15 +223,10 @@ TEST(sim_physics, ReusedNeighbourListsMissNothing) {
     starts.push_back(s.front());
     goals.push_back(s.back());
   }
-  Scenario sc;
-  sc.drone = crazyflie();
+  Scenario sc = fixtures::scene(crazyflie(), starts, goals);
   sc.drone.wind_shape = VerticalSolid::cylinder(0.12, 0.9);  // grows with speed: its box swings too
   sc.drone.wind_growth_per_speed = 0.8;
-  sc.starts = starts;
-  sc.goals = goals;
-  SimConfig cfg;
-  cfg.max_time = 3.0;
-  cfg.stop_when_done = false;
+  SimConfig cfg = fixtures::fixed_length(3.0);
   cfg.neighbors = NeighborMode::Grid;
   ReferenceFollower f1(refs), f2(refs);
   const RunResult g = simulate(sc, f1, cfg);
@@ -284,14 +271,9 @@ TEST(sim_physics, SwingingWakesRebuildTheLists) {
       starts.emplace_back(x, 0.0, z);
       scripted.emplace_back();
     }
-  Scenario sc;
-  sc.drone = crazyflie();
-  sc.starts = starts;
-  sc.goals = starts;
+  Scenario sc = fixtures::scene(crazyflie(), starts, starts);
   sc.scripted = scripted;
-  SimConfig cfg;
-  cfg.max_time = 3.0;
-  cfg.stop_when_done = false;
+  SimConfig cfg = fixtures::fixed_length(3.0);
   cfg.neighbors = NeighborMode::AllPairs;
   ReferenceFollower f1(hold(starts, 1, 0.01)), f2(hold(starts, 1, 0.01));
   const RunResult p = simulate(sc, f1, cfg);

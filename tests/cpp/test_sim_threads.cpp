@@ -95,9 +95,9 @@ TEST(worker_team, ChoosesThreadsForTheSwarm) {
   }
 }
 
-// The members' cell ranges cut the drones, the box queries and the close pairs into disjoint parts
-// that together give the whole.
-TEST(sim_threads, GridSplitPartitionsDronesBoxesAndPairs) {
+// The members' cell ranges cut the drones and the close pairs into disjoint parts that together
+// give the whole.
+TEST(sim_threads, GridSplitPartitionsDronesAndPairs) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0.0, 4.0);
   std::vector<Eigen::Vector3d> pts(300);
@@ -121,19 +121,6 @@ TEST(sim_threads, GridSplitPartitionsDronesBoxesAndPairs) {
       }
     }
     for (int o : owner) ASSERT_GE(o, 0);
-    for (int q = 0; q < 20; ++q) {
-      const double x = U(rng), y = U(rng), z = U(rng) / 2.0;
-      std::vector<int> whole, parts_seen;
-      g.for_each_in_box(x - 0.8, x + 0.8, y - 0.3, y + 0.3, z - 1.0, z + 0.2, [&](int i) { whole.push_back(i); });
-      for (int m = 0; m < parts; ++m)
-        g.for_each_slot_in_box(x - 0.8, x + 0.8, y - 0.3, y + 0.3, z - 1.0, z + 0.2, bounds[m], bounds[m + 1], [&](int k) {
-          EXPECT_EQ(owner[g.items()[k]], m);
-          parts_seen.push_back(g.items()[k]);
-        });
-      std::sort(whole.begin(), whole.end());
-      std::sort(parts_seen.begin(), parts_seen.end());
-      EXPECT_EQ(whole, parts_seen);
-    }
     std::vector<std::pair<int, int>> whole, parts_seen;
     g.for_each_close_pair(0.4, 0, g.cells(), [&](int i, int j) { whole.emplace_back(i, j); });
     for (int m = 0; m < parts; ++m)
@@ -159,16 +146,11 @@ TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
   a[1] = {2.0, 5.0, 1.0};
   b[1] = {0.0, 5.0, 1.0};
   const std::vector<SampledTrajectory> refs = fixtures::straight_lines(a, b);
-  Scenario sc;
-  sc.drone = crazyflie();
-  sc.starts = a;
-  sc.goals = b;
+  Scenario sc = fixtures::scene(crazyflie(), a, b);
   sc.scripted.resize(n);
   sc.scripted[5] = refs[5];
   sc.scripted[17] = refs[17];
-  SimConfig cfg;
-  cfg.max_time = 3.0;
-  cfg.stop_when_done = false;
+  SimConfig cfg = fixtures::fixed_length(3.0);
   cfg.noise_std = 0.2;
   cfg.seed = 3;
   for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs}) {

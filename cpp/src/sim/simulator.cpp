@@ -292,19 +292,16 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.wind_begin.assign(n + 1, 0);
     r.wind_receivers.clear();
     if (!wind_or_shape) return;
-    const std::vector<int>& drone_at = r.grid.items();
-    SourceReach s;
+    SourceReach s{};  // the slab boxes stay unset with the wind off (and are not read then)
     for (int j = 0; j < n; ++j) {
       r.wind_begin[j] = static_cast<int>(r.wind_receivers.size());
       source_reach(r.v[j], s, true);
       const Eigen::Vector3d& qj = r.p[j];
-      r.grid.for_each_slot_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
-                                  qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin,
-                                  0, r.grid.cells(), [&](int slot) {
-                                    const int i = drone_at[slot];
-                                    if ((members == 1 || i % members == m) && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
-                                      r.wind_receivers.push_back(i);
-                                  });
+      r.grid.for_each_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
+                             qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin, [&](int i) {
+                               if ((members == 1 || i % members == m) && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
+                                 r.wind_receivers.push_back(i);
+                             });
       // by index, as the all-pairs reference visits them (only the order of sources matters for
       // the sums, but this keeps memory access in order)
       std::sort(r.wind_receivers.begin() + r.wind_begin[j], r.wind_receivers.end());
@@ -373,7 +370,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       r.in_wind[i] = 0;
     }
     if (!wind_or_shape) return;
-    SourceReach s;
+    SourceReach s{};  // the slab boxes stay unset with the wind off (and are not read then)
     for (int j = 0; j < n; ++j) {
       if (use_grid && r.wind_begin[j] == r.wind_begin[j + 1]) continue;  // nobody in reach
       source_reach(u[j], s, false);

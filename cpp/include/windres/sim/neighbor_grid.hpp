@@ -17,32 +17,20 @@ class ColumnGrid {
   void build(const std::vector<Eigen::Vector3d>& positions, double min_cell);
 
   double cell() const { return cell_; }
-  // Calls f(k) for every slot k (the drone is items()[k]) inside [xlo, xhi] x [ylo, yhi] x
-  // [zlo, zhi] (positions as of the last build) whose column lies in the cell range [cbeg, cend)
-  // (cells are numbered row by row; the slots of a cell range are consecutive, see split).
-  // Within a column drones are sorted by height, so the height window costs a search.
-  template <class F>
-  void for_each_slot_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, int cbeg, int cend,
-                            F&& f) const {
-    if (nx_ == 0) return;
-    const int ix0 = std::max(0, cell_index(xlo, x0_)), ix1 = std::min(nx_ - 1, cell_index(xhi, x0_));
-    const int iy0 = std::max({0, cell_index(ylo, y0_), cbeg / nx_});
-    const int iy1 = std::min({ny_ - 1, cell_index(yhi, y0_), (cend - 1) / nx_});
-    for (int iy = iy0; iy <= iy1; ++iy) {
-      const int row = iy * nx_;
-      const int jx0 = std::max(ix0, cbeg - row), jx1 = std::min(ix1, cend - 1 - row);
-      for (int ix = jx0; ix <= jx1; ++ix) {
-        const int c = row + ix;
-        const int e = start_[c + 1];
-        for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k)
-          if (xs_[k] >= xlo && xs_[k] <= xhi && ys_[k] >= ylo && ys_[k] <= yhi) f(k);
-      }
-    }
-  }
-  // Calls f(i) for every drone i inside the box.
+  // Calls f(i) for every drone i inside [xlo, xhi] x [ylo, yhi] x [zlo, zhi] (positions as of the
+  // last build). Within a column drones are sorted by height, so the height window costs a search.
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, double zlo, double zhi, F&& f) const {
-    for_each_slot_in_box(xlo, xhi, ylo, yhi, zlo, zhi, 0, cells(), [&](int k) { f(items_[k]); });
+    if (nx_ == 0) return;
+    const int ix0 = std::max(0, cell_index(xlo, x0_)), ix1 = std::min(nx_ - 1, cell_index(xhi, x0_));
+    const int iy0 = std::max(0, cell_index(ylo, y0_)), iy1 = std::min(ny_ - 1, cell_index(yhi, y0_));
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const int c = iy * nx_ + ix;
+        const int e = start_[c + 1];
+        for (int k = lower(start_[c], e, zlo); k < e && zs_[k] <= zhi; ++k)
+          if (xs_[k] >= xlo && xs_[k] <= xhi && ys_[k] >= ylo && ys_[k] <= yhi) f(items_[k]);
+      }
   }
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
