@@ -92,10 +92,13 @@ struct alignas(64) Replica {
   // Next positions and velocities of its own drones (drone m + k M at k); the two parities alternate
   // between steps, so one is read while the next is written.
   std::vector<Eigen::Vector3d> out_p[2], out_v[2];
-  // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up: for source j
-  // the own drones it may reach, wind_receivers[wind_begin[j] .. wind_begin[j + 1]), and the pairs
-  // that may come closer than the separation radius.
-  std::vector<int> wind_begin, wind_receivers;
+  // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
+  // for own drone i the sources whose jet may push it, jet_sources[jet_begin[i] .. jet_begin[i+1]),
+  // and those whose wind shape may hold it (shape_begin, shape_sources), each by source index;
+  // and the pairs that may come closer than the separation radius.
+  std::vector<int> jet_begin, jet_sources, shape_begin, shape_sources;
+  std::vector<std::pair<int, int>> found_jets, found_shapes;  // (receiver, source), while building
+  std::vector<double> speed;  // of every drone, this step (scales its wind shape)
   std::vector<std::pair<int, int>> near_pairs;
 };
 
@@ -175,8 +178,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.disturbance.assign(n, Eigen::Vector3d::Zero());  // estimated external acceleration
     r.wind_steps.assign(n, 0);
     r.bounds.assign(members + 1, 0);
-    r.air.resize(n);
+    r.air.assign(n, 0.0);
     r.in_wind.assign(n, 0);
+    if (shape) r.speed.assign(n, 0.0);
     if (members > 1)
       for (int k = 0; k < 2; ++k) {
         r.out_p[k].resize(owned_count(m));
@@ -243,13 +247,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   struct SourceReach {
     Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
     Eigen::Vector3d slo, shi, ulo, uhi;
-    double speed;
   };
-  auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s, bool with_union) WINDRES_ALWAYS_INLINE {
-    s.speed = shape ? uj.norm() : 0.0;
+  auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s) {
     s.slo = s.shi = Eigen::Vector3d::Zero();
     if (shape) {
-      const double scale = 1.0 + drone.wind_growth_per_speed * s.speed;
+      const double scale = 1.0 + drone.wind_growth_per_speed * uj.norm();
       s.slo = Eigen::Vector3d(-shape_r * scale, -shape_r * scale, shape_zlo * scale);
       s.shi = Eigen::Vector3d(shape_r * scale, shape_r * scale, shape_zhi * scale);
     }
@@ -257,7 +259,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     s.uhi = s.shi;
     if (cfg.wind) {
       for (int k = 0; k < DownwashModel::kSlabs; ++k) model.slab_box(k, uj, s.blo[k], s.bhi[k]);
-      if (!with_union) return;
       Eigen::Vector3d jlo = s.blo[0], jhi = s.bhi[0];
       for (int k = 1; k < DownwashModel::kSlabs; ++k) {
         jlo = jlo.cwiseMin(s.blo[k]);
@@ -269,44 +270,52 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   const bool wind_or_shape = cfg.wind || shape;
 
-  // Whether offset d (receiver minus source) lies within the skin of one of the source's boxes:
-  // a slab box of its jet (if the wind pushes the receiver) or the box of its wind shape.
-  auto may_reach = [&](const SourceReach& s, const Eigen::Vector3d& d, bool pushed) {
-    auto near = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-      return ((d - hi).array() <= skin).all() && ((lo - d).array() <= skin).all();
-    };
-    if (shape && near(s.slo, s.shi)) return true;
-    if (cfg.wind && pushed)
-      for (int k = 0; k < DownwashModel::kSlabs; ++k)
-        if (near(s.blo[k], s.bhi[k])) return true;
-    return false;
-  };
-
   // The candidate lists of member m from its freshly built grid: for every source the own drones
-  // within the skin of one of its boxes (found in their union grown by the skin), and the owned
-  // pairs within sep_r + skin on every axis.
+  // within the skin of one of its slab boxes (pushed drones only) or of its wind-shape box (found
+  // in their union grown by the skin), sorted by receiver; and the owned pairs within sep_r + skin
+  // on every axis.
+  auto near_box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& d) {
+    return ((d - hi).array() <= skin).all() && ((lo - d).array() <= skin).all();
+  };
+  // Groups (receiver, source) pairs found in source order by receiver: a stable counting sort, so
+  // every receiver's sources stay in index order (the order in which its wind is summed).
+  auto by_receiver = [&](const std::vector<std::pair<int, int>>& found, std::vector<int>& begin, std::vector<int>& sources) {
+    begin.assign(n + 1, 0);
+    for (const auto& [i, j] : found) ++begin[i + 1];
+    for (int i = 0; i < n; ++i) begin[i + 1] += begin[i];
+    sources.resize(found.size());
+    std::vector<int>& next = sources;  // filled front to back per receiver
+    std::vector<int> fill(begin.begin(), begin.end() - 1);
+    for (const auto& [i, j] : found) next[fill[i]++] = j;
+  };
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
                                [&](int i, int j) { r.near_pairs.emplace_back(i, j); });
-    r.wind_begin.assign(n + 1, 0);
-    r.wind_receivers.clear();
-    if (!wind_or_shape) return;
-    SourceReach s{};  // the slab boxes stay unset with the wind off (and are not read then)
-    for (int j = 0; j < n; ++j) {
-      r.wind_begin[j] = static_cast<int>(r.wind_receivers.size());
-      source_reach(r.v[j], s, true);
-      const Eigen::Vector3d& qj = r.p[j];
-      r.grid.for_each_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
-                             qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin, [&](int i) {
-                               if ((members == 1 || i % members == m) && i != j && may_reach(s, r.p[i] - qj, !scripted[i]))
-                                 r.wind_receivers.push_back(i);
-                             });
-      // by index, as the all-pairs reference visits them (only the order of sources matters for
-      // the sums, but this keeps memory access in order)
-      std::sort(r.wind_receivers.begin() + r.wind_begin[j], r.wind_receivers.end());
+    r.found_jets.clear();
+    r.found_shapes.clear();
+    if (wind_or_shape) {
+      SourceReach s;
+      for (int k = 0; k < DownwashModel::kSlabs; ++k) s.blo[k] = s.bhi[k] = Eigen::Vector3d::Zero();  // unset with the wind off
+      for (int j = 0; j < n; ++j) {
+        source_reach(r.v[j], s);
+        const Eigen::Vector3d& qj = r.p[j];
+        r.grid.for_each_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
+                               qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin, [&](int i) {
+                                 if ((members > 1 && i % members != m) || i == j) return;
+                                 const Eigen::Vector3d d = r.p[i] - qj;
+                                 if (cfg.wind && !scripted[i])
+                                   for (int k = 0; k < DownwashModel::kSlabs; ++k)
+                                     if (near_box(s.blo[k], s.bhi[k], d)) {
+                                       r.found_jets.emplace_back(i, j);
+                                       break;
+                                     }
+                                 if (shape && near_box(s.slo, s.shi, d)) r.found_shapes.emplace_back(i, j);
+                               });
+      }
     }
-    r.wind_begin[n] = static_cast<int>(r.wind_receivers.size());
+    by_receiver(r.found_jets, r.jet_begin, r.jet_sources);
+    by_receiver(r.found_shapes, r.shape_begin, r.shape_sources);
   };
 
   // Pair metrics at the current state (collisions, minimum separation): the members collect the
@@ -359,40 +368,47 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         it = it->second.last_step != step ? open.erase(it) : std::next(it);
   };
 
-  // Downwash (air velocity at every controlled drone) and wind-buffer flags at the current state,
-  // for the drones member m owns. Source-major: each receiver sums its sources in index
-  // order in both neighbour modes, so the grid and the all-pairs reference give identical results.
+  // Downwash (vertical air velocity at every controlled drone) and wind-buffer flags at the current
+  // state, for the drones member m owns. Receiver-major: each receiver sums its sources in index
+  // order in both neighbour modes (the all-pairs reference visits every other drone; a jet that
+  // does not reach gives exactly zero), so both modes give identical results.
   auto wind_pass = [&](Replica& r, int m) {
     const auto& q = r.p;
     const auto& u = r.v;
+    if (shape)
+      for (int j = 0; j < n; ++j) r.speed[j] = u[j].norm();
+    // Whether receiver i (offset d from source j) is in j's wind buffer: its scaled box first.
+    auto in_shape = [&](int j, const Eigen::Vector3d& d) WINDRES_ALWAYS_INLINE {
+      const double scale = 1.0 + drone.wind_growth_per_speed * r.speed[j];
+      const double rad = shape_r * scale;
+      return d.x() >= -rad && d.x() <= rad && d.y() >= -rad && d.y() <= rad && d.z() >= shape_zlo * scale &&
+             d.z() <= shape_zhi * scale && drone.in_wind_buffer(d, r.speed[j]);
+    };
     for (int i = m; i < n; i += members) {
-      r.air[i] = 0.0;
-      r.in_wind[i] = 0;
-    }
-    if (!wind_or_shape) return;
-    SourceReach s{};  // the slab boxes stay unset with the wind off (and are not read then)
-    for (int j = 0; j < n; ++j) {
-      if (use_grid && r.wind_begin[j] == r.wind_begin[j + 1]) continue;  // nobody in reach
-      source_reach(u[j], s, false);
-      // Inlined into the candidate loop (as a call it costs a fifth of the wind pass).
-      auto visit = [&](int i) WINDRES_ALWAYS_INLINE {
-        const Eigen::Vector3d d = q[i] - q[j];
-        if (cfg.wind && !scripted[i] && d.z() > s.blo[0].z() && d.z() <= s.bhi[DownwashModel::kSlabs - 1].z()) {
-          int k = DownwashModel::kSlabs - 1;
-          while (k > 0 && !(d.z() > s.blo[k].z())) --k;  // the slab of this height, (z_low, z_high]
-          if (d.x() >= s.blo[k].x() && d.x() <= s.bhi[k].x() && d.y() >= s.blo[k].y() && d.y() <= s.bhi[k].y())
-            r.air[i] += model.air_velocity(q[j], u[j], q[i]).z();
-        }
-        if (shape && !r.in_wind[i] && d.x() >= s.slo.x() && d.x() <= s.shi.x() && d.y() >= s.slo.y() &&
-            d.y() <= s.shi.y() && d.z() >= s.slo.z() && d.z() <= s.shi.z() && drone.in_wind_buffer(d, s.speed))
-          r.in_wind[i] = 1;
-      };
+      const Eigen::Vector3d& qi = q[i];
+      double air = 0.0;
+      bool windy = false;
       if (use_grid) {
-        for (int c = r.wind_begin[j]; c < r.wind_begin[j + 1]; ++c) visit(r.wind_receivers[c]);
+        if (cfg.wind)  // the lists hold no sources for scripted drones
+          for (int c = r.jet_begin[i]; c < r.jet_begin[i + 1]; ++c) {
+            const int j = r.jet_sources[c];
+            air += model.air_z(q[j], u[j], qi);
+          }
+        if (shape)
+          for (int c = r.shape_begin[i]; c < r.shape_begin[i + 1] && !windy; ++c) {
+            const int j = r.shape_sources[c];
+            windy = in_shape(j, qi - q[j]);
+          }
       } else {  // the all-pairs reference
-        for (int i = m; i < n; i += members)
-          if (i != j) visit(i);
+        if (cfg.wind && !scripted[i])
+          for (int j = 0; j < n; ++j)
+            if (j != i) air += model.air_z(q[j], u[j], qi);
+        if (shape)
+          for (int j = 0; j < n && !windy; ++j)
+            if (j != i) windy = in_shape(j, qi - q[j]);
       }
+      r.air[i] = air;
+      r.in_wind[i] = windy;
     }
   };
 

@@ -51,23 +51,17 @@ class DownwashModel {
   // truncation), downwards; from a table of the axial functions (linear interpolation).
   Eigen::Vector3d air_velocity(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
                                const Eigen::Vector3d& point) const {
-    const double s = source.z() - point.z();
-    const double x = (s - table_lo_) * table_inv_step_;
-    if (!(x >= 0.0 && x < table_last_)) return air_velocity_exact(source, source_velocity, point);
-    const int k = static_cast<int>(x);  // 0 <= x < table_last_: no unsigned conversion needed
-    const double f = x - static_cast<double>(k);
-    const Sample& a = table_[k];  // a + f (next - a), the step to the next row stored with it
-    const double uc = a.speed + f * a.d_speed;
-    const double inv_w2 = a.inv_width2 + f * a.d_inv_width2;
-    const double tau = a.lag + f * a.d_lag;
-    const double dx = point.x() - (source.x() - source_velocity.x() * tau);
-    const double dy = point.y() - (source.y() - source_velocity.y() * tau);
-    const double arg = (dx * dx + dy * dy) * inv_w2;
-    // Truncation with a continuous taper: only the speed above the cutoff counts (u < cut
-    // <=>  arg > ln(u_c / cut) gives zero, without computing the exponential).
-    if (arg > a.log_ratio + f * a.d_log_ratio) return Eigen::Vector3d::Zero();
-    const double u = uc * neg_exp(arg) - params_.cutoff_speed;
-    return Eigen::Vector3d(0.0, 0.0, u > 0.0 ? -u : 0.0);
+    const double x = table_position(source.z() - point.z());
+    if (!in_table(x)) return air_velocity_exact(source, source_velocity, point);
+    return Eigen::Vector3d(0.0, 0.0, tabulated_air_z(x, source, source_velocity, point));
+  }
+  // Its vertical component (the jet blows straight down), for the simulator's inner loop: the
+  // table gives it within the tabulated depths, and beyond them the jet is slower than the cutoff
+  // everywhere (the depths were chosen so: `reach_below`, `reach_above`), i.e. it is zero, as
+  // air_velocity_exact gives there.
+  double air_z(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity, const Eigen::Vector3d& point) const {
+    const double x = table_position(source.z() - point.z());
+    return in_table(x) ? tabulated_air_z(x, source, source_velocity, point) : 0.0;
   }
   // The same without the table (reference for tests and outside the tabulated depths).
   Eigen::Vector3d air_velocity_exact(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
@@ -131,6 +125,26 @@ class DownwashModel {
   }
 
  private:
+  // Fractional row of depth s in the table of the axial functions, and whether it lies inside.
+  double table_position(double s) const { return (s - table_lo_) * table_inv_step_; }
+  bool in_table(double x) const { return x >= 0.0 && x < table_last_; }
+  double tabulated_air_z(double x, const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+                         const Eigen::Vector3d& point) const {
+    const int k = static_cast<int>(x);  // 0 <= x < table_last_: no unsigned conversion needed
+    const double f = x - static_cast<double>(k);
+    const Sample& a = table_[k];  // a + f (next - a), the step to the next row stored with it
+    const double uc = a.speed + f * a.d_speed;
+    const double inv_w2 = a.inv_width2 + f * a.d_inv_width2;
+    const double tau = a.lag + f * a.d_lag;
+    const double dx = point.x() - (source.x() - source_velocity.x() * tau);
+    const double dy = point.y() - (source.y() - source_velocity.y() * tau);
+    const double arg = (dx * dx + dy * dy) * inv_w2;
+    // Truncation with a continuous taper: only the speed above the cutoff counts (u < cut
+    // <=>  arg > ln(u_c / cut) gives zero, without computing the exponential).
+    if (arg > a.log_ratio + f * a.d_log_ratio) return 0.0;
+    const double u = uc * neg_exp(arg) - params_.cutoff_speed;
+    return u > 0.0 ? -u : 0.0;
+  }
   // exp(-x) for x >= 0 from a table (relative error < 1e-6 up to kExpRange, std::exp beyond).
   static constexpr double kExpRange = 8.0;
   static constexpr int kExpSamples = 8192;
