@@ -193,3 +193,57 @@ TEST(sim_threads, ReactiveRunsDoNotDependOnTheThreadCount) {
     fixtures::expect_same_run(one, simulate(sc, *c3, cfg), name);
   }
 }
+
+namespace {
+
+// Holds every drone at its start until `when`, then fails: in command() (on the calling thread),
+// or, as an independent tracker, in command_one on the team's other threads only.
+class FailingController final : public Controller {
+ public:
+  FailingController(std::vector<Eigen::Vector3d> hold, double when, bool independent)
+      : hold_(std::move(hold)), when_(when), independent_(independent), caller_(std::this_thread::get_id()) {}
+  std::string name() const override { return "failing"; }
+  void command(const WorldState& world, std::vector<Command>& out) override {
+    if (!independent_ && world.t >= when_) throw std::runtime_error("controller failed on the calling thread");
+    for (size_t i = 0; i < out.size(); ++i) command_one(0.0, static_cast<int>(i), out[i]);
+  }
+  bool independent() const override { return independent_; }
+  void command_one(double t, int drone, Command& out) const override {
+    if (t >= when_ && std::this_thread::get_id() != caller_) throw std::runtime_error("tracker failed on a team thread");
+    out = Command{};
+    out.position = hold_[drone];
+  }
+  bool done(double) const override { return false; }
+
+ private:
+  std::vector<Eigen::Vector3d> hold_;
+  double when_;
+  bool independent_;
+  std::thread::id caller_;
+};
+
+}  // namespace
+
+// A failure on any thread of the team ends the run with its error (the others stop waiting for
+// the failed member), on the calling thread.
+TEST(sim_threads, AFailingMemberEndsTheRunWithItsError) {
+  std::vector<Eigen::Vector3d> a, b;
+  fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, a, b);
+  const Scenario sc = fixtures::scene(crazyflie(), a, a);
+  SimConfig cfg = fixtures::fixed_length(2.0);
+  for (bool independent : {false, true})
+    for (int threads : {2, 3}) {
+      cfg.threads = threads;
+      FailingController c(a, 0.5, independent);
+      const std::string expected = independent ? "tracker failed on a team thread" : "controller failed on the calling thread";
+      try {
+        simulate(sc, c, cfg);
+        ADD_FAILURE() << "no error with " << threads << " threads";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), expected) << threads << " threads";
+      }
+      // and the same team size runs normally afterwards
+      FailingController fine(a, 1e9, independent);
+      EXPECT_EQ(simulate(sc, fine, cfg).steps, 200) << threads << " threads";
+    }
+}

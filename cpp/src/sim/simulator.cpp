@@ -1,7 +1,11 @@
 #include "windres/sim/simulator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -10,6 +14,13 @@
 
 #include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/worker_team.hpp"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define WINDRES_CPU_RELAX() _mm_pause()
+#else
+#define WINDRES_CPU_RELAX() std::this_thread::yield()
+#endif
 
 #if defined(__GNUC__)
 #define WINDRES_ALWAYS_INLINE __attribute__((always_inline))
@@ -77,21 +88,21 @@ struct ClosePair {
 };
 
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
-// results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
-// m + 2M, ... for the whole run (their wind, disturbance estimate and integration) and the close
-// pairs whose home grid cell lies in [bounds[m], bounds[m+1]).
+// results, and its outbox; on cache lines of its own. Member m of M owns drones m, m + M, m + 2M,
+// ... for the whole run (their wind and wind-buffer time) and the close pairs whose home grid cell
+// lies in [bounds[m], bounds[m+1]); every member integrates every drone.
 struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> p, v;
   std::vector<Eigen::Vector3d> disturbance;  // of its own drones (nobody else needs it)
   std::vector<long> wind_steps;              // steps each own drone spent in a wind buffer
   ColumnGrid grid;
   std::vector<int> bounds;
-  std::vector<double> air;           // vertical air velocity by drone (its own drones; jets blow down)
-  std::vector<char> in_wind;         // by drone (its own drones)
+  std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
+  std::vector<Command> cmds;         // every drone's, from an independent controller
   std::vector<ClosePair> close;
-  // Next positions and velocities of its own drones (drone m + k M at k); the two parities alternate
-  // between steps, so one is read while the next is written.
-  std::vector<Eigen::Vector3d> out_p[2], out_v[2];
+  // The vertical air at its own drones (drone m + k M at k), handed to the others in the middle of
+  // each step; the two parities alternate between steps, so one is read while the next is written.
+  std::vector<double> out_air[2];
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
   // for own drone i the sources whose jet may push it, jet_sources[jet_begin[i] .. jet_begin[i+1]),
   // and those whose wind shape may hold it (shape_begin, shape_sources), each by source index;
@@ -119,7 +130,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   res.wind_time.assign(n, 0.0);
 
   std::vector<Eigen::Vector3d> starts = sc.starts, start_velocities(n, Eigen::Vector3d::Zero());
-  std::vector<Eigen::Vector3d> noise(cfg.noise_std > 0.0 ? n : 0, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> noise[2];
+  for (auto& nz : noise) nz.assign(cfg.noise_std > 0.0 ? n : 0, Eigen::Vector3d::Zero());
   const double rejection_gain = std::min(1.0, dt / cfg.rejection_time_constant);
   const bool rejection = cfg.rejection_reserve_horizontal > 0.0 || cfg.rejection_reserve_vertical > 0.0;
   std::vector<char> scripted(n, 0);
@@ -151,13 +163,15 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   if (shape) shape_growth = drone.wind_growth_per_speed * std::max({shape_r, std::abs(shape_zlo), std::abs(shape_zhi)});
 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
-  // its own neighbour grid (built from identical data, so identical), owns every M-th drone
-  // and the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
-  // triangle), and hands its drones' next positions and velocities to the others as one block. A
-  // member thus reads only its own memory plus the others' blocks, front to back: state written on
-  // one core and read at random on another costs a cache-line transfer per drone (150-220 ns here:
-  // bench/bench_worker_team.cpp). Every drone sums its sources in index order and every pair is
-  // seen once, so the result does not depend on the number of threads.
+  // its own neighbour grid (built from identical data, so identical), owns every M-th drone and
+  // the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
+  // triangle). A step has two phases: each member computes the wind at its own drones and hands
+  // it to the others as one block (a double per drone), then every member integrates every drone
+  // in its replica (the same arithmetic on the same data: identical replicas). Only the wind
+  // crosses between cores, front to back: state written on one core and read on another costs a
+  // cache-line transfer (150-220 ns here: bench/bench_worker_team.cpp), and the integration of
+  // a drone costs less than moving its state. Every drone sums its sources in index order and
+  // every pair is seen once, so the result does not depend on the number of threads.
   WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
   const int members = team.size();
   std::vector<int> rows(members + 1, 0);
@@ -179,40 +193,20 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.wind_steps.assign(n, 0);
     r.bounds.assign(members + 1, 0);
     r.air.assign(n, 0.0);
-    r.in_wind.assign(n, 0);
+    if (controller.independent()) r.cmds.resize(n);
     if (shape) r.speed.assign(n, 0.0);
     if (members > 1)
-      for (int k = 0; k < 2; ++k) {
-        r.out_p[k].resize(owned_count(m));
-        r.out_v[k].resize(owned_count(m));
-      }
+      for (auto& out : r.out_air) out.assign(owned_count(m), 0.0);
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
   // and the stopping rules see.
   const std::vector<Eigen::Vector3d>& p = replicas[0].p;
   const std::vector<Eigen::Vector3d>& v = replicas[0].v;
   std::vector<Eigen::Vector3d> snapshot;
-  std::vector<Command> cmds(n);
-  for (int i = 0; i < n; ++i) cmds[i].position = p[i];
-
-  // Copies every member's block of one parity into replica r (with one member the state is
-  // updated in place), and sets the scripted drones at time t.
-  auto apply_outboxes = [&](Replica& r, int parity, double t) {
-    if (members > 1)
-      for (int m = 0; m < members; ++m) {
-        const auto& bp = replicas[m].out_p[parity];
-        const auto& bv = replicas[m].out_v[parity];
-        for (size_t k = 0, i = m; k < bp.size(); ++k, i += members) {
-          r.p[i] = bp[k];
-          r.v[i] = bv[k];
-        }
-      }
-    for (int i = 0; i < n; ++i)
-      if (scripted[i]) {
-        r.p[i] = sc.scripted[i].position(t);
-        r.v[i] = sc.scripted[i].velocity(t);
-      }
-  };
+  // Commands and noise of a step, by parity: the calling thread writes the next step's while the
+  // other members may still integrate with this one's.
+  std::vector<Command> cmds[2] = {std::vector<Command>(n), std::vector<Command>(n)};
+  for (int i = 0; i < n; ++i) cmds[0][i].position = cmds[1][i].position = p[i];
   auto partition = [&](Replica& r) {
     r.grid.build(r.p, cell);  // positions as of this build: the reference of the skin
     r.grid.split(members, r.bounds);
@@ -368,11 +362,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         it = it->second.last_step != step ? open.erase(it) : std::next(it);
   };
 
-  // Downwash (vertical air velocity at every controlled drone) and wind-buffer flags at the current
-  // state, for the drones member m owns. Receiver-major: each receiver sums its sources in index
+  // Downwash (vertical air velocity at every controlled drone) and wind-buffer time at the current
+  // state, for the drones member m owns (their air also goes to its outbox of this parity). Receiver-major: each receiver sums its sources in index
   // order in both neighbour modes (the all-pairs reference visits every other drone; a jet that
   // does not reach gives exactly zero), so both modes give identical results.
-  auto wind_pass = [&](Replica& r, int m) {
+  auto wind_pass = [&](Replica& r, int m, int parity) {
     const auto& q = r.p;
     const auto& u = r.v;
     if (shape)
@@ -408,72 +402,126 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
             if (j != i) windy = in_shape(j, qi - q[j]);
       }
       r.air[i] = air;
-      r.in_wind[i] = windy;
+      if (members > 1) r.out_air[parity][i / members] = air;
+      if (windy) ++r.wind_steps[i];
     }
   };
 
-  // Trackers give each drone's command on the thread that integrates it; other controllers
-  // command the whole swarm at once, on the calling thread.
-  const bool independent = controller.independent() && members > 1;
-  double t_now = 0.0;
-  long step_now = 0;
+  // Trackers give the swarm's commands to every member that integrates it (from the second step
+  // on: the first call, command(), checks the drone count); other controllers command the whole
+  // swarm on the calling thread.
+  const bool independent = controller.independent();
 
-  // One step of the controlled drones member m owns, from the current state into its outbox
-  // (scripted drones keep their state there; the script sets it afterwards).
-  auto integrate = [&](Replica& r, int m, int parity) {
-    for (int i = m; i < n; i += members) {
-      if (r.in_wind[i]) ++r.wind_steps[i];
+  // One step of every controlled drone in replica r, in place (a drone's step reads only its own
+  // state), after the others' wind has been copied in; the scripted drones are set at t + dt.
+  auto integrate = [&](Replica& r, int m, int parity, double t, long step) {
+    if (members > 1)
+      for (int o = 0; o < members; ++o) {
+        if (o == m) continue;
+        const std::vector<double>& block = replicas[o].out_air[parity];
+        for (size_t k = 0, i = o; k < block.size(); ++k, i += members) r.air[i] = block[k];
+      }
+    const double t1 = (step + 1) * dt;
+    const bool own_commands = independent && step > 0;
+    if (own_commands) controller.command_all(t, r.cmds);
+    const std::vector<Command>& given = own_commands ? r.cmds : cmds[parity];
+    for (int i = 0; i < n; ++i) {
       if (scripted[i]) {
-        if (members > 1) {
-          r.out_p[parity][i / members] = r.p[i];
-          r.out_v[parity][i / members] = r.v[i];
-        }
+        r.p[i] = sc.scripted[i].position(t1);
+        r.v[i] = sc.scripted[i].velocity(t1);
         continue;
       }
-      Command mine;
-      const Command* cmd = &cmds[i];
-      if (independent && step_now > 0) {  // step 0: command() has checked the drone count
-        controller.command_one(t_now, i, mine);
-        cmd = &mine;
-      }
-      const Eigen::Vector3d& pi = r.p[i];
-      const Eigen::Vector3d& vi = r.v[i];
-      const Eigen::Vector3d& di = r.disturbance[i];
+      const Command* cmd = &given[i];
+      const Eigen::Vector3d pi = r.p[i];
+      const Eigen::Vector3d vi = r.v[i];
+      const Eigen::Vector3d di = r.disturbance[i];
       Eigen::Vector3d a = tracking_acceleration(*cmd, pi, vi, drone.limits, cfg.gains, dt);
       Eigen::Vector3d external = Eigen::Vector3d::Zero();
       if (cfg.wind) external += model.push(Eigen::Vector3d(0.0, 0.0, r.air[i]));
-      if (cfg.noise_std > 0.0) external += noise[i];
+      if (cfg.noise_std > 0.0) external += noise[parity][i];
       if (rejection) a -= clamp_split(di, cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
       a += external;
-      if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);  // only its owner reads it
+      if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);
       const Eigen::Vector3d v_next = vi + a * dt;
-      const Eigen::Vector3d p_next = pi + v_next * dt;
-      if (members == 1) {  // alone: nobody else reads the state during the step, update in place
-        r.p[i] = p_next;
-        r.v[i] = v_next;
-      } else {
-        r.out_p[parity][i / members] = p_next;
-        r.out_v[parity][i / members] = v_next;
-      }
+      r.p[i] = pi + v_next * dt;
+      r.v[i] = v_next;
     }
   };
 
-  // What every member does in a step: catch up with the others' hand-overs (member 0 did on the
-  // calling thread), rebuild its grid, then the pair metrics of this state and the next state.
-  bool collect = true, advance = true, caught_up = true, rebuild = true;
-  int parity = 0;
-  auto job = [&](int m) {
-    Replica& r = replicas[m];
-    if (m > 0 && !caught_up) apply_outboxes(r, parity ^ 1, t_now);
-    if (rebuild && use_grid) {
+  // The calling thread (member 0) runs the simulation and gives the other members one order per
+  // phase A: rebuild the grid and lists, collect the pair metrics, and (advance) compute the wind
+  // and, after the hand-over, integrate. Orders are numbered; a member reads one after `published`
+  // passes its number and finishes phase A of it by raising its `arrived` count. Order k + 1 is
+  // written only when every member has arrived at k, i.e. has read order k.
+  struct Order {
+    double t = 0.0;
+    long step = 0;
+    bool rebuild = false, collect = false, advance = false, stop = false;
+  };
+  struct alignas(64) Counter {
+    std::atomic<long> value{0};
+  };
+  // What the members poll, on a cache line of its own (the calling thread writes it once per
+  // order): the order, how many orders were given, and whether a member threw (the others then
+  // return at their next wait).
+  struct alignas(64) Orders {
+    Order order;
+    std::atomic<long> published{0};
+    std::atomic<bool> failed{false};
+  };
+  Orders orders_line;
+  Order& order = orders_line.order;
+  std::atomic<long>& published = orders_line.published;
+  std::atomic<bool>& failed = orders_line.failed;
+  std::vector<Counter> arrived(members);
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  // Waits until c reaches target (spinning: a phase lasts microseconds), or until a member failed.
+  auto await = [&](const std::atomic<long>& c, long target) {
+    for (unsigned k = 1; c.load(std::memory_order_acquire) < target; ++k) {
+      if (failed.load(std::memory_order_relaxed)) return false;
+      if ((k & 1023) == 0) std::this_thread::yield();  // more members than cores: let the others run
+      else WINDRES_CPU_RELAX();
+    }
+    return true;
+  };
+  // Phase A of order k for member m, then the hand-over; false if another member failed.
+  auto phase_a = [&](Replica& r, int m, const Order& o, long k) {
+    if (o.rebuild && use_grid) {
       partition(r);
       build_lists(r, m);
     }
-    if (collect) collect_pairs(r, m);
-    if (advance) {
-      wind_pass(r, m);
-      integrate(r, m, parity);
+    if (o.collect) collect_pairs(r, m);
+    if (o.advance) wind_pass(r, m, static_cast<int>(o.step & 1));
+    arrived[m].value.store(k + 1, std::memory_order_release);
+    for (int other = 0; other < members; ++other)
+      if (other != m && !await(arrived[other].value, k + 1)) return false;
+    return true;
+  };
+  auto fail = [&]() {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    if (!error) error = std::current_exception();
+    failed.store(true, std::memory_order_relaxed);
+  };
+  auto follow_orders = [&](int m) {
+    Replica& r = replicas[m];
+    try {
+      for (long k = 0;; ++k) {
+        if (!await(published, k + 1)) return;
+        const Order o = order;
+        if (o.stop) return;
+        if (!phase_a(r, m, o, k)) return;
+        if (o.advance) integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
+      }
+    } catch (...) {
+      fail();
     }
+  };
+  long orders = 0;  // given so far
+  auto give = [&](const Order& o) {
+    order = o;
+    published.store(orders + 1, std::memory_order_release);
+    return orders++;
   };
 
   // Decides, on the calling thread before a step, whether the members rebuild their grids and
@@ -481,7 +529,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // last build plus the reach boxes' shift from the largest velocity change could exceed it.
   std::vector<Eigen::Vector3d> built_p, built_v;
   auto decide_rebuild = [&]() {
-    rebuild = true;
+    bool rebuild = true;
     if (use_grid && !built_p.empty()) {
       double moved = 0.0, turned = 0.0, sped = 0.0;
       for (int i = 0; i < n; ++i) {
@@ -498,6 +546,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       built_p = p;
       built_v = v;
     }
+    return rebuild;
   };
 
   auto all_at_goal = [&]() {
@@ -522,54 +571,66 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   }
 
   long step = 0;
-  while (step < max_steps) {
-    const double t = step * dt;
-    const WorldState world{t, p, v, sc.goals, scripted, drone};
-    if (!independent || step == 0) controller.command(world, cmds);
-    if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
+  // Member 0: the simulation loop; the controller, the recording and the stopping rules run here,
+  // between the orders.
+  auto run_simulation = [&]() {
+    Replica& r0 = replicas[0];
+    while (step < max_steps) {
+      const double t = step * dt;
+      const int parity = static_cast<int>(step & 1);
+      const WorldState world{t, p, v, sc.goals, scripted, drone};
+      if (!independent || step == 0) controller.command(world, cmds[parity]);  // the team's commands
+      if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
+        for (int i = 0; i < n; ++i)
+          if (!scripted[i]) noise[parity][i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      const Order o{t, step, decide_rebuild(), true, true, false};
+      if (!phase_a(r0, 0, o, give(o))) return;  // the pair metrics of this state, the wind
+      book_pairs(t, step);
+      integrate(r0, 0, parity, t, step);  // the next state
+      ++step;
+      const double t1 = step * dt;
       for (int i = 0; i < n; ++i)
-        if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-    t_now = t;
-    step_now = step;
-    decide_rebuild();
-    team.run(job);  // the pair metrics of this state, and the next state
-    book_pairs(t, step);
-    ++step;
-    const double t1 = step * dt;
-    apply_outboxes(replicas[0], parity, t1);
-    caught_up = false;
-    t_now = t1;
-    parity ^= 1;
-    for (int i = 0; i < n; ++i)
-      if (!p[i].allFinite()) throw std::runtime_error("simulation diverged: drone " + std::to_string(i) + " at t = " + std::to_string(t1));
-    if (step % record_every == 0) record(t1);
+        if (!p[i].allFinite()) throw std::runtime_error("simulation diverged: drone " + std::to_string(i) + " at t = " + std::to_string(t1));
+      if (step % record_every == 0) record(t1);
 
-    if (controller.done(t1) && all_at_goal()) {
-      if (!in_period) {
-        in_period = true;
-        period_start = step;
+      if (controller.done(t1) && all_at_goal()) {
+        if (!in_period) {
+          in_period = true;
+          period_start = step;
+        }
+      } else {
+        in_period = false;
       }
-    } else {
-      in_period = false;
-    }
-    if (in_period && cfg.stop_when_done && step - period_start >= settle_steps) break;
-    if (controller.reactive() && step % window_steps == 0) {
-      double moved = 0.0;
-      for (int i = 0; i < n; ++i)
-        if (!scripted[i]) moved = std::max(moved, (p[i] - snapshot[i]).norm());
-      if (moved < cfg.deadlock_distance && !in_period && !all_at_goal()) {
-        res.deadlock = true;
-        res.deadlock_time = t1;
-        break;
+      if (in_period && cfg.stop_when_done && step - period_start >= settle_steps) break;
+      if (controller.reactive() && step % window_steps == 0) {
+        double moved = 0.0;
+        for (int i = 0; i < n; ++i)
+          if (!scripted[i]) moved = std::max(moved, (p[i] - snapshot[i]).norm());
+        if (moved < cfg.deadlock_distance && !in_period && !all_at_goal()) {
+          res.deadlock = true;
+          res.deadlock_time = t1;
+          break;
+        }
+        snapshot = p;
       }
-      snapshot = p;
     }
-  }
-  advance = false;  // the pair metrics of the final state
-  t_now = step * dt;
-  decide_rebuild();
+    const Order last{step * dt, step, decide_rebuild(), true, false, false};  // the pair metrics of the final state
+    if (!phase_a(r0, 0, last, give(last))) return;
+    book_pairs(step * dt, step);
+  };
+  auto job = [&](int m) {
+    if (m > 0) return follow_orders(m);
+    try {
+      run_simulation();
+    } catch (...) {
+      fail();
+    }
+    Order stop;
+    stop.stop = true;
+    give(stop);
+  };
   team.run(job);
-  book_pairs(step * dt, step);
+  if (error) std::rethrow_exception(error);
   for (const Replica& r : replicas)
     for (int i = 0; i < n; ++i) res.wind_time[i] += static_cast<double>(r.wind_steps[i]);
   for (int i = 0; i < n; ++i) res.wind_time[i] *= dt;

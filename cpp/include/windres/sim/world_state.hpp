@@ -44,13 +44,18 @@ class Controller {
   // Reactive controllers can deadlock (every drone waiting); the simulator then stops the run.
   virtual bool reactive() const { return false; }
   // Trackers whose command for a drone depends only on the time and that drone say so and give
-  // it by command_one; the simulator then asks for it on the thread that integrates the drone.
+  // it by command_one; the simulator then asks for it on the threads that integrate the drone.
   // command() must still fill every entry (and check the drone count).
   virtual bool independent() const { return false; }
   virtual void command_one(double t, int drone, Command& out) const {
     (void)t;
     (void)drone;
     (void)out;
+  }
+  // Every drone's command_one at time t into out (sized to the swarm), in one call: each member
+  // of the simulator's team asks for the whole swarm's (it integrates every drone).
+  virtual void command_all(double t, std::vector<Command>& out) const {
+    for (size_t i = 0; i < out.size(); ++i) command_one(t, static_cast<int>(i), out[i]);
   }
 };
 
