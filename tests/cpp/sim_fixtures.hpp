@@ -83,6 +83,7 @@ inline void expect_same_run(const RunResult& a, const RunResult& b, const std::s
   EXPECT_EQ(a.min_separation, b.min_separation) << what;
   EXPECT_EQ(a.min_separation_i, b.min_separation_i) << what;
   EXPECT_EQ(a.min_separation_j, b.min_separation_j) << what;
+  EXPECT_EQ(a.min_separation_time, b.min_separation_time) << what;
   EXPECT_EQ(a.wind_time, b.wind_time) << what;
   EXPECT_EQ(a.steps, b.steps) << what;
 }

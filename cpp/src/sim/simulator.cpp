@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <cmath>
@@ -81,6 +82,13 @@ struct OpenCollision {
   long last_step;
 };
 
+// A pair that may come within the separation radius before the lists are rebuilt, with its
+// distance at the build.
+struct NearPair {
+  int i, j;
+  double built_distance;
+};
+
 struct ClosePair {
   int i, j;
   double dist;
@@ -110,7 +118,7 @@ struct alignas(64) Replica {
   std::vector<int> jet_begin, jet_sources, shape_begin, shape_sources;
   std::vector<std::pair<int, int>> found_jets, found_shapes;  // (receiver, source), while building
   std::vector<double> speed;  // of every drone, this step (scales its wind shape)
-  std::vector<std::pair<int, int>> near_pairs;
+  std::vector<NearPair> near_pairs;
 };
 
 }  // namespace
@@ -285,7 +293,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
-                               [&](int i, int j) { r.near_pairs.emplace_back(i, j); });
+                               [&](int i, int j) { r.near_pairs.push_back(NearPair{i, j, (r.p[j] - r.p[i]).norm()}); });
     r.found_jets.clear();
     r.found_shapes.clear();
     if (wind_or_shape) {
@@ -314,8 +322,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
 
   // Pair metrics at the current state (collisions, minimum separation): the members collect the
   // pairs closer than sep_r, then they are booked in one thread (the outcome does not depend on
-  // the order: ties in distance go to the smaller pair).
-  auto collect_pairs = [&](Replica& r, int m) {
+  // the order: ties in distance go to the smaller pair). Grid mode skips the listed pairs that
+  // were farther than `cut` apart at the build: they cannot be closer than the smallest
+  // separation so far nor collide (see `pair_cut`).
+  auto collect_pairs = [&](Replica& r, int m, double cut) {
     auto& out = r.close;
     out.clear();
     const auto& q = r.p;
@@ -327,7 +337,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       out.push_back(ClosePair{i, j, std::sqrt(dist2), collide});
     };
     if (use_grid) {
-      for (const auto& [i, j] : r.near_pairs) visit(i, j);
+      for (const NearPair& np : r.near_pairs)
+        if (!(np.built_distance > cut)) visit(np.i, np.j);
     } else {
       for (int i = rows[m]; i < rows[m + 1]; ++i)
         for (int j = i + 1; j < n; ++j) visit(i, j);
@@ -457,6 +468,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     double t = 0.0;
     long step = 0;
     bool rebuild = false, collect = false, advance = false, stop = false;
+    double pair_cut = std::numeric_limits<double>::infinity();
   };
   struct alignas(64) Counter {
     std::atomic<long> value{0};
@@ -491,7 +503,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       partition(r);
       build_lists(r, m);
     }
-    if (o.collect) collect_pairs(r, m);
+    if (o.collect) collect_pairs(r, m, o.pair_cut);
     if (o.advance) wind_pass(r, m, static_cast<int>(o.step & 1));
     arrived[m].value.store(k + 1, std::memory_order_release);
     for (int other = 0; other < members; ++other)
@@ -527,19 +539,25 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // Decides, on the calling thread before a step, whether the members rebuild their grids and
   // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
   // last build plus the reach boxes' shift from the largest velocity change could exceed it.
+  // It also bounds how far each drone moved since the build (the Euclidean distance: moved_far).
   std::vector<Eigen::Vector3d> built_p, built_v;
+  double moved_far = 0.0;
   auto decide_rebuild = [&]() {
     bool rebuild = true;
+    moved_far = 0.0;
     if (use_grid && !built_p.empty()) {
-      double moved = 0.0, turned = 0.0, sped = 0.0;
+      double moved = 0.0, turned = 0.0, sped = 0.0, moved2 = 0.0;
       for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d dv = v[i] - built_v[i];
-        moved = std::max(moved, (p[i] - built_p[i]).cwiseAbs().maxCoeff());
+        const Eigen::Vector3d dp = p[i] - built_p[i];
+        moved = std::max(moved, dp.cwiseAbs().maxCoeff());
+        moved2 = std::max(moved2, dp.squaredNorm());
         turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
         if (shape) sped = std::max(sped, dv.squaredNorm());
       }
       const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
       rebuild = !(2.0 * moved + shift < skin - kSkinSlack);
+      if (!rebuild) moved_far = std::sqrt(moved2);
     }
     if (rebuild && use_grid) {
       ++res.neighbor_builds;
@@ -547,6 +565,16 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       built_v = v;
     }
     return rebuild;
+  };
+
+  // Listed pairs that were farther apart at the build than this have no effect on this step's pair
+  // metrics: they are now farther apart than 2 moved_far less, hence than both the smallest
+  // separation so far (capped at the separation radius: farther pairs are not booked; a pair at
+  // exactly that distance may still tie) and the body-overlap distance (a collision needs a
+  // horizontal distance < collide_r and a vertical one < collide_h).
+  const double collide_reach = std::hypot(collide_r, collide_h);
+  auto pair_cut = [&]() {
+    return std::max(std::min(res.min_separation, sep_r), collide_reach) + 2.0 * moved_far + kSkinSlack;
   };
 
   auto all_at_goal = [&]() {
@@ -583,7 +611,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
         for (int i = 0; i < n; ++i)
           if (!scripted[i]) noise[parity][i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-      const Order o{t, step, decide_rebuild(), true, true, false};
+      const Order o{t, step, decide_rebuild(), true, true, false, pair_cut()};
       if (!phase_a(r0, 0, o, give(o))) return;  // the pair metrics of this state, the wind
       book_pairs(t, step);
       integrate(r0, 0, parity, t, step);  // the next state
@@ -614,7 +642,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         snapshot = p;
       }
     }
-    const Order last{step * dt, step, decide_rebuild(), true, false, false};  // the pair metrics of the final state
+    const bool rebuild = decide_rebuild();
+    const Order last{step * dt, step, rebuild, true, false, false, pair_cut()};  // the pair metrics of the final state
     if (!phase_a(r0, 0, last, give(last))) return;
     book_pairs(step * dt, step);
   };
