@@ -108,6 +108,8 @@ TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
     // the tabulated field agrees with the exact one (up to the truncation at the cutoff)
     const double ut = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();
     EXPECT_NEAR(ut, u, 2e-3 * (u + m.params().cutoff_speed)) << d.transpose();
+    // the simulator's vertical component is the same, zero beyond the tabulated depths included
+    EXPECT_EQ(m.air_z(Eigen::Vector3d::Zero(), v, d), m.air_velocity(Eigen::Vector3d::Zero(), v, d).z()) << d.transpose();
   }
 }
 
