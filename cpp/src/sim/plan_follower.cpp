@@ -25,11 +25,11 @@ void PlanFollower::command(const WorldState& world, std::vector<Command>& out) {
   if (static_cast<int>(starts_.size()) != world.size())
     throw std::invalid_argument("plan follower: plan has " + std::to_string(starts_.size()) + " drones, world " +
                                 std::to_string(world.size()));
-  command_all(world.t, out);
+  command_every(world.t, 0, 1, out);
 }
 
-void PlanFollower::command_all(double t, std::vector<Command>& out) const {
-  for (size_t i = 0; i < out.size(); ++i) command_one(t, static_cast<int>(i), out[i]);
+void PlanFollower::command_every(double t, int first, int stride, std::vector<Command>& out) const {
+  for (size_t i = first; i < out.size(); i += stride) command_one(t, static_cast<int>(i), out[i]);
 }
 
 void PlanFollower::command_one(double t, int i, Command& c) const {

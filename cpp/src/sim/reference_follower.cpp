@@ -17,7 +17,7 @@ void ReferenceFollower::command(const WorldState& world, std::vector<Command>& o
   if (static_cast<int>(refs_.size()) != world.size())
     throw std::invalid_argument("reference follower: " + std::to_string(refs_.size()) + " references for " +
                                 std::to_string(world.size()) + " drones");
-  command_all(world.t, out);
+  command_every(world.t, 0, 1, out);
 }
 
 }  // namespace windres::sim

@@ -96,9 +96,9 @@ struct ClosePair {
 };
 
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
-// results, and its outbox; on cache lines of its own. Member m of M owns drones m, m + M, m + 2M,
-// ... for the whole run (their wind and wind-buffer time) and the close pairs whose home grid cell
-// lies in [bounds[m], bounds[m+1]); every member integrates every drone.
+// results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
+// m + 2M, ... for the whole run (their wind, wind-buffer time, disturbance estimate and
+// integration) and the close pairs whose home grid cell lies in [bounds[m], bounds[m+1]).
 struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> p, v;
   std::vector<Eigen::Vector3d> disturbance;  // of its own drones (nobody else needs it)
@@ -108,9 +108,10 @@ struct alignas(64) Replica {
   std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
   std::vector<Command> cmds;         // every drone's, from an independent controller
   std::vector<ClosePair> close;
-  // The vertical air at its own drones (drone m + k M at k), handed to the others in the middle of
-  // each step; the two parities alternate between steps, so one is read while the next is written.
-  std::vector<double> out_air[2];
+  // Next positions and velocities of its own drones (drone m + k M at k), handed to the others at
+  // the end of each step; the two parities alternate between steps, so one is read while the next
+  // is written.
+  std::vector<Eigen::Vector3d> out_p[2], out_v[2];
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
   // for own drone i the sources whose jet may push it, jet_sources[jet_begin[i] .. jet_begin[i+1]),
   // and those whose wind shape may hold it (shape_begin, shape_sources), each by source index;
@@ -138,8 +139,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   res.wind_time.assign(n, 0.0);
 
   std::vector<Eigen::Vector3d> starts = sc.starts, start_velocities(n, Eigen::Vector3d::Zero());
-  std::vector<Eigen::Vector3d> noise[2];
-  for (auto& nz : noise) nz.assign(cfg.noise_std > 0.0 ? n : 0, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> noise(cfg.noise_std > 0.0 ? n : 0, Eigen::Vector3d::Zero());
   const double rejection_gain = std::min(1.0, dt / cfg.rejection_time_constant);
   const bool rejection = cfg.rejection_reserve_horizontal > 0.0 || cfg.rejection_reserve_vertical > 0.0;
   std::vector<char> scripted(n, 0);
@@ -173,13 +173,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
   // its own neighbour grid (built from identical data, so identical), owns every M-th drone and
   // the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
-  // triangle). A step has two phases: each member computes the wind at its own drones and hands
-  // it to the others as one block (a double per drone), then every member integrates every drone
-  // in its replica (the same arithmetic on the same data: identical replicas). Only the wind
-  // crosses between cores, front to back: state written on one core and read on another costs a
-  // cache-line transfer (150-220 ns here: bench/bench_worker_team.cpp), and the integration of
-  // a drone costs less than moving its state. Every drone sums its sources in index order and
-  // every pair is seen once, so the result does not depend on the number of threads.
+  // triangle). In a step each member computes the wind at its own drones and integrates them,
+  // hands their next positions and velocities to the others as one block, and copies the others'
+  // blocks once all have arrived: one meeting per step, and a member reads only its own memory
+  // plus the others' blocks, front to back (state written on one core and read at random on
+  // another costs a cache-line transfer per drone, 150-220 ns here: bench/bench_worker_team.cpp).
+  // Every drone sums its sources in index order and every pair is seen once, so the result does
+  // not depend on the number of threads.
   WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
   const int members = team.size();
   std::vector<int> rows(members + 1, 0);
@@ -204,17 +204,19 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     if (controller.independent()) r.cmds.resize(n);
     if (shape) r.speed.assign(n, 0.0);
     if (members > 1)
-      for (auto& out : r.out_air) out.assign(owned_count(m), 0.0);
+      for (int k = 0; k < 2; ++k) {
+        r.out_p[k].resize(owned_count(m));
+        r.out_v[k].resize(owned_count(m));
+      }
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
   // and the stopping rules see.
   const std::vector<Eigen::Vector3d>& p = replicas[0].p;
   const std::vector<Eigen::Vector3d>& v = replicas[0].v;
   std::vector<Eigen::Vector3d> snapshot;
-  // Commands and noise of a step, by parity: the calling thread writes the next step's while the
-  // other members may still integrate with this one's.
-  std::vector<Command> cmds[2] = {std::vector<Command>(n), std::vector<Command>(n)};
-  for (int i = 0; i < n; ++i) cmds[0][i].position = cmds[1][i].position = p[i];
+  // Commands and noise of the step (written on the calling thread before it gives the order).
+  std::vector<Command> cmds(n);
+  for (int i = 0; i < n; ++i) cmds[i].position = p[i];
   auto partition = [&](Replica& r) {
     r.grid.build(r.p, cell);  // positions as of this build: the reference of the skin
     r.grid.split(members, r.bounds);
@@ -374,10 +376,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
 
   // Downwash (vertical air velocity at every controlled drone) and wind-buffer time at the current
-  // state, for the drones member m owns (their air also goes to its outbox of this parity). Receiver-major: each receiver sums its sources in index
+  // state, for the drones member m owns. Receiver-major: each receiver sums its sources in index
   // order in both neighbour modes (the all-pairs reference visits every other drone; a jet that
   // does not reach gives exactly zero), so both modes give identical results.
-  auto wind_pass = [&](Replica& r, int m, int parity) {
+  auto wind_pass = [&](Replica& r, int m) {
     const auto& q = r.p;
     const auto& u = r.v;
     if (shape)
@@ -413,35 +415,23 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
             if (j != i) windy = in_shape(j, qi - q[j]);
       }
       r.air[i] = air;
-      if (members > 1) r.out_air[parity][i / members] = air;
       if (windy) ++r.wind_steps[i];
     }
   };
 
-  // Trackers give the swarm's commands to every member that integrates it (from the second step
-  // on: the first call, command(), checks the drone count); other controllers command the whole
-  // swarm on the calling thread.
+  // Trackers give each member the commands of its own drones (from the second step on: the first
+  // call, command(), checks the drone count); other controllers command the whole swarm on the
+  // calling thread.
   const bool independent = controller.independent();
 
-  // One step of every controlled drone in replica r, in place (a drone's step reads only its own
-  // state), after the others' wind has been copied in; the scripted drones are set at t + dt.
+  // One step of the controlled drones member m owns, in place in its replica (a drone's step
+  // reads only its own state), and into its outbox of this parity.
   auto integrate = [&](Replica& r, int m, int parity, double t, long step) {
-    if (members > 1)
-      for (int o = 0; o < members; ++o) {
-        if (o == m) continue;
-        const std::vector<double>& block = replicas[o].out_air[parity];
-        for (size_t k = 0, i = o; k < block.size(); ++k, i += members) r.air[i] = block[k];
-      }
-    const double t1 = (step + 1) * dt;
     const bool own_commands = independent && step > 0;
-    if (own_commands) controller.command_all(t, r.cmds);
-    const std::vector<Command>& given = own_commands ? r.cmds : cmds[parity];
-    for (int i = 0; i < n; ++i) {
-      if (scripted[i]) {
-        r.p[i] = sc.scripted[i].position(t1);
-        r.v[i] = sc.scripted[i].velocity(t1);
-        continue;
-      }
+    if (own_commands) controller.command_every(t, m, members, r.cmds);
+    const std::vector<Command>& given = own_commands ? r.cmds : cmds;
+    for (int i = m; i < n; i += members) {
+      if (scripted[i]) continue;  // set by the script afterwards
       const Command* cmd = &given[i];
       const Eigen::Vector3d pi = r.p[i];
       const Eigen::Vector3d vi = r.v[i];
@@ -449,21 +439,45 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       Eigen::Vector3d a = tracking_acceleration(*cmd, pi, vi, drone.limits, cfg.gains, dt);
       Eigen::Vector3d external = Eigen::Vector3d::Zero();
       if (cfg.wind) external += model.push(Eigen::Vector3d(0.0, 0.0, r.air[i]));
-      if (cfg.noise_std > 0.0) external += noise[parity][i];
+      if (cfg.noise_std > 0.0) external += noise[i];
       if (rejection) a -= clamp_split(di, cfg.rejection_reserve_horizontal, cfg.rejection_reserve_vertical);
       a += external;
-      if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);
+      if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);  // only its owner reads it
       const Eigen::Vector3d v_next = vi + a * dt;
       r.p[i] = pi + v_next * dt;
       r.v[i] = v_next;
+      if (members > 1) {
+        r.out_p[parity][i / members] = r.p[i];
+        r.out_v[parity][i / members] = v_next;
+      }
     }
   };
+  // After the hand-over: the others' drones from their outboxes, and the scripted drones at t + dt.
+  auto catch_up = [&](Replica& r, int m, int parity, long step) {
+    if (members > 1)
+      for (int o = 0; o < members; ++o) {
+        if (o == m) continue;
+        const auto& bp = replicas[o].out_p[parity];
+        const auto& bv = replicas[o].out_v[parity];
+        for (size_t k = 0, i = o; k < bp.size(); ++k, i += members) {
+          r.p[i] = bp[k];
+          r.v[i] = bv[k];
+        }
+      }
+    const double t1 = (step + 1) * dt;
+    for (int i = 0; i < n; ++i)
+      if (scripted[i]) {
+        r.p[i] = sc.scripted[i].position(t1);
+        r.v[i] = sc.scripted[i].velocity(t1);
+      }
+  };
 
-  // The calling thread (member 0) runs the simulation and gives the other members one order per
-  // phase A: rebuild the grid and lists, collect the pair metrics, and (advance) compute the wind
-  // and, after the hand-over, integrate. Orders are numbered; a member reads one after `published`
-  // passes its number and finishes phase A of it by raising its `arrived` count. Order k + 1 is
-  // written only when every member has arrived at k, i.e. has read order k.
+  // The calling thread (member 0) runs the simulation and gives the members (itself included) one
+  // order per step: rebuild the grid and lists, collect the pair metrics, and (advance) compute
+  // the wind and the next state of its own drones, then meet and catch up. Orders are numbered; a
+  // member reads one after `published` passes its number and raises its `arrived` count when it
+  // has done its share. Order k + 1 is written only when every member has arrived at k, i.e. has
+  // read order k.
   struct Order {
     double t = 0.0;
     long step = 0;
@@ -488,7 +502,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::vector<Counter> arrived(members);
   std::mutex error_mutex;
   std::exception_ptr error;
-  // Waits until c reaches target (spinning: a phase lasts microseconds), or until a member failed.
+  // Waits until c reaches target (spinning: a share of a step lasts microseconds), or until a
+  // member failed.
   auto await = [&](const std::atomic<long>& c, long target) {
     for (unsigned k = 1; c.load(std::memory_order_acquire) < target; ++k) {
       if (failed.load(std::memory_order_relaxed)) return false;
@@ -497,14 +512,17 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
     return true;
   };
-  // Phase A of order k for member m, then the hand-over; false if another member failed.
-  auto phase_a = [&](Replica& r, int m, const Order& o, long k) {
+  // Member m's share of order k, then the meeting; false if another member failed.
+  auto do_share = [&](Replica& r, int m, const Order& o, long k) {
     if (o.rebuild && use_grid) {
       partition(r);
       build_lists(r, m);
     }
     if (o.collect) collect_pairs(r, m, o.pair_cut);
-    if (o.advance) wind_pass(r, m, static_cast<int>(o.step & 1));
+    if (o.advance) {
+      wind_pass(r, m);
+      integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
+    }
     arrived[m].value.store(k + 1, std::memory_order_release);
     for (int other = 0; other < members; ++other)
       if (other != m && !await(arrived[other].value, k + 1)) return false;
@@ -522,8 +540,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         if (!await(published, k + 1)) return;
         const Order o = order;
         if (o.stop) return;
-        if (!phase_a(r, m, o, k)) return;
-        if (o.advance) integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
+        if (!do_share(r, m, o, k)) return;
+        if (o.advance) catch_up(r, m, static_cast<int>(o.step & 1), o.step);
       }
     } catch (...) {
       fail();
@@ -607,14 +625,14 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       const double t = step * dt;
       const int parity = static_cast<int>(step & 1);
       const WorldState world{t, p, v, sc.goals, scripted, drone};
-      if (!independent || step == 0) controller.command(world, cmds[parity]);  // the team's commands
+      if (!independent || step == 0) controller.command(world, cmds);
       if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
         for (int i = 0; i < n; ++i)
-          if (!scripted[i]) noise[parity][i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+          if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
       const Order o{t, step, decide_rebuild(), true, true, false, pair_cut()};
-      if (!phase_a(r0, 0, o, give(o))) return;  // the pair metrics of this state, the wind
+      if (!do_share(r0, 0, o, give(o))) return;  // the pair metrics of this state, the wind, the step
       book_pairs(t, step);
-      integrate(r0, 0, parity, t, step);  // the next state
+      catch_up(r0, 0, parity, step);  // the next state
       ++step;
       const double t1 = step * dt;
       for (int i = 0; i < n; ++i)
@@ -644,7 +662,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
     const bool rebuild = decide_rebuild();
     const Order last{step * dt, step, rebuild, true, false, false, pair_cut()};  // the pair metrics of the final state
-    if (!phase_a(r0, 0, last, give(last))) return;
+    if (!do_share(r0, 0, last, give(last))) return;
     book_pairs(step * dt, step);
   };
   auto job = [&](int m) {

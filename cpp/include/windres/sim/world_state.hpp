@@ -52,10 +52,10 @@ class Controller {
     (void)drone;
     (void)out;
   }
-  // Every drone's command_one at time t into out (sized to the swarm), in one call: each member
-  // of the simulator's team asks for the whole swarm's (it integrates every drone).
-  virtual void command_all(double t, std::vector<Command>& out) const {
-    for (size_t i = 0; i < out.size(); ++i) command_one(t, static_cast<int>(i), out[i]);
+  // command_one at time t of drones first, first + stride, ... (< out.size()) into out, in one
+  // call: each member of the simulator's team asks for those of its own drones.
+  virtual void command_every(double t, int first, int stride, std::vector<Command>& out) const {
+    for (size_t i = first; i < out.size(); i += stride) command_one(t, static_cast<int>(i), out[i]);
   }
 };
 
