@@ -107,7 +107,7 @@ struct alignas(64) Replica {
   std::vector<int> bounds;
   std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
   std::vector<Command> cmds;         // every drone's, from an independent controller
-  std::vector<ClosePair> close;
+  std::vector<ClosePair> close[2];  // this step's close pairs, by the step's parity
   // Next positions and velocities of its own drones (drone m + k M at k), handed to the others at
   // the end of each step; the two parities alternate between steps, so one is read while the next
   // is written.
@@ -132,7 +132,23 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const double dt = cfg.dt;
   const DownwashModel model(drone, cfg.downwash);
 
-  RunResult res;
+  // What the calling thread writes every step lives on cache lines of its own: the other members
+  // read the run's settings (locals of this function) all the time, and a line that one core
+  // writes and another reads costs a transfer each time (bench/bench_worker_team.cpp).
+  struct alignas(64) Booked {
+    RunResult res;
+  };
+  struct alignas(64) Progress {
+    long step = 0;
+    long orders = 0;  // given so far
+    double moved_far = 0.0;
+    bool in_period = false;
+    long period_start = 0;
+    std::vector<Eigen::Vector3d> built_p, built_v;
+  };
+  Booked booked;
+  Progress progress;
+  RunResult& res = booked.res;
   res.n = n;
   res.dt = dt;
   res.controller = controller.name();
@@ -327,8 +343,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // the order: ties in distance go to the smaller pair). Grid mode skips the listed pairs that
   // were farther than `cut` apart at the build: they cannot be closer than the smallest
   // separation so far nor collide (see `pair_cut`).
-  auto collect_pairs = [&](Replica& r, int m, double cut) {
-    auto& out = r.close;
+  auto collect_pairs = [&](Replica& r, int m, int parity, double cut) {
+    auto& out = r.close[parity];
     out.clear();
     const auto& q = r.p;
     auto visit = [&](int i, int j) WINDRES_ALWAYS_INLINE {
@@ -348,7 +364,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   auto book_pairs = [&](double t, long step) {
     for (const Replica& r : replicas)
-      for (const ClosePair& c : r.close) {
+      for (const ClosePair& c : r.close[step & 1]) {
         if (c.dist < res.min_separation ||
             (c.dist == res.min_separation && res.min_separation_time == t &&
              (c.i < res.min_separation_i || (c.i == res.min_separation_i && c.j < res.min_separation_j)))) {
@@ -518,7 +534,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       partition(r);
       build_lists(r, m);
     }
-    if (o.collect) collect_pairs(r, m, o.pair_cut);
+    if (o.collect) collect_pairs(r, m, static_cast<int>(o.step & 1), o.pair_cut);
     if (o.advance) {
       wind_pass(r, m);
       integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
@@ -547,7 +563,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       fail();
     }
   };
-  long orders = 0;  // given so far
+  long& orders = progress.orders;
   auto give = [&](const Order& o) {
     order = o;
     published.store(orders + 1, std::memory_order_release);
@@ -558,8 +574,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
   // last build plus the reach boxes' shift from the largest velocity change could exceed it.
   // It also bounds how far each drone moved since the build (the Euclidean distance: moved_far).
-  std::vector<Eigen::Vector3d> built_p, built_v;
-  double moved_far = 0.0;
+  std::vector<Eigen::Vector3d>& built_p = progress.built_p;
+  std::vector<Eigen::Vector3d>& built_v = progress.built_v;
+  double& moved_far = progress.moved_far;
   auto decide_rebuild = [&]() {
     bool rebuild = true;
     moved_far = 0.0;
@@ -606,8 +623,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const long max_steps = static_cast<long>(std::ceil(cfg.max_time / dt - 1e-9));
   const long settle_steps = static_cast<long>(std::ceil(cfg.settle_time / dt - 1e-9));
   const long window_steps = std::max(1L, static_cast<long>(std::lround(cfg.deadlock_window / dt)));
-  bool in_period = false;
-  long period_start = 0;
+  bool& in_period = progress.in_period;
+  long& period_start = progress.period_start;
   snapshot = p;
 
   record(0.0);
@@ -616,54 +633,74 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     period_start = 0;
   }
 
-  long step = 0;
+  long& step = progress.step;
   // Member 0: the simulation loop; the controller, the recording and the stopping rules run here,
   // between the orders.
-  auto run_simulation = [&]() {
-    Replica& r0 = replicas[0];
-    while (step < max_steps) {
-      const double t = step * dt;
-      const int parity = static_cast<int>(step & 1);
+  // The order of the current step: with `advance` the commands and noise are set for it first.
+  auto next_order = [&](bool advance) {
+    const double t = step * dt;
+    if (advance) {
       const WorldState world{t, p, v, sc.goals, scripted, drone};
       if (!independent || step == 0) controller.command(world, cmds);
       if (cfg.noise_std > 0.0)  // drawn in drone order, whatever the team
         for (int i = 0; i < n; ++i)
           if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-      const Order o{t, step, decide_rebuild(), true, true, false, pair_cut()};
-      if (!do_share(r0, 0, o, give(o))) return;  // the pair metrics of this state, the wind, the step
-      book_pairs(t, step);
-      catch_up(r0, 0, parity, step);  // the next state
+    }
+    const bool rebuild = decide_rebuild();
+    return Order{t, step, rebuild, true, advance, false, pair_cut()};
+  };
+  // Whether the run goes on after reaching `step` (the stopping rules, on the new state).
+  auto goes_on = [&]() {
+    const double t1 = step * dt;
+    if (controller.done(t1) && all_at_goal()) {
+      if (!in_period) {
+        in_period = true;
+        period_start = step;
+      }
+    } else {
+      in_period = false;
+    }
+    if (in_period && cfg.stop_when_done && step - period_start >= settle_steps) return false;
+    if (controller.reactive() && step % window_steps == 0) {
+      double moved = 0.0;
+      for (int i = 0; i < n; ++i)
+        if (!scripted[i]) moved = std::max(moved, (p[i] - snapshot[i]).norm());
+      if (moved < cfg.deadlock_distance && !in_period && !all_at_goal()) {
+        res.deadlock = true;
+        res.deadlock_time = t1;
+        return false;
+      }
+      snapshot = p;
+    }
+    return step < max_steps;
+  };
+  // Member 0: the simulation loop; the controller, the recording and the stopping rules run here.
+  // The next order is given as soon as the stopping rules have seen the new state; booking the
+  // last step's pairs (the pair lists alternate by parity), the divergence check and the
+  // recording follow while the others work on it (the pair cut then uses the smallest separation
+  // booked before: larger, still safe).
+  auto run_simulation = [&]() {
+    Replica& r0 = replicas[0];
+    Order o = next_order(step < max_steps);
+    long k = give(o);
+    while (true) {
+      if (!do_share(r0, 0, o, k)) return;  // the pair metrics of this state, the wind, the step
+      if (!o.advance) {  // the pair metrics of the final state
+        book_pairs(o.t, o.step);
+        return;
+      }
+      catch_up(r0, 0, static_cast<int>(o.step & 1), o.step);  // the next state
       ++step;
+      const Order next = next_order(goes_on());
+      const long k_next = give(next);
+      book_pairs(o.t, o.step);
       const double t1 = step * dt;
       for (int i = 0; i < n; ++i)
         if (!p[i].allFinite()) throw std::runtime_error("simulation diverged: drone " + std::to_string(i) + " at t = " + std::to_string(t1));
       if (step % record_every == 0) record(t1);
-
-      if (controller.done(t1) && all_at_goal()) {
-        if (!in_period) {
-          in_period = true;
-          period_start = step;
-        }
-      } else {
-        in_period = false;
-      }
-      if (in_period && cfg.stop_when_done && step - period_start >= settle_steps) break;
-      if (controller.reactive() && step % window_steps == 0) {
-        double moved = 0.0;
-        for (int i = 0; i < n; ++i)
-          if (!scripted[i]) moved = std::max(moved, (p[i] - snapshot[i]).norm());
-        if (moved < cfg.deadlock_distance && !in_period && !all_at_goal()) {
-          res.deadlock = true;
-          res.deadlock_time = t1;
-          break;
-        }
-        snapshot = p;
-      }
+      o = next;
+      k = k_next;
     }
-    const bool rebuild = decide_rebuild();
-    const Order last{step * dt, step, rebuild, true, false, false, pair_cut()};  // the pair metrics of the final state
-    if (!do_share(r0, 0, last, give(last))) return;
-    book_pairs(step * dt, step);
   };
   auto job = [&](int m) {
     if (m > 0) return follow_orders(m);
@@ -695,7 +732,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   } else if (!res.deadlock) {
     res.timed_out = true;
   }
-  return res;
+  return std::move(res);
 }
 
 }  // namespace windres::sim
