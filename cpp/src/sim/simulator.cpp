@@ -120,6 +120,11 @@ struct alignas(64) Replica {
   std::vector<std::pair<int, int>> found_jets, found_shapes;  // (receiver, source), while building
   std::vector<double> speed;  // of every drone, this step (scales its wind shape)
   std::vector<NearPair> near_pairs;
+  // The state at the last build (the reference of the skin), the largest distance a drone has
+  // moved since, and the builds so far (every member decides alike, on identical replicas).
+  std::vector<Eigen::Vector3d> built_p, built_v;
+  double moved_far = 0.0;
+  long builds = 0;
 };
 
 }  // namespace
@@ -141,10 +146,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   struct alignas(64) Progress {
     long step = 0;
     long orders = 0;  // given so far
-    double moved_far = 0.0;
     bool in_period = false;
     long period_start = 0;
-    std::vector<Eigen::Vector3d> built_p, built_v;
   };
   Booked booked;
   Progress progress;
@@ -488,17 +491,57 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       }
   };
 
+  // Decides, at the start of a member's share, whether it rebuilds its grid and lists: when the
+  // skin may be used up, i.e. twice the largest displacement (per axis) since the last build plus
+  // the reach boxes' shift from the largest velocity change could exceed it. It also bounds how
+  // far each drone moved since the build (the Euclidean distance: moved_far).
+  auto decide_rebuild = [&](Replica& r) {
+    bool rebuild = true;
+    r.moved_far = 0.0;
+    if (!r.built_p.empty()) {
+      double moved = 0.0, turned = 0.0, sped = 0.0, moved2 = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d dv = r.v[i] - r.built_v[i];
+        const Eigen::Vector3d dp = r.p[i] - r.built_p[i];
+        moved = std::max(moved, dp.cwiseAbs().maxCoeff());
+        moved2 = std::max(moved2, dp.squaredNorm());
+        turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
+        if (shape) sped = std::max(sped, dv.squaredNorm());
+      }
+      const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
+      rebuild = !(2.0 * moved + shift < skin - kSkinSlack);
+      if (!rebuild) r.moved_far = std::sqrt(moved2);
+    }
+    if (rebuild) {
+      ++r.builds;
+      r.built_p = r.p;
+      r.built_v = r.v;
+    }
+    return rebuild;
+  };
+
+  // Listed pairs that were farther apart at the build than this have no effect on this step's pair
+  // metrics: they are now farther apart than 2 moved_far less, hence than both the smallest
+  // separation so far (capped at the separation radius: farther pairs are not booked; a pair at
+  // exactly that distance may still tie) and the body-overlap distance (a collision needs a
+  // horizontal distance < collide_r and a vertical one < collide_h).
+  const double collide_reach = std::hypot(collide_r, collide_h);
+  auto pair_cut = [&](const Replica& r, double min_separation) {
+    return std::max(std::min(min_separation, sep_r), collide_reach) + 2.0 * r.moved_far + kSkinSlack;
+  };
+
   // The calling thread (member 0) runs the simulation and gives the members (itself included) one
-  // order per step: rebuild the grid and lists, collect the pair metrics, and (advance) compute
-  // the wind and the next state of its own drones, then meet and catch up. Orders are numbered; a
+  // order per step: rebuild the grid and lists if the skin is used up (each member decides alike),
+  // collect the pair metrics, and (advance) compute the wind and the next state of its own
+  // drones, then meet and catch up. Orders are numbered; a
   // member reads one after `published` passes its number and raises its `arrived` count when it
   // has done its share. Order k + 1 is written only when every member has arrived at k, i.e. has
   // read order k.
   struct Order {
     double t = 0.0;
     long step = 0;
-    bool rebuild = false, collect = false, advance = false, stop = false;
-    double pair_cut = std::numeric_limits<double>::infinity();
+    bool collect = false, advance = false, stop = false;
+    double min_separation = std::numeric_limits<double>::infinity();  // booked so far
   };
   struct alignas(64) Counter {
     std::atomic<long> value{0};
@@ -530,11 +573,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   // Member m's share of order k, then the meeting; false if another member failed.
   auto do_share = [&](Replica& r, int m, const Order& o, long k) {
-    if (o.rebuild && use_grid) {
+    if (use_grid && decide_rebuild(r)) {
       partition(r);
       build_lists(r, m);
     }
-    if (o.collect) collect_pairs(r, m, static_cast<int>(o.step & 1), o.pair_cut);
+    if (o.collect) collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
     if (o.advance) {
       wind_pass(r, m);
       integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
@@ -570,47 +613,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     return orders++;
   };
 
-  // Decides, on the calling thread before a step, whether the members rebuild their grids and
-  // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
-  // last build plus the reach boxes' shift from the largest velocity change could exceed it.
-  // It also bounds how far each drone moved since the build (the Euclidean distance: moved_far).
-  std::vector<Eigen::Vector3d>& built_p = progress.built_p;
-  std::vector<Eigen::Vector3d>& built_v = progress.built_v;
-  double& moved_far = progress.moved_far;
-  auto decide_rebuild = [&]() {
-    bool rebuild = true;
-    moved_far = 0.0;
-    if (use_grid && !built_p.empty()) {
-      double moved = 0.0, turned = 0.0, sped = 0.0, moved2 = 0.0;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d dv = v[i] - built_v[i];
-        const Eigen::Vector3d dp = p[i] - built_p[i];
-        moved = std::max(moved, dp.cwiseAbs().maxCoeff());
-        moved2 = std::max(moved2, dp.squaredNorm());
-        turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
-        if (shape) sped = std::max(sped, dv.squaredNorm());
-      }
-      const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
-      rebuild = !(2.0 * moved + shift < skin - kSkinSlack);
-      if (!rebuild) moved_far = std::sqrt(moved2);
-    }
-    if (rebuild && use_grid) {
-      ++res.neighbor_builds;
-      built_p = p;
-      built_v = v;
-    }
-    return rebuild;
-  };
-
-  // Listed pairs that were farther apart at the build than this have no effect on this step's pair
-  // metrics: they are now farther apart than 2 moved_far less, hence than both the smallest
-  // separation so far (capped at the separation radius: farther pairs are not booked; a pair at
-  // exactly that distance may still tie) and the body-overlap distance (a collision needs a
-  // horizontal distance < collide_r and a vertical one < collide_h).
-  const double collide_reach = std::hypot(collide_r, collide_h);
-  auto pair_cut = [&]() {
-    return std::max(std::min(res.min_separation, sep_r), collide_reach) + 2.0 * moved_far + kSkinSlack;
-  };
 
   auto all_at_goal = [&]() {
     const double tol2 = cfg.goal_tolerance * cfg.goal_tolerance;
@@ -646,8 +648,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         for (int i = 0; i < n; ++i)
           if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
     }
-    const bool rebuild = decide_rebuild();
-    return Order{t, step, rebuild, true, advance, false, pair_cut()};
+    return Order{t, step, true, advance, false, res.min_separation};
   };
   // Whether the run goes on after reaching `step` (the stopping rules, on the new state).
   auto goes_on = [&]() {
@@ -715,6 +716,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   team.run(job);
   if (error) std::rethrow_exception(error);
+  if (use_grid) res.neighbor_builds = replicas[0].builds;
   for (const Replica& r : replicas)
     for (int i = 0; i < n; ++i) res.wind_time[i] += static_cast<double>(r.wind_steps[i]);
   for (int i = 0; i < n; ++i) res.wind_time[i] *= dt;

@@ -38,7 +38,7 @@ struct SimConfig {
   // may have used it up (moved, or changed velocity so that its wake swung, too far); 0 rebuilds
   // every step. Results do not depend on it, only the speed does.
   double neighbor_skin = 0.1;
-  // Threads that share each step (0: automatic, one per hardware thread for 200 drones or more).
+  // Threads that share each step (0: automatic, one per hardware thread for 32 drones or more).
   // Results are identical for every thread count.
   int threads = 0;
   // Disturbance rejection with the thrust reserve (docs/simulator.md): the drone's own motion

@@ -32,7 +32,7 @@ class WorkerTeam {
   // thread up to 8 from kShareFrom drones on, 1 below, where sharing a step did not pay in
   // bench/bench_sim.py; explicit counts are capped at n).
   static int choose(int requested, int n);
-  static constexpr int kShareFrom = 200;
+  static constexpr int kShareFrom = 32;
 
  private:
   using Erased = void (*)(void*, int);
