@@ -425,10 +425,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
             const int j = r.shape_sources[c];
             windy = in_shape(j, qi - q[j]);
           }
-      } else {  // the all-pairs reference
+      } else {  // the all-pairs reference (each jet's reach box first: outside it the jet is zero)
         if (cfg.wind && !scripted[i])
           for (int j = 0; j < n; ++j)
-            if (j != i) air += model.air_z(q[j], u[j], qi);
+            if (j != i && model.in_reach(qi - q[j], u[j])) air += model.air_z(q[j], u[j], qi);
         if (shape)
           for (int j = 0; j < n && !windy; ++j)
             if (j != i) windy = in_shape(j, qi - q[j]);
