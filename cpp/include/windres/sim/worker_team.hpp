@@ -1,9 +1,10 @@
 #pragma once
-// A fixed team of threads that runs one job together many times a second (once per simulation
-// step). The calling thread is member 0. Between jobs the other members spin for a short while and
-// then sleep on a futex, so a step costs no system call while a simulation runs and an idle team
-// costs nothing. Jobs must partition their writes by member: the team only orders them (everything
-// a member wrote before the job ended is visible to the caller when run() returns).
+// A fixed team of threads that runs jobs together (the simulator runs one per simulation, whose
+// members then meet once per step by themselves). The calling thread is member 0. Between jobs the
+// other members spin for a short while and then sleep on a futex, so jobs in quick succession cost
+// no system call and an idle team costs nothing. Jobs must partition their writes by member: the
+// team only orders them (everything a member wrote before the job ended is visible to the caller
+// when run() returns).
 #include <atomic>
 #include <cstdint>
 #include <exception>
