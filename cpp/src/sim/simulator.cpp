@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <thread>
-#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 #include "windres/sim/neighbor_grid.hpp"
@@ -106,7 +106,7 @@ struct alignas(64) Replica {
   ColumnGrid grid;
   std::vector<int> bounds;
   std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
-  std::vector<Command> cmds;         // every drone's, from an independent controller
+  std::vector<Command> cmds;         // its own drones', from an independent controller
   std::vector<ClosePair> close[2];  // this step's close pairs, by the step's parity
   // Next positions and velocities of its own drones (drone m + k M at k), handed to the others at
   // the end of each step; the two parities alternate between steps, so one is read while the next
@@ -533,10 +533,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // The calling thread (member 0) runs the simulation and gives the members (itself included) one
   // order per step: rebuild the grid and lists if the skin is used up (each member decides alike),
   // collect the pair metrics, and (advance) compute the wind and the next state of its own
-  // drones, then meet and catch up. Orders are numbered; a
-  // member reads one after `published` passes its number and raises its `arrived` count when it
-  // has done its share. Order k + 1 is written only when every member has arrived at k, i.e. has
-  // read order k.
+  // drones, then meet and catch up. Orders are numbered; a member reads one after `published`
+  // passes its number and raises its `arrived` count when it has done its share. Order k + 1 is
+  // written only when every member has arrived at k, i.e. has read order k.
   struct Order {
     double t = 0.0;
     long step = 0;
@@ -613,7 +612,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     return orders++;
   };
 
-
   auto all_at_goal = [&]() {
     const double tol2 = cfg.goal_tolerance * cfg.goal_tolerance;
     for (int i = 0; i < n; ++i)
@@ -636,8 +634,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   }
 
   long& step = progress.step;
-  // Member 0: the simulation loop; the controller, the recording and the stopping rules run here,
-  // between the orders.
   // The order of the current step: with `advance` the commands and noise are set for it first.
   auto next_order = [&](bool advance) {
     const double t = step * dt;

@@ -44,7 +44,7 @@ class Controller {
   // Reactive controllers can deadlock (every drone waiting); the simulator then stops the run.
   virtual bool reactive() const { return false; }
   // Trackers whose command for a drone depends only on the time and that drone say so and give
-  // it by command_one; the simulator then asks for it on the threads that integrate the drone.
+  // it by command_one; the simulator then asks for it on the thread that integrates the drone.
   // command() must still fill every entry (and check the drone count).
   virtual bool independent() const { return false; }
   virtual void command_one(double t, int drone, Command& out) const {
