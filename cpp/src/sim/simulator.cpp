@@ -307,9 +307,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     for (const auto& [i, j] : found) ++begin[i + 1];
     for (int i = 0; i < n; ++i) begin[i + 1] += begin[i];
     sources.resize(found.size());
-    std::vector<int>& next = sources;  // filled front to back per receiver
-    std::vector<int> fill(begin.begin(), begin.end() - 1);
-    for (const auto& [i, j] : found) next[fill[i]++] = j;
+    std::vector<int> fill(begin.begin(), begin.end() - 1);  // filled front to back per receiver
+    for (const auto& [i, j] : found) sources[fill[i]++] = j;
   };
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
@@ -533,13 +532,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // The calling thread (member 0) runs the simulation and gives the members (itself included) one
   // order per step: rebuild the grid and lists if the skin is used up (each member decides alike),
   // collect the pair metrics, and (advance) compute the wind and the next state of its own
-  // drones, then meet and catch up. Orders are numbered; a member reads one after `published`
+  // drones, then meet and catch up; the last order only collects. Orders are numbered; a member reads one after `published`
   // passes its number and raises its `arrived` count when it has done its share. Order k + 1 is
   // written only when every member has arrived at k, i.e. has read order k.
   struct Order {
     double t = 0.0;
     long step = 0;
-    bool collect = false, advance = false, stop = false;
+    bool advance = false, stop = false;
     double min_separation = std::numeric_limits<double>::infinity();  // booked so far
   };
   struct alignas(64) Counter {
@@ -576,7 +575,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       partition(r);
       build_lists(r, m);
     }
-    if (o.collect) collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
+    collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
     if (o.advance) {
       wind_pass(r, m);
       integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
@@ -644,7 +643,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         for (int i = 0; i < n; ++i)
           if (!scripted[i]) noise[i] = cfg.noise_std * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
     }
-    return Order{t, step, true, advance, false, res.min_separation};
+    return Order{t, step, advance, false, res.min_separation};
   };
   // Whether the run goes on after reaching `step` (the stopping rules, on the new state).
   auto goes_on = [&]() {
