@@ -16,13 +16,6 @@
 #include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/worker_team.hpp"
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define WINDRES_CPU_RELAX() _mm_pause()
-#else
-#define WINDRES_CPU_RELAX() std::this_thread::yield()
-#endif
-
 #if defined(__GNUC__)
 #define WINDRES_ALWAYS_INLINE __attribute__((always_inline))
 #else
@@ -565,7 +558,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     for (unsigned k = 1; c.load(std::memory_order_acquire) < target; ++k) {
       if (failed.load(std::memory_order_relaxed)) return false;
       if ((k & 1023) == 0) std::this_thread::yield();  // more members than cores: let the others run
-      else WINDRES_CPU_RELAX();
+      else cpu_relax();
     }
     return true;
   };

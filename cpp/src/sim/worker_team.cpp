@@ -5,13 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define WINDRES_CPU_RELAX() _mm_pause()
-#else
-#define WINDRES_CPU_RELAX() std::this_thread::yield()
-#endif
-
 namespace windres::sim {
 
 namespace {
@@ -25,7 +18,7 @@ bool spin_until(Ready&& ready) {
   const auto start = std::chrono::steady_clock::now();
   for (unsigned k = 1;; ++k) {
     if (ready()) return true;
-    WINDRES_CPU_RELAX();
+    cpu_relax();
     if ((k & 63) == 0 && std::chrono::steady_clock::now() - start > kSpin) return ready();
   }
 }

@@ -12,7 +12,20 @@
 #include <thread>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace windres::sim {
+
+// Tells the core that this thread is spinning on a flag (the pause instruction; elsewhere a yield).
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
 
 class WorkerTeam {
  public:
