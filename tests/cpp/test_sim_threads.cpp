@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -245,5 +246,55 @@ TEST(sim_threads, AFailingMemberEndsTheRunWithItsError) {
       // and the same team size runs normally afterwards
       FailingController fine(a, 1e9, independent);
       EXPECT_EQ(simulate(sc, fine, cfg).steps, 200) << threads << " threads";
+    }
+}
+
+namespace {
+
+// Holds every drone at its start, and from `when` on commands a non-finite acceleration to the
+// drones in `broken`.
+class DivergingController final : public Controller {
+ public:
+  DivergingController(std::vector<Eigen::Vector3d> hold, double when, std::vector<int> broken)
+      : hold_(std::move(hold)), when_(when), broken_(std::move(broken)) {}
+  std::string name() const override { return "diverging"; }
+  void command(const WorldState& world, std::vector<Command>& out) override {
+    for (size_t i = 0; i < out.size(); ++i) command_one(world.t, static_cast<int>(i), out[i]);
+  }
+  bool independent() const override { return true; }
+  void command_one(double t, int drone, Command& out) const override {
+    out = Command{};
+    out.position = hold_[drone];
+    if (t >= when_ && std::find(broken_.begin(), broken_.end(), drone) != broken_.end())
+      out.acceleration.z() = std::numeric_limits<double>::quiet_NaN();
+  }
+  bool done(double) const override { return false; }
+
+ private:
+  std::vector<Eigen::Vector3d> hold_;
+  double when_;
+  std::vector<int> broken_;
+};
+
+}  // namespace
+
+// A drone whose state stops being finite ends the run with an error naming the first such drone
+// and the time, whichever member integrated it.
+TEST(sim_threads, ADivergingDroneEndsTheRunWithTheSameErrorForEveryTeam) {
+  std::vector<Eigen::Vector3d> a, b;
+  fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, a, b);
+  const Scenario sc = fixtures::scene(crazyflie(), a, a);
+  SimConfig cfg = fixtures::fixed_length(2.0);
+  for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs})
+    for (int threads : {1, 2, 3}) {
+      cfg.neighbors = mode;
+      cfg.threads = threads;
+      DivergingController c(a, 0.495, {12, 7, 25});  // commanded at t = 0.5: diverged at 0.51
+      try {
+        simulate(sc, c, cfg);
+        ADD_FAILURE() << "no error with " << threads << " threads";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), "simulation diverged: drone 7 at t = 0.510000") << threads << " threads";
+      }
     }
 }

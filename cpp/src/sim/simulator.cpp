@@ -13,6 +13,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "windres/sim/hand_over.hpp"
 #include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/worker_team.hpp"
 
@@ -88,6 +89,28 @@ struct ClosePair {
   bool collide;  // bodies overlap
 };
 
+// How far drones moved and how much their velocities changed since the last build of the
+// neighbour lists (what decides the next build): maxima, so shares found by different members
+// combine exactly.
+struct Drift {
+  double moved = 0.0;   // largest displacement along an axis
+  double moved2 = 0.0;  // largest squared displacement
+  double turned = 0.0;  // largest change of a horizontal velocity component
+  double sped = 0.0;    // largest squared velocity change (scales the wind shapes)
+  void add(const Eigen::Vector3d& dp, const Eigen::Vector3d& dv) {
+    moved = std::max(moved, dp.cwiseAbs().maxCoeff());
+    moved2 = std::max(moved2, dp.squaredNorm());
+    turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
+    sped = std::max(sped, dv.squaredNorm());
+  }
+  void merge(const Drift& o) {
+    moved = std::max(moved, o.moved);
+    moved2 = std::max(moved2, o.moved2);
+    turned = std::max(turned, o.turned);
+    sped = std::max(sped, o.sped);
+  }
+};
+
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
 // results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
 // m + 2M, ... for the whole run (their wind, wind-buffer time, disturbance estimate and
@@ -104,7 +127,10 @@ struct alignas(64) Replica {
   // Next positions and velocities of its own drones (drone m + k M at k), handed to the others at
   // the end of each step; the two parities alternate between steps, so one is read while the next
   // is written.
-  std::vector<Eigen::Vector3d> out_p[2], out_v[2];
+  std::vector<HandOver> out[2];
+  // The drift of its own controlled drones in this step (found while integrating them), and that
+  // of the scripted drones (every member sets those itself).
+  Drift drift, scripted_drift;
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
   // for own drone i the sources whose jet may push it, jet_sources[jet_begin[i] .. jet_begin[i+1]),
   // and those whose wind shape may hold it (shape_begin, shape_sources), each by source index;
@@ -216,10 +242,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     if (controller.independent()) r.cmds.resize(n);
     if (shape) r.speed.assign(n, 0.0);
     if (members > 1)
-      for (int k = 0; k < 2; ++k) {
-        r.out_p[k].resize(owned_count(m));
-        r.out_v[k].resize(owned_count(m));
-      }
+      for (int k = 0; k < 2; ++k) r.out[k].resize(owned_count(m));
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
   // and the stopping rules see.
@@ -430,17 +453,31 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
   };
 
+  // What member m publishes at each meeting, on cache lines of its own: how many orders it has
+  // done, and by the step's parity the drift of its drones and the first of them that diverged.
+  // The others read a parity's values before they arrive at the next meeting, and m writes them
+  // again only after that one.
+  struct alignas(64) Arrival {
+    std::atomic<long> value{0};
+    int diverged[2] = {-1, -1};
+    Drift drift[2];
+  };
+  std::vector<Arrival> arrived(members);
+
   // Trackers give each member the commands of its own drones (from the second step on: the first
   // call, command(), checks the drone count); other controllers command the whole swarm on the
   // calling thread.
   const bool independent = controller.independent();
 
   // One step of the controlled drones member m owns, in place in its replica (a drone's step
-  // reads only its own state), and into its outbox of this parity.
+  // reads only its own state), and into its outbox of this parity; with their drift since the last
+  // build (grid mode) and the first of them whose position is no longer finite (-1: none).
   auto integrate = [&](Replica& r, int m, int parity, double t, long step) {
     const bool own_commands = independent && step > 0;
     if (own_commands) controller.command_every(t, m, members, r.cmds);
     const std::vector<Command>& given = own_commands ? r.cmds : cmds;
+    r.drift = Drift{};
+    int diverged = -1;
     for (int i = m; i < n; i += members) {
       if (scripted[i]) continue;  // set by the script afterwards
       const Command* cmd = &given[i];
@@ -455,54 +492,57 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       a += external;
       if (rejection) r.disturbance[i] = di + rejection_gain * (external - di);  // only its owner reads it
       const Eigen::Vector3d v_next = vi + a * dt;
-      r.p[i] = pi + v_next * dt;
+      const Eigen::Vector3d p_next = pi + v_next * dt;
+      r.p[i] = p_next;
       r.v[i] = v_next;
-      if (members > 1) {
-        r.out_p[parity][i / members] = r.p[i];
-        r.out_v[parity][i / members] = v_next;
-      }
+      if (members > 1) r.out[parity][i / members].write(p_next, v_next);
+      if (use_grid) r.drift.add(p_next - r.built_p[i], v_next - r.built_v[i]);
+      if (diverged < 0 && !p_next.allFinite()) diverged = i;
     }
+    Arrival& mine = arrived[m];
+    mine.drift[parity] = r.drift;
+    mine.diverged[parity] = diverged;
   };
-  // After the hand-over: the others' drones from their outboxes, and the scripted drones at t + dt.
+  // After the hand-over: the others' drones from their outboxes, and the scripted drones at t + dt
+  // (with their drift).
   auto catch_up = [&](Replica& r, int m, int parity, long step) {
     if (members > 1)
       for (int o = 0; o < members; ++o) {
         if (o == m) continue;
-        const auto& bp = replicas[o].out_p[parity];
-        const auto& bv = replicas[o].out_v[parity];
-        for (size_t k = 0, i = o; k < bp.size(); ++k, i += members) {
-          r.p[i] = bp[k];
-          r.v[i] = bv[k];
+        const std::vector<HandOver>& box = replicas[o].out[parity];
+        for (size_t k = 0, i = o; k < box.size(); ++k, i += members) {
+          r.p[i] = box[k].position();
+          r.v[i] = box[k].velocity();
         }
       }
     const double t1 = (step + 1) * dt;
+    r.scripted_drift = Drift{};
     for (int i = 0; i < n; ++i)
       if (scripted[i]) {
         r.p[i] = sc.scripted[i].position(t1);
         r.v[i] = sc.scripted[i].velocity(t1);
+        if (use_grid) r.scripted_drift.add(r.p[i] - r.built_p[i], r.v[i] - r.built_v[i]);
       }
   };
 
-  // Decides, at the start of a member's share, whether it rebuilds its grid and lists: when the
-  // skin may be used up, i.e. twice the largest displacement (per axis) since the last build plus
-  // the reach boxes' shift from the largest velocity change could exceed it. It also bounds how
-  // far each drone moved since the build (the Euclidean distance: moved_far).
-  auto decide_rebuild = [&](Replica& r) {
+  // Decides, at the start of a member's share of step `step`, whether it rebuilds its grid and
+  // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
+  // last build plus the reach boxes' shift from the largest velocity change could exceed it. It
+  // also bounds how far each drone moved since the build (the Euclidean distance: moved_far). The
+  // drift of the last step's state comes from the members that integrated it (theirs as published
+  // at the meeting) and from the scripts.
+  auto decide_rebuild = [&](Replica& r, int m, long step) {
     bool rebuild = true;
     r.moved_far = 0.0;
     if (!r.built_p.empty()) {
-      double moved = 0.0, turned = 0.0, sped = 0.0, moved2 = 0.0;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d dv = r.v[i] - r.built_v[i];
-        const Eigen::Vector3d dp = r.p[i] - r.built_p[i];
-        moved = std::max(moved, dp.cwiseAbs().maxCoeff());
-        moved2 = std::max(moved2, dp.squaredNorm());
-        turned = std::max({turned, std::abs(dv.x()), std::abs(dv.y())});
-        if (shape) sped = std::max(sped, dv.squaredNorm());
-      }
-      const double shift = std::max(wake_lag * turned, shape_growth * std::sqrt(sped));
-      rebuild = !(2.0 * moved + shift < skin - kSkinSlack);
-      if (!rebuild) r.moved_far = std::sqrt(moved2);
+      Drift d = r.drift;
+      d.merge(r.scripted_drift);
+      const int parity = static_cast<int>((step - 1) & 1);  // built at step 0: step >= 1 here
+      for (int o = 0; o < members; ++o)
+        if (o != m) d.merge(arrived[o].drift[parity]);
+      const double shift = std::max(wake_lag * d.turned, shape_growth * std::sqrt(d.sped));
+      rebuild = !(2.0 * d.moved + shift < skin - kSkinSlack);
+      if (!rebuild) r.moved_far = std::sqrt(d.moved2);
     }
     if (rebuild) {
       ++r.builds;
@@ -534,9 +574,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     bool advance = false, stop = false;
     double min_separation = std::numeric_limits<double>::infinity();  // booked so far
   };
-  struct alignas(64) Counter {
-    std::atomic<long> value{0};
-  };
   // What the members poll, on a cache line of its own (the calling thread writes it once per
   // order): the order, how many orders were given, and whether a member threw (the others then
   // return at their next wait).
@@ -549,7 +586,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   Order& order = orders_line.order;
   std::atomic<long>& published = orders_line.published;
   std::atomic<bool>& failed = orders_line.failed;
-  std::vector<Counter> arrived(members);
   std::mutex error_mutex;
   std::exception_ptr error;
   // Waits until c reaches target (spinning: a share of a step lasts microseconds), or until a
@@ -564,7 +600,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   // Member m's share of order k, then the meeting; false if another member failed.
   auto do_share = [&](Replica& r, int m, const Order& o, long k) {
-    if (use_grid && decide_rebuild(r)) {
+    if (use_grid && decide_rebuild(r, m, o.step)) {
       partition(r);
       build_lists(r, m);
     }
@@ -573,6 +609,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       wind_pass(r, m);
       integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
     }
+    publish_hand_overs();
     arrived[m].value.store(k + 1, std::memory_order_release);
     for (int other = 0; other < members; ++other)
       if (other != m && !await(arrived[other].value, k + 1)) return false;
@@ -684,8 +721,13 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       const long k_next = give(next);
       book_pairs(o.t, o.step);
       const double t1 = step * dt;
-      for (int i = 0; i < n; ++i)
-        if (!p[i].allFinite()) throw std::runtime_error("simulation diverged: drone " + std::to_string(i) + " at t = " + std::to_string(t1));
+      int diverged = -1;  // the first drone, whoever integrated it
+      for (const Arrival& a : arrived) {
+        const int i = a.diverged[o.step & 1];
+        if (i >= 0 && (diverged < 0 || i < diverged)) diverged = i;
+      }
+      if (diverged >= 0)
+        throw std::runtime_error("simulation diverged: drone " + std::to_string(diverged) + " at t = " + std::to_string(t1));
       if (step % record_every == 0) record(t1);
       o = next;
       k = k_next;
