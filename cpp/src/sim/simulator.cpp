@@ -111,6 +111,15 @@ struct Drift {
   }
 };
 
+// The boxes, relative to a source, outside which it neither pushes nor has in its wind buffer:
+// the jet's slab boxes (tighter than one box: the far wake trails far behind a moving drone, the
+// near jet does not; outside them the jet is slower than the cutoff, where air_velocity is exactly
+// zero), the scaled wind shape's box, and their union.
+struct SourceReach {
+  Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
+  Eigen::Vector3d slo, shi, ulo, uhi;
+};
+
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
 // results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
 // m + 2M, ... for the whole run (their wind, wind-buffer time, disturbance estimate and
@@ -132,11 +141,11 @@ struct alignas(64) Replica {
   // of the scripted drones (every member sets those itself).
   Drift drift, scripted_drift;
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
-  // for own drone i the sources whose jet may push it, jet_sources[jet_begin[i] .. jet_begin[i+1]),
-  // and those whose wind shape may hold it (shape_begin, shape_sources), each by source index;
-  // and the pairs that may come closer than the separation radius.
+  // for its k-th own drone the sources whose jet may push it, jet_sources[jet_begin[k] ..
+  // jet_begin[k+1]), and those whose wind shape may hold it (shape_begin, shape_sources), each in
+  // source index order; and the pairs that may come closer than the separation radius.
   std::vector<int> jet_begin, jet_sources, shape_begin, shape_sources;
-  std::vector<std::pair<int, int>> found_jets, found_shapes;  // (receiver, source), while building
+  std::vector<SourceReach> reach;  // of every source, at the build
   std::vector<double> speed;  // of every drone, this step (scales its wind shape)
   std::vector<NearPair> near_pairs;
   // The state at the last build (the reference of the skin), the largest distance a drone has
@@ -279,14 +288,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   std::normal_distribution<double> normal(0.0, 1.0);
   std::unordered_map<std::uint64_t, OpenCollision> open;
 
-  // The boxes, relative to source j, outside which it neither pushes nor has in its wind buffer:
-  // the jet's slab boxes (tighter than one box: the far wake trails far behind a moving drone,
-  // the near jet does not; outside them the jet is slower than the cutoff, where air_velocity is
-  // exactly zero), the scaled wind shape's box, and their union.
-  struct SourceReach {
-    Eigen::Vector3d blo[DownwashModel::kSlabs], bhi[DownwashModel::kSlabs];
-    Eigen::Vector3d slo, shi, ulo, uhi;
-  };
   auto source_reach = [&](const Eigen::Vector3d& uj, SourceReach& s) {
     s.slo = s.shi = Eigen::Vector3d::Zero();
     if (shape) {
@@ -309,51 +310,68 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   const bool wind_or_shape = cfg.wind || shape;
 
-  // The candidate lists of member m from its freshly built grid: for every source the own drones
-  // within the skin of one of its slab boxes (pushed drones only) or of its wind-shape box (found
-  // in their union grown by the skin), sorted by receiver; and the owned pairs within sep_r + skin
-  // on every axis.
+  // The candidate lists of member m from its freshly built grid: for each own drone the sources
+  // within the skin of one of whose slab boxes it lies (pushed drones only), and those within the
+  // skin of whose wind-shape box it lies, in source index order; and the owned pairs within
+  // sep_r + skin on every axis. Each member searches around its own drones only: the sources that
+  // can reach a drone lie in the union of all sources' reach boxes, mirrored, around it.
   auto near_box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& d) {
     return ((d - hi).array() <= skin).all() && ((lo - d).array() <= skin).all();
   };
-  // Groups (receiver, source) pairs found in source order by receiver: a stable counting sort, so
-  // every receiver's sources stay in index order (the order in which its wind is summed).
-  auto by_receiver = [&](const std::vector<std::pair<int, int>>& found, std::vector<int>& begin, std::vector<int>& sources) {
-    begin.assign(n + 1, 0);
-    for (const auto& [i, j] : found) ++begin[i + 1];
-    for (int i = 0; i < n; ++i) begin[i + 1] += begin[i];
-    sources.resize(found.size());
-    std::vector<int> fill(begin.begin(), begin.end() - 1);  // filled front to back per receiver
-    for (const auto& [i, j] : found) sources[fill[i]++] = j;
+  // Appends the sources found for one receiver in index order (the order in which its wind is
+  // summed); a receiver has a handful.
+  auto sort_tail = [](std::vector<int>& list, size_t from) {
+    for (size_t a = from + 1; a < list.size(); ++a)
+      for (size_t b = a; b > from && list[b - 1] > list[b]; --b) std::swap(list[b - 1], list[b]);
   };
   auto build_lists = [&](Replica& r, int m) {
     r.near_pairs.clear();
     r.grid.for_each_close_pair(sep_r + skin, r.bounds[m], r.bounds[m + 1],
                                [&](int i, int j) { r.near_pairs.push_back(NearPair{i, j, (r.p[j] - r.p[i]).norm()}); });
-    r.found_jets.clear();
-    r.found_shapes.clear();
-    if (wind_or_shape) {
-      SourceReach s;
-      for (int k = 0; k < DownwashModel::kSlabs; ++k) s.blo[k] = s.bhi[k] = Eigen::Vector3d::Zero();  // unset with the wind off
+    r.jet_begin.assign(1, 0);
+    r.shape_begin.assign(1, 0);
+    r.jet_sources.clear();
+    r.shape_sources.clear();
+    const bool search = wind_or_shape;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // union of the reach boxes
+    if (search) {
+      r.reach.resize(n);
       for (int j = 0; j < n; ++j) {
+        SourceReach& s = r.reach[j];
+        for (int k = 0; k < DownwashModel::kSlabs; ++k) s.blo[k] = s.bhi[k] = Eigen::Vector3d::Zero();  // unset with the wind off
         source_reach(r.v[j], s);
-        const Eigen::Vector3d& qj = r.p[j];
-        r.grid.for_each_in_box(qj.x() + s.ulo.x() - skin, qj.x() + s.uhi.x() + skin, qj.y() + s.ulo.y() - skin,
-                               qj.y() + s.uhi.y() + skin, qj.z() + s.ulo.z() - skin, qj.z() + s.uhi.z() + skin, [&](int i) {
-                                 if ((members > 1 && i % members != m) || i == j) return;
-                                 const Eigen::Vector3d d = r.p[i] - qj;
-                                 if (cfg.wind && !scripted[i])
+        lo = j == 0 ? s.ulo : lo.cwiseMin(s.ulo);
+        hi = j == 0 ? s.uhi : hi.cwiseMax(s.uhi);
+      }
+      // The grid keeps the drones inside a query box exactly, but the box's corners are rounded:
+      // widen it by far more than that, near_box() decides.
+      lo.array() -= skin + kSkinSlack;
+      hi.array() += skin + kSkinSlack;
+    }
+    for (int i = m; i < n; i += members) {
+      if (search) {
+        const Eigen::Vector3d& qi = r.p[i];
+        const size_t jets_from = r.jet_sources.size(), shapes_from = r.shape_sources.size();
+        const bool pushed = cfg.wind && !scripted[i];
+        r.grid.for_each_in_box(qi.x() - hi.x(), qi.x() - lo.x(), qi.y() - hi.y(), qi.y() - lo.y(), qi.z() - hi.z(),
+                               qi.z() - lo.z(), [&](int j) {
+                                 if (j == i) return;
+                                 const SourceReach& s = r.reach[j];
+                                 const Eigen::Vector3d d = qi - r.p[j];
+                                 if (pushed)
                                    for (int k = 0; k < DownwashModel::kSlabs; ++k)
                                      if (near_box(s.blo[k], s.bhi[k], d)) {
-                                       r.found_jets.emplace_back(i, j);
+                                       r.jet_sources.push_back(j);
                                        break;
                                      }
-                                 if (shape && near_box(s.slo, s.shi, d)) r.found_shapes.emplace_back(i, j);
+                                 if (shape && near_box(s.slo, s.shi, d)) r.shape_sources.push_back(j);
                                });
+        sort_tail(r.jet_sources, jets_from);
+        sort_tail(r.shape_sources, shapes_from);
       }
+      r.jet_begin.push_back(static_cast<int>(r.jet_sources.size()));
+      r.shape_begin.push_back(static_cast<int>(r.shape_sources.size()));
     }
-    by_receiver(r.found_jets, r.jet_begin, r.jet_sources);
-    by_receiver(r.found_shapes, r.shape_begin, r.shape_sources);
   };
 
   // Pair metrics at the current state (collisions, minimum separation): the members collect the
@@ -425,18 +443,18 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       return d.x() >= -rad && d.x() <= rad && d.y() >= -rad && d.y() <= rad && d.z() >= shape_zlo * scale &&
              d.z() <= shape_zhi * scale && drone.in_wind_buffer(d, r.speed[j]);
     };
-    for (int i = m; i < n; i += members) {
+    for (int i = m, slot = 0; i < n; i += members, ++slot) {
       const Eigen::Vector3d& qi = q[i];
       double air = 0.0;
       bool windy = false;
       if (use_grid) {
         if (cfg.wind)  // the lists hold no sources for scripted drones
-          for (int c = r.jet_begin[i]; c < r.jet_begin[i + 1]; ++c) {
+          for (int c = r.jet_begin[slot]; c < r.jet_begin[slot + 1]; ++c) {
             const int j = r.jet_sources[c];
             air += model.air_z(q[j], u[j], qi);
           }
         if (shape)
-          for (int c = r.shape_begin[i]; c < r.shape_begin[i + 1] && !windy; ++c) {
+          for (int c = r.shape_begin[slot]; c < r.shape_begin[slot + 1] && !windy; ++c) {
             const int j = r.shape_sources[c];
             windy = in_shape(j, qi - q[j]);
           }
@@ -476,7 +494,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     const bool own_commands = independent && step > 0;
     if (own_commands) controller.command_every(t, m, members, r.cmds);
     const std::vector<Command>& given = own_commands ? r.cmds : cmds;
-    r.drift = Drift{};
+    Drift drift;  // kept in registers (r's arrays are written in the loop)
     int diverged = -1;
     for (int i = m; i < n; i += members) {
       if (scripted[i]) continue;  // set by the script afterwards
@@ -496,11 +514,12 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       r.p[i] = p_next;
       r.v[i] = v_next;
       if (members > 1) r.out[parity][i / members].write(p_next, v_next);
-      if (use_grid) r.drift.add(p_next - r.built_p[i], v_next - r.built_v[i]);
+      if (use_grid) drift.add(p_next - r.built_p[i], v_next - r.built_v[i]);
       if (diverged < 0 && !p_next.allFinite()) diverged = i;
     }
+    r.drift = drift;
     Arrival& mine = arrived[m];
-    mine.drift[parity] = r.drift;
+    mine.drift[parity] = drift;
     mine.diverged[parity] = diverged;
   };
   // After the hand-over: the others' drones from their outboxes, and the scripted drones at t + dt
