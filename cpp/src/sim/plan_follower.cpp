@@ -25,11 +25,11 @@ void PlanFollower::command(const WorldState& world, std::vector<Command>& out) {
   if (static_cast<int>(starts_.size()) != world.size())
     throw std::invalid_argument("plan follower: plan has " + std::to_string(starts_.size()) + " drones, world " +
                                 std::to_string(world.size()));
-  command_every(world.t, 0, 1, out);
+  for (size_t i = 0; i < out.size(); ++i) command_one(world.t, static_cast<int>(i), out[i]);
 }
 
-void PlanFollower::command_every(double t, int first, int stride, std::vector<Command>& out) const {
-  for (size_t i = first; i < out.size(); i += stride) command_one(t, static_cast<int>(i), out[i]);
+void PlanFollower::command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const {
+  for (int i : drones) command_one(t, i, out[i]);
 }
 
 void PlanFollower::command_one(double t, int i, Command& c) const {

@@ -17,7 +17,7 @@ void ReferenceFollower::command(const WorldState& world, std::vector<Command>& o
   if (static_cast<int>(refs_.size()) != world.size())
     throw std::invalid_argument("reference follower: " + std::to_string(refs_.size()) + " references for " +
                                 std::to_string(world.size()) + " drones");
-  command_every(world.t, 0, 1, out);
+  for (size_t i = 0; i < out.size(); ++i) command_one(world.t, static_cast<int>(i), out[i]);
 }
 
 }  // namespace windres::sim

@@ -69,6 +69,11 @@ static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "frames are copied 
 // Keeps rounding in the skin's distance bounds on the safe side (m).
 constexpr double kSkinSlack = 1e-9;
 
+// The calling thread's own work in a step (booking, recording, the stopping rules) as a fraction
+// of the whole step's: it is given that much less of the swarm (set from the measured waits at the
+// meetings, bench/results/sim.txt).
+constexpr double kCallerWork = 0.04;
+
 inline std::uint64_t pair_key(int i, int j) { return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j); }
 
 struct OpenCollision {
@@ -121,19 +126,20 @@ struct SourceReach {
 };
 
 // One member's view of the swarm: a full replica of the state, its grid, its share of the step's
-// results, and its outboxes; on cache lines of its own. Member m of M owns drones m, m + M,
-// m + 2M, ... for the whole run (their wind, wind-buffer time, disturbance estimate and
+// results, and its outboxes; on cache lines of its own. A member owns the drones in `own` for the
+// whole run (interleaved with the others': their wind, wind-buffer time, disturbance estimate and
 // integration) and the close pairs whose home grid cell lies in [bounds[m], bounds[m+1]).
 struct alignas(64) Replica {
   std::vector<Eigen::Vector3d> p, v;
   std::vector<Eigen::Vector3d> disturbance;  // of its own drones (nobody else needs it)
   std::vector<long> wind_steps;              // steps each own drone spent in a wind buffer
   ColumnGrid grid;
+  std::vector<int> own;  // its drones, in index order
   std::vector<int> bounds;
   std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
   std::vector<Command> cmds;         // its own drones', from an independent controller
   std::vector<ClosePair> close[2];  // this step's close pairs, by the step's parity
-  // Next positions and velocities of its own drones (drone m + k M at k), handed to the others at
+  // Next positions and velocities of its own drones (own[k] at k), handed to the others at
   // the end of each step; the two parities alternate between steps, so one is read while the next
   // is written.
   std::vector<HandOver> out[2];
@@ -146,7 +152,7 @@ struct alignas(64) Replica {
   // source index order; and the pairs that may come closer than the separation radius.
   std::vector<int> jet_begin, jet_sources, shape_begin, shape_sources;
   std::vector<SourceReach> reach;  // of every source, at the build
-  std::vector<double> speed;  // of every drone, this step (scales its wind shape)
+  std::vector<double> speed;  // |v| of every drone, this step (scales its wind shape; with v)
   std::vector<NearPair> near_pairs;
   // The state at the last build (the reference of the skin), the largest distance a drone has
   // moved since, and the builds so far (every member decides alike, on identical replicas).
@@ -171,11 +177,15 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   struct alignas(64) Booked {
     RunResult res;
   };
+  // Whether every controlled drone has been at its goal since period_start (the stopping rule).
+  struct Settling {
+    bool in_period = false;
+    long period_start = 0;
+  };
   struct alignas(64) Progress {
     long step = 0;
     long orders = 0;  // given so far
-    bool in_period = false;
-    long period_start = 0;
+    Settling settling;
   };
   Booked booked;
   Progress progress;
@@ -218,7 +228,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   if (shape) shape_growth = drone.wind_growth_per_speed * std::max({shape_r, std::abs(shape_zlo), std::abs(shape_zhi)});
 
   // The team shares every step by receiver. Each member keeps a replica of the whole state and
-  // its own neighbour grid (built from identical data, so identical), owns every M-th drone and
+  // its own neighbour grid (built from identical data, so identical), owns interleaved drones and
   // the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
   // triangle). In a step each member computes the wind at its own drones and integrates them,
   // hands their next positions and velocities to the others as one block, and copies the others'
@@ -236,10 +246,24 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     rows[m] = m == members ? n : static_cast<int>(std::lround(n - 0.5 - std::sqrt((n - 0.5) * (n - 0.5) * (1.0 - share))));
     rows[m] = std::clamp(rows[m], m == 0 ? 0 : rows[m - 1], n);
   }
-  // Member m owns every members-th drone from m on: interleaved, so that each gets a like share
-  // of every region of the formation (receivers below others take far more wind work).
-  auto owned_count = [&](int m) { return m < n ? (n - m + members - 1) / members : 0; };
   std::vector<Replica> replicas(members);
+  {
+    // The drones are dealt out interleaved, so that each member gets a like share of every region
+    // of the formation (receivers below others take far more wind work), member 0 fewer: it also
+    // books, records and applies the stopping rules while the others work (about as much as
+    // kCallerWork of the drones take; bench/results/sim.txt). Which member integrates a drone
+    // does not change the result.
+    std::vector<double> share(members, (1.0 + kCallerWork) / members);
+    share[0] = std::max(0.0, share[0] - kCallerWork);
+    std::vector<long> dealt(members, 0);
+    for (int i = 0; i < n; ++i) {  // to the member furthest below its share so far
+      int to = 0;
+      for (int m = 1; m < members; ++m)
+        if (share[m] * (i + 1) - dealt[m] > share[to] * (i + 1) - dealt[to]) to = m;
+      ++dealt[to];
+      replicas[to].own.push_back(i);
+    }
+  }
   for (int m = 0; m < members; ++m) {
     Replica& r = replicas[m];
     r.p = starts;
@@ -249,9 +273,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.bounds.assign(members + 1, 0);
     r.air.assign(n, 0.0);
     if (controller.independent()) r.cmds.resize(n);
-    if (shape) r.speed.assign(n, 0.0);
+    if (shape)
+      for (const Eigen::Vector3d& u : r.v) r.speed.push_back(u.norm());
     if (members > 1)
-      for (int k = 0; k < 2; ++k) r.out[k].resize(owned_count(m));
+      for (int k = 0; k < 2; ++k) r.out[k].resize(r.own.size());
   }
   // Member 0 runs on the calling thread; its replica is the state the controller, the recording
   // and the stopping rules see.
@@ -348,7 +373,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       lo.array() -= skin + kSkinSlack;
       hi.array() += skin + kSkinSlack;
     }
-    for (int i = m; i < n; i += members) {
+    for (int i : r.own) {
       if (search) {
         const Eigen::Vector3d& qi = r.p[i];
         const size_t jets_from = r.jet_sources.size(), shapes_from = r.shape_sources.size();
@@ -431,11 +456,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // state, for the drones member m owns. Receiver-major: each receiver sums its sources in index
   // order in both neighbour modes (the all-pairs reference visits every other drone; a jet that
   // does not reach gives exactly zero), so both modes give identical results.
-  auto wind_pass = [&](Replica& r, int m) {
+  auto wind_pass = [&](Replica& r) {
     const auto& q = r.p;
     const auto& u = r.v;
-    if (shape)
-      for (int j = 0; j < n; ++j) r.speed[j] = u[j].norm();
     // Whether receiver i (offset d from source j) is in j's wind buffer: its scaled box first.
     auto in_shape = [&](int j, const Eigen::Vector3d& d) WINDRES_ALWAYS_INLINE {
       const double scale = 1.0 + drone.wind_growth_per_speed * r.speed[j];
@@ -443,7 +466,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       return d.x() >= -rad && d.x() <= rad && d.y() >= -rad && d.y() <= rad && d.z() >= shape_zlo * scale &&
              d.z() <= shape_zhi * scale && drone.in_wind_buffer(d, r.speed[j]);
     };
-    for (int i = m, slot = 0; i < n; i += members, ++slot) {
+    for (size_t slot = 0; slot < r.own.size(); ++slot) {
+      const int i = r.own[slot];
       const Eigen::Vector3d& qi = q[i];
       double air = 0.0;
       bool windy = false;
@@ -486,17 +510,22 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // call, command(), checks the drone count); other controllers command the whole swarm on the
   // calling thread.
   const bool independent = controller.independent();
+  // Then, unless noise is drawn (on the calling thread, in drone order) or the controller reacts
+  // (deadlock detection), the other members need nothing from the calling thread after the first
+  // step's commands: they pace themselves, and the calling thread gives no orders after the first.
+  const bool self_paced = independent && !controller.reactive() && !(cfg.noise_std > 0.0);
 
   // One step of the controlled drones member m owns, in place in its replica (a drone's step
   // reads only its own state), and into its outbox of this parity; with their drift since the last
   // build (grid mode) and the first of them whose position is no longer finite (-1: none).
   auto integrate = [&](Replica& r, int m, int parity, double t, long step) {
     const bool own_commands = independent && step > 0;
-    if (own_commands) controller.command_every(t, m, members, r.cmds);
+    if (own_commands) controller.command_drones(t, r.own, r.cmds);
     const std::vector<Command>& given = own_commands ? r.cmds : cmds;
     Drift drift;  // kept in registers (r's arrays are written in the loop)
     int diverged = -1;
-    for (int i = m; i < n; i += members) {
+    for (size_t slot = 0; slot < r.own.size(); ++slot) {
+      const int i = r.own[slot];
       if (scripted[i]) continue;  // set by the script afterwards
       const Command* cmd = &given[i];
       const Eigen::Vector3d pi = r.p[i];
@@ -513,7 +542,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       const Eigen::Vector3d p_next = pi + v_next * dt;
       r.p[i] = p_next;
       r.v[i] = v_next;
-      if (members > 1) r.out[parity][i / members].write(p_next, v_next);
+      const double speed = shape ? v_next.norm() : 0.0;
+      if (shape) r.speed[i] = speed;
+      if (members > 1) r.out[parity][slot].write(p_next, v_next, speed);
       if (use_grid) drift.add(p_next - r.built_p[i], v_next - r.built_v[i]);
       if (diverged < 0 && !p_next.allFinite()) diverged = i;
     }
@@ -529,9 +560,12 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       for (int o = 0; o < members; ++o) {
         if (o == m) continue;
         const std::vector<HandOver>& box = replicas[o].out[parity];
-        for (size_t k = 0, i = o; k < box.size(); ++k, i += members) {
+        const std::vector<int>& theirs = replicas[o].own;
+        for (size_t k = 0; k < box.size(); ++k) {
+          const int i = theirs[k];
           r.p[i] = box[k].position();
           r.v[i] = box[k].velocity();
+          if (shape) r.speed[i] = box[k].speed;
         }
       }
     const double t1 = (step + 1) * dt;
@@ -540,6 +574,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       if (scripted[i]) {
         r.p[i] = sc.scripted[i].position(t1);
         r.v[i] = sc.scripted[i].velocity(t1);
+        if (shape) r.speed[i] = r.v[i].norm();
         if (use_grid) r.scripted_drift.add(r.p[i] - r.built_p[i], r.v[i] - r.built_v[i]);
       }
   };
@@ -602,6 +637,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     std::atomic<bool> failed{false};
   };
   Orders orders_line;
+  // The smallest separation booked so far, for self-paced members (on a line of its own).
+  struct alignas(64) SharedValue {
+    std::atomic<double> value{std::numeric_limits<double>::infinity()};
+  };
+  SharedValue booked_min_separation;
   Order& order = orders_line.order;
   std::atomic<long>& published = orders_line.published;
   std::atomic<bool>& failed = orders_line.failed;
@@ -625,7 +665,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
     collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
     if (o.advance) {
-      wind_pass(r, m);
+      wind_pass(r);
       integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
     }
     publish_hand_overs();
@@ -660,10 +700,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     return orders++;
   };
 
-  auto all_at_goal = [&]() {
+  auto all_at_goal = [&](const std::vector<Eigen::Vector3d>& q) {
     const double tol2 = cfg.goal_tolerance * cfg.goal_tolerance;
     for (int i = 0; i < n; ++i)
-      if (!scripted[i] && (p[i] - sc.goals[i]).squaredNorm() > tol2) return false;
+      if (!scripted[i] && (q[i] - sc.goals[i]).squaredNorm() > tol2) return false;
     return true;
   };
 
@@ -671,15 +711,16 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   const long max_steps = static_cast<long>(std::ceil(cfg.max_time / dt - 1e-9));
   const long settle_steps = static_cast<long>(std::ceil(cfg.settle_time / dt - 1e-9));
   const long window_steps = std::max(1L, static_cast<long>(std::lround(cfg.deadlock_window / dt)));
-  bool& in_period = progress.in_period;
-  long& period_start = progress.period_start;
+  bool& in_period = progress.settling.in_period;
+  long& period_start = progress.settling.period_start;
   snapshot = p;
 
   record(0.0);
-  if (all_at_goal() && controller.done(0.0)) {
+  if (all_at_goal(p) && controller.done(0.0)) {
     in_period = true;
     period_start = 0;
   }
+  const Settling initial_settling = progress.settling;
 
   long& step = progress.step;
   // The order of the current step: with `advance` the commands and noise are set for it first.
@@ -694,23 +735,28 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
     return Order{t, step, advance, false, res.min_separation};
   };
+  // Whether the swarm has settled at its goals after reaching step `at` in state q (updates the
+  // settling period).
+  auto settled = [&](const std::vector<Eigen::Vector3d>& q, Settling& st, long at) {
+    if (controller.done(at * dt) && all_at_goal(q)) {
+      if (!st.in_period) {
+        st.in_period = true;
+        st.period_start = at;
+      }
+    } else {
+      st.in_period = false;
+    }
+    return st.in_period && cfg.stop_when_done && at - st.period_start >= settle_steps;
+  };
   // Whether the run goes on after reaching `step` (the stopping rules, on the new state).
   auto goes_on = [&]() {
     const double t1 = step * dt;
-    if (controller.done(t1) && all_at_goal()) {
-      if (!in_period) {
-        in_period = true;
-        period_start = step;
-      }
-    } else {
-      in_period = false;
-    }
-    if (in_period && cfg.stop_when_done && step - period_start >= settle_steps) return false;
+    if (settled(p, progress.settling, step)) return false;
     if (controller.reactive() && step % window_steps == 0) {
       double moved = 0.0;
       for (int i = 0; i < n; ++i)
         if (!scripted[i]) moved = std::max(moved, (p[i] - snapshot[i]).norm());
-      if (moved < cfg.deadlock_distance && !in_period && !all_at_goal()) {
+      if (moved < cfg.deadlock_distance && !in_period && !all_at_goal(p)) {
         res.deadlock = true;
         res.deadlock_time = t1;
         return false;
@@ -718,6 +764,35 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       snapshot = p;
     }
     return step < max_steps;
+  };
+  // A self-paced member takes the first order (the commands of step 0) and then gives itself the
+  // orders the calling thread would give: the stopping rules on its replica (identical to the
+  // calling thread's) decide alike, and the smallest separation it reads may be older (larger:
+  // the pair cut stays safe, and does not change the result).
+  auto pace_itself = [&](int m) {
+    Replica& r = replicas[m];
+    try {
+      if (!await(published, 1)) return;
+      Order o = order;
+      if (o.stop) return;
+      Settling st = initial_settling;
+      long seen_builds = r.builds;
+      for (long k = 0;; ++k) {
+        if (!do_share(r, m, o, k)) return;
+        if (!o.advance) return;
+        catch_up(r, m, static_cast<int>(o.step & 1), o.step);
+        const long next = o.step + 1;
+        const bool advance = !settled(r.p, st, next) && next < max_steps;
+        double min_separation = o.min_separation;
+        if (r.builds != seen_builds) {  // read when the lists are rebuilt: a line the calling thread writes
+          seen_builds = r.builds;
+          min_separation = booked_min_separation.value.load(std::memory_order_relaxed);
+        }
+        o = Order{next * dt, next, advance, false, min_separation};
+      }
+    } catch (...) {
+      fail();
+    }
   };
   // Member 0: the simulation loop; the controller, the recording and the stopping rules run here.
   // The next order is given as soon as the stopping rules have seen the new state; booking the
@@ -737,8 +812,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       catch_up(r0, 0, static_cast<int>(o.step & 1), o.step);  // the next state
       ++step;
       const Order next = next_order(goes_on());
-      const long k_next = give(next);
+      const long k_next = self_paced ? k + 1 : give(next);
       book_pairs(o.t, o.step);
+      if (self_paced) booked_min_separation.value.store(res.min_separation, std::memory_order_relaxed);
       const double t1 = step * dt;
       int diverged = -1;  // the first drone, whoever integrated it
       for (const Arrival& a : arrived) {
@@ -753,7 +829,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
   };
   auto job = [&](int m) {
-    if (m > 0) return follow_orders(m);
+    if (m > 0) return self_paced ? pace_itself(m) : follow_orders(m);
     try {
       run_simulation();
     } catch (...) {

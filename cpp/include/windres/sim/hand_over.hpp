@@ -16,19 +16,21 @@ namespace windres::sim {
 
 struct alignas(64) HandOver {
   double p[3], v[3];
-  double unused[2];
+  double speed;  // |v|, computed once by the writer
+  double unused;
 
-  void write(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity) {
+  void write(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, double norm) {
 #if defined(__SSE2__)
     _mm_stream_pd(p, _mm_set_pd(position.y(), position.x()));
     _mm_stream_pd(p + 2, _mm_set_pd(velocity.x(), position.z()));  // p[2], v[0]: adjacent
     _mm_stream_pd(v + 1, _mm_set_pd(velocity.z(), velocity.y()));
-    _mm_stream_pd(unused, _mm_setzero_pd());  // the full line: no partial write-back
+    _mm_stream_pd(&speed, _mm_set_pd(0.0, norm));  // the full line: no partial write-back
 #else
     for (int a = 0; a < 3; ++a) {
       p[a] = position[a];
       v[a] = velocity[a];
     }
+    speed = norm;
 #endif
   }
   Eigen::Vector3d position() const { return Eigen::Vector3d(p[0], p[1], p[2]); }

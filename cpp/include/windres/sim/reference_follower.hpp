@@ -19,8 +19,8 @@ class ReferenceFollower final : public Controller {
     refs_[drone].sample(t, out.position, out.velocity, out.acceleration);
     out.track_position = true;
   }
-  void command_every(double t, int first, int stride, std::vector<Command>& out) const override {  // command_one inlined
-    for (size_t i = first; i < out.size(); i += stride) command_one(t, static_cast<int>(i), out[i]);
+  void command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const override {  // command_one inlined
+    for (int i : drones) command_one(t, i, out[i]);
   }
   bool done(double t) const override { return t >= end_time_; }
 

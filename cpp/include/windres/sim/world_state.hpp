@@ -52,10 +52,10 @@ class Controller {
     (void)drone;
     (void)out;
   }
-  // command_one at time t of drones first, first + stride, ... (< out.size()) into out, in one
-  // call: each member of the simulator's team asks for those of its own drones.
-  virtual void command_every(double t, int first, int stride, std::vector<Command>& out) const {
-    for (size_t i = first; i < out.size(); i += stride) command_one(t, static_cast<int>(i), out[i]);
+  // command_one at time t of the given drones into out, in one call: each member of the
+  // simulator's team asks for those of its own drones.
+  virtual void command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const {
+    for (int i : drones) command_one(t, i, out[i]);
   }
 };
 
