@@ -154,6 +154,7 @@ struct alignas(64) Replica {
   std::vector<SourceReach> reach;  // of every source, at the build
   std::vector<double> speed;  // |v| of every drone, this step (scales its wind shape; with v)
   std::vector<NearPair> near_pairs;
+  size_t near_live = 0;  // the first near_live of them may pass the pair cut before the next build
   // The state at the last build (the reference of the skin), the largest distance a drone has
   // moved since, and the builds so far (every member decides alike, on identical replicas).
   std::vector<Eigen::Vector3d> built_p, built_v;
@@ -416,8 +417,10 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       out.push_back(ClosePair{i, j, std::sqrt(dist2), collide});
     };
     if (use_grid) {
-      for (const NearPair& np : r.near_pairs)
+      for (size_t k = 0; k < r.near_live; ++k) {
+        const NearPair& np = r.near_pairs[k];
         if (!(np.built_distance > cut)) visit(np.i, np.j);
+      }
     } else {
       for (int i = rows[m]; i < rows[m + 1]; ++i)
         for (int j = i + 1; j < n; ++j) visit(i, j);
@@ -615,6 +618,16 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   auto pair_cut = [&](const Replica& r, double min_separation) {
     return std::max(std::min(min_separation, sep_r), collide_reach) + 2.0 * r.moved_far + kSkinSlack;
   };
+  // Until the next build the cut stays below this: the smallest separation a member is given only
+  // decreases, and moved_far < sqrt(3) skin / 2 (the rebuild rule keeps each drone's displacement
+  // along every axis below skin / 2). A build moves the listed pairs beyond it to the back of the
+  // list, where collect_pairs does not look.
+  auto sort_out_far_pairs = [&](Replica& r, double min_separation) {
+    const double bound = std::max(std::min(min_separation, sep_r), collide_reach) + std::sqrt(3.0) * skin + 2.0 * kSkinSlack;
+    const auto far = std::partition(r.near_pairs.begin(), r.near_pairs.end(),
+                                    [&](const NearPair& np) { return !(np.built_distance > bound); });
+    r.near_live = static_cast<size_t>(far - r.near_pairs.begin());
+  };
 
   // The calling thread (member 0) runs the simulation and gives the members (itself included) one
   // order per step: rebuild the grid and lists if the skin is used up (each member decides alike),
@@ -662,6 +675,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     if (use_grid && decide_rebuild(r, m, o.step)) {
       partition(r);
       build_lists(r, m);
+      sort_out_far_pairs(r, o.min_separation);
     }
     collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
     if (o.advance) {
