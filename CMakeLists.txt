@@ -11,6 +11,13 @@ endif()
 option(WINDRES_PYTHON "Build the _core Python module" OFF)
 option(WINDRES_TESTS "Build the GoogleTest suite (tests/cpp)" OFF)
 option(WINDRES_BENCH "Build the C++ benchmarks (bench/*.cpp)" OFF)
+# Off by default: a build for this machine's CPU (FMA, AVX2 where it has them) simulates 4-14 %
+# faster (docs/simulator.md, section 6), but runs only on CPUs like it, and its floating-point
+# results differ in the last bits from a portable build's (fused multiply-adds).
+option(WINDRES_NATIVE "Optimise for the CPU of the build machine (-march=native)" OFF)
+if(WINDRES_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
