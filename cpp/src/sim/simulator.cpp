@@ -138,6 +138,7 @@ struct alignas(64) Replica {
   std::vector<int> bounds;
   std::vector<double> air;           // vertical air velocity by drone, this step (jets blow down)
   std::vector<Command> cmds;         // its own drones', from an independent controller
+  std::exception_ptr cmds_error;     // what asking for them threw (raised when they are used)
   std::vector<ClosePair> close[2];  // this step's close pairs, by the step's parity
   // Next positions and velocities of its own drones (own[k] at k), handed to the others at
   // the end of each step; the two parities alternate between steps, so one is read while the next
@@ -518,12 +519,24 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // step's commands: they pace themselves, and the calling thread gives no orders after the first.
   const bool self_paced = independent && !controller.reactive() && !(cfg.noise_std > 0.0);
 
+  // Trackers' commands for the member's drones at step `step`, asked for at the end of the step
+  // before, while the member waits for the others (they depend on the time only). An error waits
+  // until the step is taken.
+  auto prepare_commands = [&](Replica& r, long step) {
+    try {
+      controller.command_drones(step * dt, r.own, r.cmds);
+      r.cmds_error = nullptr;
+    } catch (...) {
+      r.cmds_error = std::current_exception();
+    }
+  };
+
   // One step of the controlled drones member m owns, in place in its replica (a drone's step
   // reads only its own state), and into its outbox of this parity; with their drift since the last
   // build (grid mode) and the first of them whose position is no longer finite (-1: none).
-  auto integrate = [&](Replica& r, int m, int parity, double t, long step) {
+  auto integrate = [&](Replica& r, int m, int parity, long step) {
     const bool own_commands = independent && step > 0;
-    if (own_commands) controller.command_drones(t, r.own, r.cmds);
+    if (own_commands && r.cmds_error) std::rethrow_exception(r.cmds_error);
     const std::vector<Command>& given = own_commands ? r.cmds : cmds;
     Drift drift;  // kept in registers (r's arrays are written in the loop)
     int diverged = -1;
@@ -680,10 +693,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     collect_pairs(r, m, static_cast<int>(o.step & 1), pair_cut(r, o.min_separation));
     if (o.advance) {
       wind_pass(r);
-      integrate(r, m, static_cast<int>(o.step & 1), o.t, o.step);
+      integrate(r, m, static_cast<int>(o.step & 1), o.step);
     }
     publish_hand_overs();
     arrived[m].value.store(k + 1, std::memory_order_release);
+    if (o.advance && independent) prepare_commands(r, o.step + 1);  // while the others arrive
     for (int other = 0; other < members; ++other)
       if (other != m && !await(arrived[other].value, k + 1)) return false;
     return true;
