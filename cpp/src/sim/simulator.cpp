@@ -233,10 +233,11 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // its own neighbour grid (built from identical data, so identical), owns interleaved drones and
   // the close pairs whose home cell it owns (all pairs: rows [rows[m], rows[m+1]) of the pair
   // triangle). In a step each member computes the wind at its own drones and integrates them,
-  // hands their next positions and velocities to the others as one block, and copies the others'
-  // blocks once all have arrived: one meeting per step, and a member reads only its own memory
-  // plus the others' blocks, front to back (state written on one core and read at random on
-  // another costs a cache-line transfer per drone, 150-220 ns here: bench/bench_worker_team.cpp).
+  // hands their next state to the others in slots of one cache line each, written with streaming
+  // stores (hand_over.hpp), and copies the others' slots once all have arrived: one meeting per
+  // step, and a member reads only its own memory plus the others' slots, front to back (state
+  // written on one core and read at random on another costs a cache-line transfer per drone,
+  // 150-220 ns here: bench/bench_worker_team.cpp).
   // Every drone sums its sources in index order and every pair is seen once, so the result does
   // not depend on the number of threads.
   WorkerTeam team(WorkerTeam::choose(cfg.threads, n));
@@ -509,6 +510,16 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     Drift drift[2];
   };
   std::vector<Arrival> arrived(members);
+  // The first drone whose position stopped being finite in the step of this parity, whoever
+  // integrated it (-1: none); read after the meeting.
+  auto first_diverged = [&](int parity) {
+    int first = -1;
+    for (const Arrival& a : arrived) {
+      const int i = a.diverged[parity];
+      if (i >= 0 && (first < 0 || i < first)) first = i;
+    }
+    return first;
+  };
 
   // Trackers give each member the commands of its own drones (from the second step on: the first
   // call, command(), checks the drone count); other controllers command the whole swarm on the
@@ -642,12 +653,14 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     r.near_live = static_cast<size_t>(far - r.near_pairs.begin());
   };
 
-  // The calling thread (member 0) runs the simulation and gives the members (itself included) one
-  // order per step: rebuild the grid and lists if the skin is used up (each member decides alike),
-  // collect the pair metrics, and (advance) compute the wind and the next state of its own
-  // drones, then meet and catch up; the last order only collects. Orders are numbered; a member reads one after `published`
-  // passes its number and raises its `arrived` count when it has done its share. Order k + 1 is
-  // written only when every member has arrived at k, i.e. has read order k.
+  // The calling thread (member 0) runs the simulation; each member carries out one order per step:
+  // rebuild the grid and lists if the skin is used up (each member decides alike), collect the
+  // pair metrics, and (advance) compute the wind and the next state of its own drones, then meet
+  // and catch up; the last order only collects. The calling thread gives the orders, numbered
+  // (self-paced members take only the first and then give themselves the same ones): a member
+  // reads one after `published` passes its number and raises its `arrived` count when it has done
+  // its share. Order k + 1 is written only when every member has arrived at k, i.e. has read
+  // order k.
   struct Order {
     double t = 0.0;
     long step = 0;
@@ -809,6 +822,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
         if (!do_share(r, m, o, k)) return;
         if (!o.advance) return;
         catch_up(r, m, static_cast<int>(o.step & 1), o.step);
+        if (first_diverged(static_cast<int>(o.step & 1)) >= 0) return;  // the calling thread reports it
         const long next = o.step + 1;
         const bool advance = !settled(r.p, st, next) && next < max_steps;
         double min_separation = o.min_separation;
@@ -823,7 +837,8 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     }
   };
   // Member 0: the simulation loop; the controller, the recording and the stopping rules run here.
-  // The next order is given as soon as the stopping rules have seen the new state; booking the
+  // The next order is given (unless the members pace themselves) as soon as the stopping rules
+  // have seen the new state; booking the
   // last step's pairs (the pair lists alternate by parity), the divergence check and the
   // recording follow while the others work on it (the pair cut then uses the smallest separation
   // booked before: larger, still safe).
@@ -844,11 +859,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       book_pairs(o.t, o.step);
       if (self_paced) booked_min_separation.value.store(res.min_separation, std::memory_order_relaxed);
       const double t1 = step * dt;
-      int diverged = -1;  // the first drone, whoever integrated it
-      for (const Arrival& a : arrived) {
-        const int i = a.diverged[o.step & 1];
-        if (i >= 0 && (diverged < 0 || i < diverged)) diverged = i;
-      }
+      const int diverged = first_diverged(static_cast<int>(o.step & 1));
       if (diverged >= 0)
         throw std::runtime_error("simulation diverged: drone " + std::to_string(diverged) + " at t = " + std::to_string(t1));
       if (step % record_every == 0) record(t1);
