@@ -279,22 +279,25 @@ class DivergingController final : public Controller {
 }  // namespace
 
 // A drone whose state stops being finite ends the run with an error naming the first such drone
-// and the time, whichever member integrated it.
+// and the time, whichever member integrated it (with self-paced members, and with noise, where the
+// calling thread gives the orders).
 TEST(sim_threads, ADivergingDroneEndsTheRunWithTheSameErrorForEveryTeam) {
   std::vector<Eigen::Vector3d> a, b;
   fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, a, b);
   const Scenario sc = fixtures::scene(crazyflie(), a, a);
   SimConfig cfg = fixtures::fixed_length(2.0);
-  for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs})
-    for (int threads : {1, 2, 3}) {
-      cfg.neighbors = mode;
-      cfg.threads = threads;
-      DivergingController c(a, 0.495, {12, 7, 25});  // commanded at t = 0.5: diverged at 0.51
-      try {
-        simulate(sc, c, cfg);
-        ADD_FAILURE() << "no error with " << threads << " threads";
-      } catch (const std::runtime_error& e) {
-        EXPECT_EQ(std::string(e.what()), "simulation diverged: drone 7 at t = 0.510000") << threads << " threads";
+  for (double noise : {0.0, 0.01})
+    for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs})
+      for (int threads : {1, 2, 3}) {
+        cfg.noise_std = noise;
+        cfg.neighbors = mode;
+        cfg.threads = threads;
+        DivergingController c(a, 0.495, {12, 7, 25});  // commanded at t = 0.5: diverged at 0.51
+        try {
+          simulate(sc, c, cfg);
+          ADD_FAILURE() << "no error with " << threads << " threads";
+        } catch (const std::runtime_error& e) {
+          EXPECT_EQ(std::string(e.what()), "simulation diverged: drone 7 at t = 0.510000") << threads << " threads";
+        }
       }
-    }
 }

@@ -4,7 +4,7 @@
 // core read the step before must first take that line back from the other core (a read-for-
 // ownership, 150-220 ns on this project's 2-vCPU VM: bench/bench_worker_team.cpp), and a few dozen
 // of them fill the store buffer and stall the writer; a streaming store writes the whole line
-// without reading it (bench/results/sim.txt). The writer must call `publish_hand_overs()` before it
+// without reading it (docs/simulator.md, section 6). The writer must call `publish_hand_overs()` before it
 // signals that its slots are ready: streaming stores are not ordered by a release store.
 #include <Eigen/Core>
 
