@@ -223,26 +223,42 @@ class FailingController final : public Controller {
   std::thread::id caller_;
 };
 
+// 40 drones held at random starts for 2 s.
+struct HeldScene {
+  std::vector<Eigen::Vector3d> starts;
+  Scenario scenario;
+  SimConfig config = fixtures::fixed_length(2.0);
+  HeldScene() {
+    std::vector<Eigen::Vector3d> goals;
+    fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, starts, goals);
+    scenario = fixtures::scene(crazyflie(), starts, starts);
+  }
+};
+
+// Expects the run to end with a runtime_error that says `expected`.
+void expect_run_error(const Scenario& sc, Controller& c, const SimConfig& cfg, const std::string& expected) {
+  try {
+    simulate(sc, c, cfg);
+    ADD_FAILURE() << "no error with " << cfg.threads << " threads";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), expected) << cfg.threads << " threads";
+  }
+}
+
 }  // namespace
 
 // A failure on any thread of the team ends the run with its error (the others stop waiting for
 // the failed member), on the calling thread.
 TEST(sim_threads, AFailingMemberEndsTheRunWithItsError) {
-  std::vector<Eigen::Vector3d> a, b;
-  fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, a, b);
-  const Scenario sc = fixtures::scene(crazyflie(), a, a);
-  SimConfig cfg = fixtures::fixed_length(2.0);
+  HeldScene held;
+  const Scenario& sc = held.scenario;
+  SimConfig& cfg = held.config;
+  const std::vector<Eigen::Vector3d>& a = held.starts;
   for (bool independent : {false, true})
     for (int threads : {2, 3}) {
       cfg.threads = threads;
       FailingController c(a, 0.5, independent);
-      const std::string expected = independent ? "tracker failed on a team thread" : "controller failed on the calling thread";
-      try {
-        simulate(sc, c, cfg);
-        ADD_FAILURE() << "no error with " << threads << " threads";
-      } catch (const std::runtime_error& e) {
-        EXPECT_EQ(std::string(e.what()), expected) << threads << " threads";
-      }
+      expect_run_error(sc, c, cfg, independent ? "tracker failed on a team thread" : "controller failed on the calling thread");
       // and the same team size runs normally afterwards
       FailingController fine(a, 1e9, independent);
       EXPECT_EQ(simulate(sc, fine, cfg).steps, 200) << threads << " threads";
@@ -282,22 +298,15 @@ class DivergingController final : public Controller {
 // and the time, whichever member integrated it (with self-paced members, and with noise, where the
 // calling thread gives the orders).
 TEST(sim_threads, ADivergingDroneEndsTheRunWithTheSameErrorForEveryTeam) {
-  std::vector<Eigen::Vector3d> a, b;
-  fixtures::random_endpoints(40, 5, 3.0, 0.5, 1.5, a, b);
-  const Scenario sc = fixtures::scene(crazyflie(), a, a);
-  SimConfig cfg = fixtures::fixed_length(2.0);
+  HeldScene held;
+  SimConfig& cfg = held.config;
   for (double noise : {0.0, 0.01})
     for (NeighborMode mode : {NeighborMode::Grid, NeighborMode::AllPairs})
       for (int threads : {1, 2, 3}) {
         cfg.noise_std = noise;
         cfg.neighbors = mode;
         cfg.threads = threads;
-        DivergingController c(a, 0.495, {12, 7, 25});  // commanded at t = 0.5: diverged at 0.51
-        try {
-          simulate(sc, c, cfg);
-          ADD_FAILURE() << "no error with " << threads << " threads";
-        } catch (const std::runtime_error& e) {
-          EXPECT_EQ(std::string(e.what()), "simulation diverged: drone 7 at t = 0.510000") << threads << " threads";
-        }
+        DivergingController c(held.starts, 0.495, {12, 7, 25});  // commanded at t = 0.5: diverged at 0.51
+        expect_run_error(held.scenario, c, cfg, "simulation diverged: drone 7 at t = 0.510000");
       }
 }
