@@ -144,9 +144,9 @@ struct alignas(64) Replica {
   // the end of each step; the two parities alternate between steps, so one is read while the next
   // is written.
   std::vector<HandOver> out[2];
-  // The drift of its own controlled drones in this step (found while integrating them), and that
-  // of the scripted drones (every member sets those itself).
-  Drift drift, scripted_drift;
+  // The drift of the scripted drones in this step (every member sets those itself; that of its
+  // controlled drones it publishes at the meeting).
+  Drift scripted_drift;
   // Candidate lists (grid mode), rebuilt with the grid whenever the skin is used up, by receiver:
   // for its k-th own drone the sources whose jet may push it, jet_sources[jet_begin[k] ..
   // jet_begin[k+1]), and those whose wind shape may hold it (shape_begin, shape_sources), each in
@@ -575,7 +575,6 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
       if (use_grid) drift.add(p_next - r.built_p[i], v_next - r.built_v[i]);
       if (diverged < 0 && !p_next.allFinite()) diverged = i;
     }
-    r.drift = drift;
     Arrival& mine = arrived[m];
     mine.drift[parity] = drift;
     mine.diverged[parity] = diverged;
@@ -610,17 +609,15 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   // lists: when the skin may be used up, i.e. twice the largest displacement (per axis) since the
   // last build plus the reach boxes' shift from the largest velocity change could exceed it. It
   // also bounds how far each drone moved since the build (the Euclidean distance: moved_far). The
-  // drift of the last step's state comes from the members that integrated it (theirs as published
-  // at the meeting) and from the scripts.
-  auto decide_rebuild = [&](Replica& r, int m, long step) {
+  // drift of the last step's state comes from the members that integrated it (as published at the
+  // meeting) and from the scripts.
+  auto decide_rebuild = [&](Replica& r, long step) {
     bool rebuild = true;
     r.moved_far = 0.0;
     if (!r.built_p.empty()) {
-      Drift d = r.drift;
-      d.merge(r.scripted_drift);
+      Drift d = r.scripted_drift;
       const int parity = static_cast<int>((step - 1) & 1);  // built at step 0: step >= 1 here
-      for (int o = 0; o < members; ++o)
-        if (o != m) d.merge(arrived[o].drift[parity]);
+      for (const Arrival& a : arrived) d.merge(a.drift[parity]);
       const double shift = std::max(wake_lag * d.turned, shape_growth * std::sqrt(d.sped));
       rebuild = !(2.0 * d.moved + shift < skin - kSkinSlack);
       if (!rebuild) r.moved_far = std::sqrt(d.moved2);
@@ -698,7 +695,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   // Member m's share of order k, then the meeting; false if another member failed.
   auto do_share = [&](Replica& r, int m, const Order& o, long k) {
-    if (use_grid && decide_rebuild(r, m, o.step)) {
+    if (use_grid && decide_rebuild(r, o.step)) {
       partition(r);
       build_lists(r, m);
       sort_out_far_pairs(r, o.min_separation);
