@@ -71,7 +71,7 @@ constexpr double kSkinSlack = 1e-9;
 
 // The calling thread's own work in a step (booking, recording, the stopping rules) as a fraction
 // of the whole step's: it is given that much less of the swarm (set from the measured waits at the
-// meetings, bench/results/sim.txt).
+// meetings; 4 % measured best, docs/simulator.md section 6).
 constexpr double kCallerWork = 0.04;
 
 inline std::uint64_t pair_key(int i, int j) { return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j); }
@@ -254,8 +254,7 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
     // The drones are dealt out interleaved, so that each member gets a like share of every region
     // of the formation (receivers below others take far more wind work), member 0 fewer: it also
     // books, records and applies the stopping rules while the others work (about as much as
-    // kCallerWork of the drones take; bench/results/sim.txt). Which member integrates a drone
-    // does not change the result.
+    // kCallerWork of the drones take). Which member integrates a drone does not change the result.
     std::vector<double> share(members, (1.0 + kCallerWork) / members);
     share[0] = std::max(0.0, share[0] - kCallerWork);
     std::vector<long> dealt(members, 0);
@@ -835,10 +834,9 @@ RunResult simulate(const Scenario& sc, Controller& controller, const SimConfig& 
   };
   // Member 0: the simulation loop; the controller, the recording and the stopping rules run here.
   // The next order is given (unless the members pace themselves) as soon as the stopping rules
-  // have seen the new state; booking the
-  // last step's pairs (the pair lists alternate by parity), the divergence check and the
-  // recording follow while the others work on it (the pair cut then uses the smallest separation
-  // booked before: larger, still safe).
+  // have seen the new state; booking the last step's pairs (the pair lists alternate by parity),
+  // the divergence check and the recording follow while the others work on it (the pair cut then
+  // uses the smallest separation booked before: larger, still safe).
   auto run_simulation = [&]() {
     Replica& r0 = replicas[0];
     Order o = next_order(step < max_steps);
