@@ -6,34 +6,24 @@ import time
 import numpy as np
 
 from windres import _core
+from windres.assignment import ASSIGNMENTS, assign_goals
+from windres.detours import plan_detoured
 from windres.errors import InputError
 from windres.problem import Problem
+from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
 from windres.timed_plan import Piece, TimedPlan
 
+__all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
+
 METHODS = ("schedule", "swap")
-ASSIGNMENTS = ("hungarian", "identity")
-MODES = ("full", "partial")
-
-
-def assign_goals(starts: np.ndarray, goals: np.ndarray, assign: str) -> np.ndarray:
-    """Goal row for each drone: min sum of squared distances (Hungarian; CAPT's assignment) or identity."""
-    if assign == "identity":
-        return np.arange(len(starts))
-    if assign == "hungarian":
-        from scipy.optimize import linear_sum_assignment
-
-        cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
-        rows, cols = linear_sum_assignment(cost)
-        out = np.empty(len(starts), dtype=int)
-        out[rows] = cols
-        return out
-    raise InputError(f"assignment must be one of {', '.join(ASSIGNMENTS)}, got {assign!r}")
+MODES = ("auto", "full", "partial")
 
 
 def compatibility(mode: str):
+    """The base compatibility of a mode ('auto' is full with its wind-bound pairs relaxed)."""
     if mode not in MODES:
-        raise InputError(f"mode must be 'full' or 'partial', got {mode!r}")
-    return _core.Compatibility.FULL if mode == "full" else _core.Compatibility.PARTIAL
+        raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    return _core.Compatibility.PARTIAL if mode == "partial" else _core.Compatibility.FULL
 
 
 def grid_spec(cell: float, dt: float):
@@ -52,8 +42,8 @@ def plan(
     method: str = "schedule",
     seed: int = 0,
     *,
-    mode: str = "full",
-    assign: str = "hungarian",
+    mode: str = "auto",
+    assign: str = "bottleneck",
     cell: float = 0.1,
     dt: float = 0.1,
     k_max: int = 200,
@@ -64,63 +54,77 @@ def plan(
     predict: bool = False,
     predictor=None,
     threads: int = 0,
+    detours: bool = True,
 ) -> TimedPlan:
-    """A valid timed formation plan that only delays the start times of straight-line flights.
+    """A valid timed formation plan: straight-line flights with adjusted start times, and detours
+    for the drones that start times alone cannot separate.
 
     method: 'schedule' (Algorithm 1 on the assignment) or 'swap' (Algorithm 2: goal swapping from
         the assignment, rescheduling after each swap; drones must be interchangeable).
-    mode: 'full' (no safety buffer ever enters another drone's wind buffer) or 'partial'.
-    assign: 'hungarian' (drones are interchangeable) or 'identity' (drone i to goal i).
+    mode: 'auto' (full compatibility for every pair whose own poses allow it, partial for the pairs
+        where one drone hovers inside the other's wind buffer at the start or the goal), 'full'
+        (no safety buffer ever enters another drone's wind buffer) or 'partial' (safety buffers only).
+    assign: 'bottleneck' (least makespan of straight flights; drones are interchangeable),
+        'hungarian' (least sum of squared distances, CAPT's) or 'identity' (drone i to goal i).
     exact_interval: refine the reservation grid's pairwise delays with exact geometry over time
-        intervals of this length (s); 0 keeps the paper's tile-only delays.
+        intervals of this length (s); 0 keeps the paper's tile-only delays (and allows no detours).
     predict: partial mode only: reserve drones that enter another's wind buffer along their
         predicted deviated trajectories (windres.predict; `predictor` defaults to the shipped
         model trained on rest-to-rest flights), rescheduling until no new drone enters a wind buffer.
-    Raises InputError for bad options and RuntimeError naming the blocking drones when no valid
-    ordering exists.
+    detours: when no ordering of straight lines exists, detour and park the drones that need it
+        (docs/planner.md, "Detours"); False refuses such problems as the paper's planner does.
+    Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
+    mode with wind-bound poses, or no room for detours).
     """
-    if method not in METHODS:
-        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"seed must be a non-negative integer, got {seed!r}")
-    for name, v in (("k_max", k_max), ("restarts", restarts), ("swap_k_max", swap_k_max)):
-        if not isinstance(v, (int, np.integer)) or v < 1:
-            raise InputError(f"{name} must be a positive integer, got {v!r}")
-    if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
-        raise InputError(f"exact_interval must be a number of seconds >= 0, got {exact_interval!r}")
-    compat = compatibility(mode)
-    if predict and mode != "partial":
-        raise InputError("predict needs mode='partial': in full mode no drone ever enters another's wind buffer")
+    _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict)
     grid = grid_spec(cell, dt)
-    goal_index = assign_goals(problem.starts, problem.goals, assign)
-    goals = problem.goals[goal_index]
+    clearance = _core.StaticClearance(problem.profile, float(exact_interval) or dt, float(dt))
+    bound = _pose_bound_pairs(problem, mode, clearance)
+    goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
+    options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
     t0 = time.perf_counter()
-    formation = _core.Formation(problem.profile, problem.starts, goals, grid, threads)
+    formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
     t1 = time.perf_counter()
-    options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
-    swaps = None
-    if method == "swap":
-        swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], compat,
-                                                _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
-        schedule = swaps.schedule
-        goal_index = np.asarray(swaps.assignment, dtype=int)
-        goals = problem.goals[goal_index]
-    else:
-        schedule = formation.schedule(compat, options)
+    swaps = detoured = None
+    try:
+        if method == "swap":
+            swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], bound,
+                                                    _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
+            schedule = swaps.schedule
+            goal_index = np.asarray(swaps.assignment, dtype=int)
+        else:
+            schedule = formation.schedule(bound.modes_for([int(g) for g in goal_index]), options)
+    except RuntimeError as exc:
+        if not detours or not str(exc).startswith("no valid ordering"):
+            raise
+        if exact_interval <= 0:
+            raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
+                               "detour can still look blocked") from None
+        detoured = plan_detoured(problem, problem.goals[goal_index], grid, bound.modes_for([int(g) for g in goal_index]),
+                                 options, float(exact_interval), threads)
+        schedule = detoured.schedule
     t2 = time.perf_counter()
 
-    pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
-    result = _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, method, assign, seed, goal_index)
+    goals = problem.goals[goal_index]
+    result = _timed_plan(problem, goals, grid, exact_interval, mode, method, assign, seed, goal_index)
+    if detoured is None:
+        result.pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
+        result.start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
+    else:
+        _apply_detours(result, problem, detoured, grid)
+    result.relaxed = [p.to_json() for p in relaxed_pairs(problem.starts, goals, clearance)] if mode == "auto" else []
     if predict:
-        schedule = _reserve_predicted_deviations(formation, result, schedule, compat, options, predictor, seed)
+        schedule = _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured)
     t3 = time.perf_counter()
     result.extra["planner"] = {
-        "lower_bound": schedule.lower_bound,
+        "lower_bound": float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits))),
         "evaluations": schedule.evaluations,
         "k_max": k_max,
         "restarts": restarts,
         "independent_pairs": independent_pairs,
+        "detoured_drones": [] if detoured is None else detoured.detoured,
+        "parked_drones": [] if detoured is None else detoured.parked,
         "seconds_footprints": t1 - t0,
         "seconds_delays_and_search": t2 - t1,
         "seconds_prediction": t3 - t2,
@@ -132,13 +136,73 @@ def plan(
     return result
 
 
-def _timed_plan(problem, goals, schedule, pieces, grid, exact_interval, mode, method, assign, seed, goal_index) -> TimedPlan:
-    start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
+def _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict) -> None:
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError(f"seed must be a non-negative integer, got {seed!r}")
+    for name, v in (("k_max", k_max), ("restarts", restarts), ("swap_k_max", swap_k_max)):
+        if not isinstance(v, (int, np.integer)) or v < 1:
+            raise InputError(f"{name} must be a positive integer, got {v!r}")
+    if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
+        raise InputError(f"exact_interval must be a number of seconds >= 0, got {exact_interval!r}")
+    compatibility(mode)
+    if predict and mode != "partial":
+        raise InputError("predict needs mode='partial': in full mode no drone ever enters another's wind buffer")
+
+
+def _pose_bound_pairs(problem: Problem, mode: str, clearance):
+    """The compatibility of each pair: auto relaxes the wind-bound pairs; full refuses them."""
+    base = compatibility(mode)
+    if mode == "partial":
+        return _core.PoseBoundPairs(base, [], [])
+    at_start = wind_bound_pairs(problem.starts, clearance)
+    at_goal = wind_bound_pairs(problem.goals, clearance)
+    if mode == "full" and (at_start or at_goal):
+        where, (lower, upper) = ("start", at_start[0]) if at_start else ("goal row", at_goal[0])
+        points = problem.starts if at_start else problem.goals
+        count = len(at_start) + len(at_goal)
+        raise RuntimeError(
+            f"full compatibility is impossible for drones {lower} and {upper}: {RelaxedPair(lower, upper, where).reason} "
+            f"({_xyz(points[lower])} under {_xyz(points[upper])})"
+            + (f" and {count - 1} more pairs hover so" if count > 1 else "")
+            + "; use --mode auto (mode='auto') to hold only such pairs to partial compatibility"
+        )
+    return _core.PoseBoundPairs(base, at_start, at_goal)
+
+
+def _xyz(p) -> str:
+    return "(" + ", ".join(f"{v:.2f}" for v in p) + ")"
+
+
+def _apply_detours(result: TimedPlan, problem: Problem, detoured, grid) -> None:
+    result.start_times = detoured.start_steps.astype(float) * grid.dt
+    result.paths = {i: (w, h) for i, (w, h) in detoured.paths.items()}
+    result.pieces = []
+    for i in range(problem.n):
+        if i in detoured.paths:
+            waypoints, holds = detoured.paths[i]
+            path = _core.WaypointPath(list(waypoints), problem.profile.limits, list(holds))
+            result.pieces.append([Piece(float(d), np.array(c, dtype=float)) for d, c in path.to_polynomial().pieces])
+        else:
+            motion = _core.StraightLineMotion(problem.starts[i], result.goals[i], problem.profile.limits)
+            result.pieces.append(pieces_of(motion))
+
+
+def _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured):
+    if detoured is not None:
+        # Predicted reservations reschedule whole drones; a detoured plan keeps its legs' timing.
+        result.extra["prediction"] = {"skipped": "detoured plan: deviations are not predicted along detours"}
+        return schedule
+    return _reserve_predicted_deviations(formation, result, schedule, _core.Compatibility.PARTIAL, options, predictor, seed)
+
+
+def _timed_plan(problem, goals, grid, exact_interval, mode, method, assign, seed, goal_index) -> TimedPlan:
     return TimedPlan(
         starts=problem.starts.copy(),
         goals=goals.copy(),
-        start_times=start_times,
-        pieces=pieces,
+        start_times=np.zeros(problem.n),
+        pieces=[],
         profile=problem.profile_data,
         grid={"cell": grid.cell, "dt": grid.dt, "exact_interval": float(exact_interval)},
         arena=problem.arena.to_json() if problem.arena else None,

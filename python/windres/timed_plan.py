@@ -67,6 +67,11 @@ class TimedPlan:
     # Drones reserved along a predicted deviated flight instead of their line: drone -> (sample
     # period s, positions (K, 3) from the drone's start time). The commanded flight stays `pieces`.
     reserved: dict = field(default_factory=dict)
+    # Drones flown along a detour instead of their straight line: drone -> (waypoints (K, 3),
+    # holds (K,) s of hover at each waypoint), rest-to-rest straight segments (`pieces` fly it).
+    paths: dict = field(default_factory=dict)
+    # Auto mode: the pairs held to partial compatibility, [{"drones": [i, j], "reason": str}].
+    relaxed: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
 
     # ---- derived quantities -------------------------------------------------------------
@@ -131,6 +136,9 @@ class TimedPlan:
             }
             if self.goal_index is not None:
                 d["goal_index"] = int(self.goal_index[i])
+            if i in self.paths:
+                waypoints, holds = self.paths[i]
+                d["path"] = {"waypoints": np.asarray(waypoints).tolist(), "holds": np.asarray(holds).tolist()}
             if i in self.reserved:
                 sample_dt, positions = self.reserved[i]
                 d["reserved_trajectory"] = {"dt": float(sample_dt), "positions": np.asarray(positions).tolist()}
@@ -146,6 +154,7 @@ class TimedPlan:
             "assign": self.assign,
             "seed": self.seed,
             "makespan": self.makespan,
+            "relaxed_pairs": self.relaxed,
             "drones": drones,
         }
         obj.update(self.extra)
@@ -170,7 +179,7 @@ class TimedPlan:
         drones = obj.get("drones")
         if not isinstance(drones, list) or not drones:
             raise InputError(f"{source}: \"drones\" must be a non-empty list")
-        starts, goals, times, pieces, goal_index, reserved = [], [], [], [], [], {}
+        starts, goals, times, pieces, goal_index, reserved, paths = [], [], [], [], [], {}, {}
         for i, d in enumerate(drones):
             where = f"{source}: drone {i}"
             try:
@@ -197,6 +206,8 @@ class TimedPlan:
                         or not np.all(np.isfinite(positions)):
                     raise InputError(f"{where}: reserved_trajectory needs dt > 0 and at least 2 finite (x, y, z) positions")
                 reserved[i] = (sample_dt, positions)
+            if "path" in d:
+                paths[i] = _path_from_json(d["path"], s, g, where)
         return TimedPlan(
             starts=np.array(starts),
             goals=np.array(goals),
@@ -211,6 +222,8 @@ class TimedPlan:
             seed=int(obj.get("seed", 0)),
             goal_index=np.array(goal_index, dtype=int),
             reserved=reserved,
+            paths=paths,
+            relaxed=_relaxed_from_json(obj.get("relaxed_pairs", []), len(drones), source),
         )
 
     @staticmethod
@@ -222,3 +235,34 @@ class TimedPlan:
         except json.JSONDecodeError as exc:
             raise InputError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
         return TimedPlan.from_json(obj, str(path))
+
+
+def _path_from_json(obj, start, goal, where: str):
+    try:
+        waypoints = np.asarray(obj["waypoints"], dtype=float)
+        holds = np.asarray(obj.get("holds", [0.0] * len(waypoints)), dtype=float)
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"{where}: malformed path (needs waypoints and holds)") from None
+    if waypoints.ndim != 2 or waypoints.shape[1] != 3 or len(waypoints) < 2 or holds.shape != (len(waypoints),) \
+            or not np.all(np.isfinite(waypoints)) or not np.all(np.isfinite(holds)) or np.any(holds < 0):
+        raise InputError(f"{where}: path needs at least 2 finite (x, y, z) waypoints and one hold >= 0 s per waypoint")
+    for name, pose, w in (("start", start, waypoints[0]), ("goal", goal, waypoints[-1])):
+        if np.max(np.abs(np.asarray(pose) - w)) > 1e-6:
+            raise InputError(f"{where}: path must begin at the drone's start and end at its goal ({name} differs)")
+    return waypoints, holds
+
+
+def _relaxed_from_json(items, n: int, source: str) -> list:
+    if not isinstance(items, list):
+        raise InputError(f"{source}: \"relaxed_pairs\" must be a list")
+    out = []
+    for k, item in enumerate(items):
+        try:
+            i, j = (int(v) for v in item["drones"])
+            reason = str(item.get("reason", ""))
+        except (KeyError, TypeError, ValueError):
+            raise InputError(f"{source}: relaxed pair {k} needs \"drones\": [i, j]") from None
+        if not (0 <= i < n and 0 <= j < n and i != j):
+            raise InputError(f"{source}: relaxed pair {k} names drones {i} and {j}; the plan has drones 0..{n - 1}")
+        out.append({"drones": [min(i, j), max(i, j)], "reason": reason})
+    return out

@@ -38,6 +38,7 @@ class ValidationReport:
     reservations: int = 0
     cells: int = 0
     method: str = "grid"  # "grid": reservation grid; "continuous": exact geometry sampled every sample_dt
+    relaxed: list = field(default_factory=list)  # auto mode: pairs held to partial ({"drones", "reason"})
 
     @property
     def first_violation(self) -> Violation | None:
@@ -48,11 +49,16 @@ def _convert(v, kind_of) -> Violation:
     return Violation((v.drone_a, v.drone_b), float(v.time), tuple(float(c) for c in v.place), kind_of(v))
 
 
-def formation_of(plan: TimedPlan, profile=None):
-    """The plan's formation: straight lines, except drones reserved along predicted deviations."""
+def formation_of(plan: TimedPlan, profile=None, exact_interval: float | None = None):
+    """The plan's formation: straight lines, detours along their paths, and drones reserved along
+    predicted deviations."""
     profile = profile if profile is not None else build_profile(plan.profile, "plan profile")
     grid = grid_spec(float(plan.grid["cell"]), float(plan.grid["dt"]))
     formation = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
+    interval = float(plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval)
+    sample_dt = formation.check_interval(interval) if interval > 0 else grid.dt / 5
+    for i in plan.paths:
+        formation.set_path(int(i), path_of(plan, i, profile), sample_dt)
     for i, (sample_dt, positions) in plan.reserved.items():
         formation.set_sampled_trajectory(int(i), np.asarray(positions, float), float(sample_dt))
     return formation
@@ -65,10 +71,18 @@ def trajectories_of(plan: TimedPlan) -> list:
     ]
 
 
-def is_straight_line_plan(plan: TimedPlan, profile) -> bool:
-    """True when every drone's pieces are the profile's straight-line flight (as windres plans are)."""
+def path_of(plan: TimedPlan, i: int, profile):
+    """Drone i's planned flight: its detour path, or its straight line."""
+    if i in plan.paths:
+        waypoints, holds = plan.paths[i]
+        return _core.WaypointPath(list(np.asarray(waypoints, float)), profile.limits, list(np.asarray(holds, float)))
+    return _core.StraightLineMotion(np.asarray(plan.starts[i], float), np.asarray(plan.goals[i], float), profile.limits)
+
+
+def is_planned_flight_plan(plan: TimedPlan, profile) -> bool:
+    """True when every drone's pieces fly its straight line or its detour path (as windres plans do)."""
     for i in range(plan.n):
-        motion = _core.StraightLineMotion(np.asarray(plan.starts[i], float), np.asarray(plan.goals[i], float), profile.limits)
+        motion = path_of(plan, i, profile)
         if abs(motion.duration - plan.durations[i]) > 1e-6:
             return False
         times = np.linspace(0.0, motion.duration, 9)
@@ -90,14 +104,14 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
     geometry is tested every sample_dt seconds instead (default 0.01 s then).
     """
     mode = mode or plan.mode
-    compat = compatibility(mode)
+    compat = _core.Compatibility.PARTIAL if mode == "auto" else compatibility(mode)
     profile = build_profile(plan.profile, "plan profile")
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
-    if sample_dt is None and is_straight_line_plan(plan, profile):
+    if sample_dt is None and is_planned_flight_plan(plan, profile):
         interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
         if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
             raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
-        report = formation_of(plan, profile).validate(list(map(float, plan.start_times)), compat, float(interval))
+        report = formation_of(plan, profile, interval).validate(list(map(float, plan.start_times)), compat, float(interval))
         method = "grid"
     else:
         dt = 0.01 if sample_dt is None else float(sample_dt)
@@ -105,7 +119,7 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
             raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
         report = _core.validate_continuous(profile, trajectories_of(plan), list(map(float, plan.start_times)), dt, compat, True)
         method = "continuous"
-    return ValidationReport(
+    out = ValidationReport(
         valid=bool(report.valid),
         mode=mode,
         violations=[_convert(v, kind) for v in report.violations],
@@ -115,3 +129,18 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
         cells=int(report.cells),
         method=method,
     )
+    if mode == "auto":
+        _hold_unrelaxed_entries(out, plan.relaxed)
+    return out
+
+
+def _hold_unrelaxed_entries(report: ValidationReport, relaxed: list) -> None:
+    """Auto mode: a wind entry is allowed only between the plan's relaxed pairs; any other is a
+    violation, as in full mode."""
+    allowed = {tuple(sorted(r["drones"])) for r in relaxed}
+    kept = [v for v in report.wind_entries if tuple(sorted(v.drones)) in allowed]
+    report.violations += [v for v in report.wind_entries if tuple(sorted(v.drones)) not in allowed]
+    report.violations.sort(key=lambda v: v.time)
+    report.wind_entries = kept
+    report.relaxed = list(relaxed)
+    report.valid = not report.violations

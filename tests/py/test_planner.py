@@ -88,7 +88,7 @@ def test_hungarian_minimises_sum_of_squares():
     rng = np.random.default_rng(0)
     s = ground_grid(9, spacing=0.5, z=0.5)
     g = ring(9, 1.5, centre=(0.5, 0.5, 1.5))[rng.permutation(9)]
-    a = windres.plan(windres.Problem(s, g), mode="partial")
+    a = windres.plan(windres.Problem(s, g), mode="partial", assign="hungarian")
     b = windres.plan(windres.Problem(s, g), mode="partial", assign="identity")
     cost = lambda p: float(((p.goals - p.starts) ** 2).sum())  # noqa: E731
     assert cost(a) < cost(b)
@@ -103,10 +103,10 @@ def test_same_seed_same_plan_and_seed_matters_only_through_search():
     assert a.to_json()["drones"] == b.to_json()["drones"]
 
 
-def test_head_on_swap_is_refused_naming_the_pair():
+def test_head_on_swap_without_detours_is_refused_naming_the_pair():
     problem = windres.Problem([[0, 0, 1], [3, 0, 1]], [[3, 0, 1], [0, 0, 1]])
     with pytest.raises(RuntimeError, match="drones 0 and 1"):
-        windres.plan(problem, assign="identity", mode="partial")
+        windres.plan(problem, assign="identity", mode="partial", detours=False)
 
 
 def test_full_mode_is_never_faster_than_partial():

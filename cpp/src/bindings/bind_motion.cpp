@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "windres/motion/straight_line_motion.hpp"
+#include "windres/motion/waypoint_path.hpp"
 
 namespace py = pybind11;
 
@@ -39,6 +40,16 @@ void bind_motion(py::module_& m) {
       .def("position", &StraightLineMotion::position, py::arg("t"))
       .def("velocity", &StraightLineMotion::velocity, py::arg("t"))
       .def("to_polynomial", &StraightLineMotion::to_polynomial);
+
+  py::class_<WaypointPath>(m, "WaypointPath", "Rest-to-rest straight segments through waypoints, with holds")
+      .def(py::init<const std::vector<Eigen::Vector3d>&, const MotionLimits&, const std::vector<double>&>(),
+           py::arg("waypoints"), py::arg("limits"), py::arg("holds") = std::vector<double>{})
+      .def_property_readonly("waypoints", &WaypointPath::waypoints)
+      .def_property_readonly("holds", &WaypointPath::holds)
+      .def_property_readonly("duration", &WaypointPath::duration)
+      .def_property_readonly("segments", &WaypointPath::segments)
+      .def("position", &WaypointPath::position, py::arg("t"))
+      .def("to_polynomial", &WaypointPath::to_polynomial);
 
   m.def(
       "straight_line_durations",

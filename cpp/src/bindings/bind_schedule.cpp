@@ -6,12 +6,56 @@
 #include "bindings.hpp"
 #include "windres/schedule/formation.hpp"
 #include "windres/schedule/goal_swapping.hpp"
+#include "windres/schedule/sequential_legs.hpp"
 
 namespace py = pybind11;
 
 namespace windres::bindings {
 
 void bind_schedule(py::module_& m) {
+  py::class_<PairModes>(m, "PairModes", "Compatibility per pair: a base mode and the pairs held to partial")
+      .def(py::init<Compatibility, const std::vector<std::pair<int, int>>&>(), py::arg("base"),
+           py::arg("relaxed") = std::vector<std::pair<int, int>>{})
+      .def_property_readonly("base", &PairModes::base)
+      .def_property_readonly("relaxed", &PairModes::relaxed)
+      .def("of", &PairModes::of, py::arg("i"), py::arg("j"));
+  py::implicitly_convertible<Compatibility, PairModes>();
+  py::class_<PoseBoundPairs>(m, "PoseBoundPairs", "Pairs wind-bound at their starts (drones) and goals (goal rows)")
+      .def(py::init<Compatibility, std::vector<std::pair<int, int>>, std::vector<std::pair<int, int>>>(), py::arg("base"),
+           py::arg("start_drones"), py::arg("goal_rows"))
+      .def("modes_for", &PoseBoundPairs::modes_for, py::arg("assignment"));
+  py::implicitly_convertible<Compatibility, PoseBoundPairs>();
+
+  py::class_<StaticClearance>(m, "StaticClearance", "Clearance checks against drones hovering where they are")
+      .def(py::init<const DroneProfile&, double, double>(), py::arg("profile"), py::arg("interval"), py::arg("step"),
+           py::keep_alive<1, 2>())
+      .def_property_readonly("hover_reach_xy", &StaticClearance::hover_reach_xy)
+      .def_property_readonly("hover_reach_z", &StaticClearance::hover_reach_z)
+      .def("hover_clash", &StaticClearance::hover_clash, py::arg("p"), py::arg("q"), py::arg("mode"))
+      .def("flight_clash",
+           [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q,
+              Compatibility mode) { return c.flight_clash(StraightLineMotion(a, b, c.profile().limits()), q, mode); },
+           py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"));
+
+  py::class_<Leg>(m, "Leg").def_readonly("drone", &Leg::drone).def_readonly("waypoints", &Leg::waypoints);
+  py::class_<SequentialLegs>(m, "SequentialLegs")
+      .def_readonly("legs", &SequentialLegs::legs)
+      .def_readonly("detoured_drones", &SequentialLegs::detoured_drones)
+      .def_readonly("parked_drones", &SequentialLegs::parked_drones);
+  m.def(
+      "sequential_legs",
+      [](const StaticClearance& c, const Formation::Points& starts, const Formation::Points& goals, const PairModes& modes,
+         const Eigen::Vector3d& low, const Eigen::Vector3d& high, double lattice) {
+        std::vector<Eigen::Vector3d> s, g;
+        for (Eigen::Index i = 0; i < starts.rows(); ++i) s.emplace_back(starts.row(i).transpose());
+        for (Eigen::Index i = 0; i < goals.rows(); ++i) g.emplace_back(goals.row(i).transpose());
+        SequentialOptions options;
+        options.path.lattice = lattice;
+        return sequential_legs(c, s, g, modes, Box{low, high}, options);
+      },
+      py::arg("clearance"), py::arg("starts"), py::arg("goals"), py::arg("modes"), py::arg("low"), py::arg("high"),
+      py::arg("lattice") = 0.1, py::call_guard<py::gil_scoped_release>(),
+      "An order of flights, one drone at a time, each clear of the others where they hover (detours, parking)");
   py::class_<ScheduleOptions>(m, "ScheduleOptions")
       .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs, double exact_interval) {
              return ScheduleOptions{k_max, restarts, seed, independent_pairs, exact_interval};
@@ -56,7 +100,7 @@ void bind_schedule(py::module_& m) {
       .def_readonly("swaps_kept", &GoalSwapResult::swaps_kept)
       .def_readonly("initial_makespan", &GoalSwapResult::initial_makespan);
   m.def("optimize_by_goal_swapping", &optimize_by_goal_swapping, py::arg("formation"), py::arg("goals"),
-        py::arg("assignment"), py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
+        py::arg("assignment"), py::arg("bound"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Algorithm 2: goal swapping with rescheduling; modifies the formation to the best assignment");
 
   m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"), py::arg("independent_pairs") = true);
@@ -70,13 +114,13 @@ void bind_schedule(py::module_& m) {
       .def_property_readonly("grid", &Formation::grid)
       .def("motion", [](const Formation& f, int i) { return f.motions().at(i); }, py::arg("i"))
       .def("footprint", [](const Formation& f, int i) { return f.footprints().at(i); }, py::arg("i"))
-      .def("delays", &Formation::delays, py::arg("mode"), py::arg("exact_interval") = 0.0,
+      .def("delays", &Formation::delays, py::arg("modes"), py::arg("exact_interval") = 0.0,
            py::call_guard<py::gil_scoped_release>())
       .def("brute_force_delay", &Formation::brute_force_delay, py::arg("i"), py::arg("j"), py::arg("mode"),
            py::call_guard<py::gil_scoped_release>())
       .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::arg("exact_interval") = 0.0,
            py::call_guard<py::gil_scoped_release>())
-      .def("schedule", &Formation::schedule, py::arg("mode"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
+      .def("schedule", &Formation::schedule, py::arg("modes"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
       .def("set_goal", &Formation::set_goal, py::arg("i"), py::arg("goal"))
       .def(
           "set_sampled_trajectory",
@@ -89,6 +133,9 @@ void bind_schedule(py::module_& m) {
           py::arg("i"), py::arg("positions"), py::arg("sample_dt"),
           "Reserve drone i along sampled positions (K, 3) every sample_dt s from its start time")
       .def("sampled", &Formation::sampled, py::arg("i"))
+      .def("set_path", &Formation::set_path, py::arg("i"), py::arg("path"), py::arg("sample_dt"))
+      .def("chain", &Formation::chain, py::arg("first"), py::arg("next"))
+      .def("check_interval", &Formation::check_interval, py::arg("exact_interval"))
       .def("footprint_runs", [](const Formation& f) {
         std::size_t s = 0, w = 0;
         for (const auto& fp : f.footprints()) {

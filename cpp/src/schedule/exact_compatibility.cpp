@@ -137,7 +137,8 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
 }
 
 DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
-                          const DroneProfile& profile, double step, Compatibility mode, double interval, int threads) {
+                          const DroneProfile& profile, double step, const PairModes& modes, double interval,
+                          int threads) {
   const int n = grid.size();
   if (static_cast<int>(flights.size()) != n) throw std::invalid_argument("refine_delays: one flight per drone needed");
   const ExactPairCheck check(profile, interval, step);
@@ -161,6 +162,7 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
   std::vector<std::int64_t> refined(pairs.size());
   parallel_for(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
+    const Compatibility mode = modes.of(i, j);
     const IntervalTrack& ti = *tracks[track_of[i]];
     const IntervalTrack& tj = *tracks[track_of[j]];
     std::int64_t top = grid.at(i, j);

@@ -22,6 +22,7 @@ Formation::Formation(DroneProfile profile, const Points& starts, const Points& g
   sampled_.assign(motions_.size(), false);
   samples_.assign(motions_.size(), {});
   sample_dt_.assign(motions_.size(), 0.0);
+  path_duration_.assign(motions_.size(), -1.0);
 }
 
 std::vector<FlightShape> Formation::flights() const {
@@ -45,6 +46,50 @@ void Formation::set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>
   sample_dt_[i] = sample_dt;
 }
 
+void Formation::set_path(int i, const WaypointPath& path, double sample_dt) {
+  if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
+  if ((path.waypoints().front() - motions_[i].start()).norm() > 1e-9 || (path.waypoints().back() - motions_[i].goal()).norm() > 1e-9)
+    throw std::invalid_argument("formation: drone " + std::to_string(i) + "'s path must start at its start and end at its goal");
+  set_sampled_trajectory(i, path.samples(sample_dt), sample_dt);
+  path_duration_[i] = path.duration();
+}
+
+void Formation::chain(int first, int next) {
+  if (first < 0 || next < 0 || first >= size() || next >= size() || first == next)
+    throw std::invalid_argument("formation: chain needs two different drone indices in [0, " + std::to_string(size()) + ")");
+  if ((motions_[first].goal() - motions_[next].start()).norm() > 1e-9)
+    throw std::invalid_argument("formation: drone " + std::to_string(next) + " must start where drone " + std::to_string(first) + " ends");
+  for (const auto& [a, b] : chains_)
+    if (a == first || b == next || b == first)
+      throw std::invalid_argument("formation: chains must form simple sequences (drone " + std::to_string(first) + " -> " +
+                                  std::to_string(next) + ")");
+  chains_.emplace_back(first, next);
+}
+
+void Formation::apply_chains(DelayMatrix& d) const {
+  if (chains_.empty()) return;
+  const std::vector<double> t = durations();
+  std::vector<int> next(size(), -1), has_prev(size(), 0);
+  for (const auto& [a, b] : chains_) next[a] = b, has_prev[b] = 1;
+  for (int head = 0; head < size(); ++head) {
+    if (has_prev[head] || next[head] < 0) continue;
+    // One drone's legs: each leaves once the one before has arrived (later ones follow from that).
+    std::vector<int> legs;
+    for (int k = head; k >= 0 && legs.size() <= static_cast<std::size_t>(size()); k = next[k]) legs.push_back(k);
+    for (std::size_t x = 0; x < legs.size(); ++x)
+      for (std::size_t y = x + 1; y < legs.size(); ++y) {
+        const std::int64_t after = y == x + 1 ? static_cast<std::int64_t>(std::ceil(t[legs[x]] / grid_.step() - 1e-9)) : 0;
+        d.set(legs[x], legs[y], after);
+        d.set(legs[y], legs[x], DelayMatrix::kNone);
+      }
+  }
+  d.finalize();
+}
+
+double Formation::check_interval(double exact_interval) const {
+  return ExactPairCheck(profile_, exact_interval, grid_.step()).interval();
+}
+
 void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
   if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
   if (!goal.allFinite()) throw std::invalid_argument("formation: drone " + std::to_string(i) + " gets a non-finite goal");
@@ -52,12 +97,13 @@ void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
   footprints_[i] = compute_footprint(profile_, motions_[i], grid_, true);
   sampled_[i] = false;
   samples_[i].clear();
+  path_duration_[i] = -1.0;
 }
 
 std::vector<double> Formation::durations() const {
   std::vector<double> d;
   d.reserve(motions_.size());
-  for (const auto& m : motions_) d.push_back(m.duration());
+  for (std::size_t i = 0; i < motions_.size(); ++i) d.push_back(path_duration_[i] >= 0.0 ? path_duration_[i] : motions_[i].duration());
   return d;
 }
 
@@ -71,14 +117,15 @@ std::optional<std::int64_t> Formation::brute_force_delay(int i, int j, Compatibi
 
 namespace windres {
 
-DelayMatrix Formation::delays(Compatibility mode, double exact_interval) const {
-  DelayMatrix grid = pairwise_delays(footprints_, mode);
-  if (exact_interval <= 0.0) return grid;
-  if (exact_interval > 0.0)
-    for (std::size_t i = 0; i < sampled_.size(); ++i)
-      if (sampled_[i] && std::abs(sample_dt_[i] - ExactPairCheck(profile_, exact_interval, grid_.step()).interval()) > 1e-12)
-        return grid;  // sampled at another period than the exact check: keep the grid's delays
-  return refine_delays(grid, flights(), profile_, grid_.step(), mode, exact_interval, threads_);
+DelayMatrix Formation::delays(const PairModes& modes, double exact_interval) const {
+  DelayMatrix d = pairwise_delays(footprints_, modes);
+  bool refine = exact_interval > 0.0;
+  for (std::size_t i = 0; refine && i < sampled_.size(); ++i)
+    if (sampled_[i] && std::abs(sample_dt_[i] - check_interval(exact_interval)) > 1e-12)
+      refine = false;  // sampled at another period than the exact check: keep the grid's delays
+  if (refine) d = refine_delays(d, flights(), profile_, grid_.step(), modes, exact_interval, threads_);
+  apply_chains(d);
+  return d;
 }
 
 ValidationReport Formation::validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval) const {

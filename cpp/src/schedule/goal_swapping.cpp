@@ -10,7 +10,9 @@
 namespace windres {
 
 double goal_swap_gain(const Formation& f, int a, int b, double t_a, double t_b, const Eigen::Vector3d& goal_a,
-                      const Eigen::Vector3d& goal_b, Compatibility mode, double exact_interval) {
+                      const Eigen::Vector3d& goal_b, const PairModes& modes, double exact_interval) {
+  // The pair keeps its goal rows between them, so its own mode does not change with the swap.
+  const Compatibility mode = modes.of(a, b);
   const DroneProfile& profile = f.profile();
   const GridSpec& grid = f.grid();
   const double before = std::max(t_a + f.motions()[a].duration(), t_b + f.motions()[b].duration());
@@ -37,7 +39,7 @@ double goal_swap_gain(const Formation& f, int a, int b, double t_a, double t_b, 
 namespace {
 
 // Algorithm 1 on the current goals; an infeasible plan counts as an infinite makespan.
-Schedule schedule_or_infinite(const Formation& f, Compatibility mode, const ScheduleOptions& opt) {
+Schedule schedule_or_infinite(const Formation& f, const PairModes& mode, const ScheduleOptions& opt) {
   try {
     return f.schedule(mode, opt);
   } catch (const std::runtime_error&) {
@@ -63,7 +65,7 @@ int last_to_finish(const Formation& f, const Schedule& s) {
 }  // namespace
 
 GoalSwapResult optimize_by_goal_swapping(Formation& f, const Formation::Points& goals, std::vector<int> assignment,
-                                         Compatibility mode, const GoalSwapOptions& opt) {
+                                         const PoseBoundPairs& bound, const GoalSwapOptions& opt) {
   const int n = f.size();
   if (static_cast<int>(assignment.size()) != n) throw std::invalid_argument("goal swapping: one goal row per drone needed");
   for (int g : assignment)
@@ -72,6 +74,7 @@ GoalSwapResult optimize_by_goal_swapping(Formation& f, const Formation::Points& 
   auto goal = [&](int drone) { return Eigen::Vector3d(goals.row(assignment[drone]).transpose()); };
 
   GoalSwapResult result;
+  PairModes mode = bound.modes_for(assignment);
   Schedule current = schedule_or_infinite(f, mode, opt.schedule);
   result.initial_makespan = current.makespan;
   result.schedule = current;
@@ -106,11 +109,13 @@ GoalSwapResult optimize_by_goal_swapping(Formation& f, const Formation::Points& 
     f.set_goal(c, goal(c));
     f.set_goal(partner, goal(partner));
     ++result.swaps_tried;
-    const Schedule s = schedule_or_infinite(f, mode, opt.schedule);
+    const PairModes swapped_mode = bound.modes_for(assignment);
+    const Schedule s = schedule_or_infinite(f, swapped_mode, opt.schedule);
     if (s.makespan < current.makespan - 1e-9) {
       current = s;
       result.schedule = s;
       result.assignment = assignment;
+      mode = swapped_mode;
       ++result.swaps_kept;
       k = 0;
     } else {  // Algorithm 2, line 8: undo the swap

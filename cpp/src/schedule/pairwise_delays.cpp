@@ -52,7 +52,9 @@ std::int64_t delay_from(const CellPresence& i, const CellPresence& j) {
 
 }  // namespace
 
-DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, Compatibility mode) {
+DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, const PairModes& modes) {
+  const Compatibility mode = modes.base();
+  const bool uniform = modes.uniform();
   const int n = static_cast<int>(footprints.size());
   DelayMatrix d(n);
   std::vector<CellPresence> index;
@@ -73,7 +75,7 @@ DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, Compatibil
       for (std::size_t b = a + 1; b < e; ++b) {
         const CellPresence& p = index[a];
         const CellPresence& q = index[b];
-        if (p.drone == q.drone || !kinds_clash(p.kind, q.kind, mode)) continue;
+        if (p.drone == q.drone || !kinds_clash(p.kind, q.kind, uniform ? mode : modes.of(p.drone, q.drone))) continue;
         d.raise(p.drone, q.drone, delay_from(p, q));
         d.raise(q.drone, p.drone, delay_from(q, p));
       }

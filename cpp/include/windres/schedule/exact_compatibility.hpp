@@ -77,6 +77,7 @@ struct FlightShape {
 };
 
 DelayMatrix refine_delays(const DelayMatrix& grid_delays, const std::vector<FlightShape>& flights,
-                          const DroneProfile& profile, double step, Compatibility mode, double interval, int threads = 0);
+                          const DroneProfile& profile, double step, const PairModes& modes, double interval,
+                          int threads = 0);
 
 }  // namespace windres

@@ -1,10 +1,12 @@
 #pragma once
-// A formation plan under construction: the straight-line motions of every drone and their
-// footprints, computed once and shared by the delay computation, the schedule search and validation.
+// A formation plan under construction: the flight of every drone (its straight line, or a detour
+// through waypoints) and their footprints, computed once and shared by the delay computation, the
+// schedule search and validation.
 #include <Eigen/Core>
 #include <vector>
 
 #include "windres/grid/plan_validation.hpp"
+#include "windres/motion/waypoint_path.hpp"
 #include "windres/schedule/exact_compatibility.hpp"
 #include "windres/schedule/pairwise_delays.hpp"
 #include "windres/schedule/schedule_search.hpp"
@@ -31,15 +33,25 @@ class Formation {
   // when they are taken at its interval; otherwise the drone's pairs keep the grid's delays.
   void set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>& positions, double sample_dt);
   bool sampled(int i) const { return sampled_.at(i); }
+  // Fly drone i along a detour instead of its straight line: reserved along the path sampled at
+  // `sample_dt` (pass check_interval(exact_interval) so the exact refinement follows it too);
+  // its duration becomes the path's.
+  void set_path(int i, const WaypointPath& path, double sample_dt);
+  // Drone `next` continues the flight of drone `first` (one real drone flown in two legs, e.g. to
+  // a parking spot and on): `next` leaves once `first` has arrived, never before, and the two never
+  // clash with each other.
+  void chain(int first, int next);
+  // The exact check's interval for exact_interval on this grid (it divides the grid step).
+  double check_interval(double exact_interval) const;
 
-  // Grid delays, refined with exact geometry when exact_interval > 0.
-  DelayMatrix delays(Compatibility mode, double exact_interval = 0.0) const;
+  // Grid delays, refined with exact geometry when exact_interval > 0; each pair under its own mode.
+  DelayMatrix delays(const PairModes& modes, double exact_interval = 0.0) const;
   std::optional<std::int64_t> brute_force_delay(int i, int j, Compatibility mode) const;
   // Grid validation; with exact_interval > 0 every clash the grid reports is confirmed with exact
   // geometry and dropped (counted in unconfirmed) when the buffers never really meet.
   ValidationReport validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval = 0.0) const;
-  Schedule schedule(Compatibility mode, const ScheduleOptions& options) const {
-    return optimize_schedule(delays(mode, options.exact_interval), durations(), grid_.step(), options);
+  Schedule schedule(const PairModes& modes, const ScheduleOptions& options) const {
+    return optimize_schedule(delays(modes, options.exact_interval), durations(), grid_.step(), options);
   }
 
  private:
@@ -49,6 +61,9 @@ class Formation {
   std::vector<bool> sampled_;
   std::vector<std::vector<Eigen::Vector3d>> samples_;  // sampled flights (empty: the straight line)
   std::vector<double> sample_dt_;
+  std::vector<double> path_duration_;  // < 0: the straight line's
+  std::vector<std::pair<int, int>> chains_;
+  void apply_chains(DelayMatrix& d) const;
   std::vector<FlightShape> flights() const;
   std::vector<StraightLineMotion> motions_;
   std::vector<Footprint> footprints_;

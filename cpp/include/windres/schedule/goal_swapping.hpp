@@ -29,11 +29,12 @@ struct GoalSwapResult {
 // delay between them, finish the pair earlier than now? Returns the pair's new finish time, or a
 // negative value when the rule is not satisfied.
 double goal_swap_gain(const Formation& f, int a, int b, double t_a, double t_b, const Eigen::Vector3d& goal_a,
-                      const Eigen::Vector3d& goal_b, Compatibility mode, double exact_interval);
+                      const Eigen::Vector3d& goal_b, const PairModes& mode, double exact_interval);
 
 // Algorithm 2 on `formation` (modified in place: it ends with the best assignment's motions).
-// goals: (m, 3) goal rows; assignment: goal row per drone, initially that of the formation.
+// goals: (m, 3) goal rows; assignment: goal row per drone, initially that of the formation;
+// bound: the compatibility of each pair follows the assignment (pairs wind-bound at their goals).
 GoalSwapResult optimize_by_goal_swapping(Formation& formation, const Formation::Points& goals, std::vector<int> assignment,
-                                         Compatibility mode, const GoalSwapOptions& options);
+                                         const PoseBoundPairs& bound, const GoalSwapOptions& options);
 
 }  // namespace windres

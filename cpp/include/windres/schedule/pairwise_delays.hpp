@@ -15,6 +15,7 @@
 
 #include "windres/grid/compatibility.hpp"
 #include "windres/grid/footprint.hpp"
+#include "windres/schedule/pair_modes.hpp"
 
 namespace windres {
 
@@ -45,7 +46,8 @@ class DelayMatrix {
   std::vector<std::vector<int>> neighbours_;
 };
 
-DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, Compatibility mode);
+// Each pair clashes under its own mode (relaxed pairs of `modes` under partial compatibility).
+DelayMatrix pairwise_delays(const std::vector<Footprint>& footprints, const PairModes& modes);
 
 // The paper's method, kept as a reference: for delay m = 0, 1, ..., flight_steps_i + 1 reserve every
 // tile of both profiles in a fresh reservation grid. Returns nullopt when delta does not exist.

@@ -1,0 +1,215 @@
+#include "windres/schedule/sequential_legs.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace windres {
+
+namespace {
+
+class Construction {
+ public:
+  Construction(const StaticClearance& c, const std::vector<Eigen::Vector3d>& starts, const std::vector<Eigen::Vector3d>& goals,
+               const PairModes& modes, const Box& room, const SequentialOptions& opt)
+      : c_(c), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
+        parks_(starts.size(), 0), detoured_(starts.size(), false) {}
+
+  SequentialLegs run() {
+    const int n = static_cast<int>(pos_.size());
+    for (int d = 0; d < n; ++d)
+      if ((pos_[d] - goals_[d]).norm() < 1e-12) done_[d] = true;
+    for (long guard = 0; remaining() > 0; ++guard) {
+      if (guard > static_cast<long>(n) * (opt_.max_parks_per_drone + 3)) throw std::runtime_error(stuck_message());
+      if (move_straight() || move_detoured() || park_one()) continue;
+      throw std::runtime_error(stuck_message());
+    }
+    out_.detoured_drones = static_cast<int>(std::count(detoured_.begin(), detoured_.end(), true));
+    for (int p : parks_) out_.parked_drones += p > 0;
+    return out_;
+  }
+
+ private:
+  int remaining() const { return static_cast<int>(std::count(done_.begin(), done_.end(), false)); }
+
+  // Every other drone hovering where it is now, seen by drone d, and every parking spot chosen so
+  // far: the legs' delays hold a parking spot from before its drone arrives until after it has left.
+  std::vector<Hover> others(int d) const {
+    std::vector<Hover> h;
+    h.reserve(pos_.size() + ghosts_.size());
+    for (int e = 0; e < static_cast<int>(pos_.size()); ++e)
+      if (e != d) h.push_back(Hover{pos_[e], modes_.of(d, e)});
+    for (const auto& [e, q] : ghosts_)
+      if (e != d) h.push_back(Hover{q, modes_.of(d, e)});
+    return h;
+  }
+  bool goal_free(int d, const std::vector<Hover>& hovers) const { return c_.pose_clear(goals_[d], hovers); }
+
+  void fly(int d, std::vector<Eigen::Vector3d> waypoints, bool to_goal) {
+    if (waypoints.size() > 2) detoured_[d] = true;
+    for (std::size_t k = 0; k + 1 < waypoints.size(); ++k)
+      flown_.push_back(Flown{d, StraightLineMotion(waypoints[k], waypoints[k + 1], c_.profile().limits())});
+    pos_[d] = waypoints.back();
+    done_[d] = to_goal;
+    out_.legs.push_back(Leg{d, std::move(waypoints)});
+  }
+
+  // Drones still to fly, those whose start blocks the most other flights first.
+  std::vector<int> candidates() const {
+    std::vector<int> ds;
+    for (int d = 0; d < static_cast<int>(pos_.size()); ++d)
+      if (!done_[d]) ds.push_back(d);
+    return ds;
+  }
+
+  bool move_straight() {
+    bool moved = false;
+    for (bool again = true; again;) {
+      again = false;
+      for (int d : candidates()) {
+        const std::vector<Hover> h = others(d);
+        if (goal_free(d, h) && c_.flight_clear(pos_[d], goals_[d], h)) {
+          fly(d, {pos_[d], goals_[d]}, true);
+          moved = again = true;
+        }
+      }
+    }
+    return moved;
+  }
+
+  // The quickest standard detour among the drones whose goal is free; failing that, the first
+  // lattice path found (the lattice search costs far more).
+  bool move_detoured() {
+    PathSearchOptions quick = opt_.path;
+    quick.lattice_search = false;
+    int best = -1;
+    std::vector<Eigen::Vector3d> best_path;
+    double best_t = 1e300;
+    for (int d : candidates()) {
+      const std::vector<Hover> h = others(d);
+      if (!goal_free(d, h)) continue;
+      auto path = find_path(c_, pos_[d], goals_[d], h, room_, quick);
+      if (!path) continue;
+      const double t = path_duration(*path, c_.profile().limits());
+      if (t < best_t) best = d, best_t = t, best_path = std::move(*path);
+    }
+    for (int d : best < 0 && opt_.path.lattice_search ? candidates() : std::vector<int>{}) {
+      const std::vector<Hover> h = others(d);
+      if (!goal_free(d, h)) continue;
+      if (auto path = find_path(c_, pos_[d], goals_[d], h, room_, opt_.path)) {
+        best = d;
+        best_path = std::move(*path);
+        break;
+      }
+    }
+    if (best < 0) return false;
+    fly(best, std::move(best_path), true);
+    return true;
+  }
+
+  // How many remaining drones' goals drone d's position blocks.
+  int goals_blocked_by(int d) const {
+    int k = 0;
+    for (int e : candidates())
+      if (e != d && c_.hover_clash(goals_[e], pos_[d], modes_.of(d, e))) ++k;
+    return k;
+  }
+
+  // A spot near drone d's position, clear of every drone and every remaining goal.
+  std::optional<std::vector<Eigen::Vector3d>> park_path(int d) const {
+    std::vector<Hover> h = others(d);
+    std::vector<Hover> avoid = h;
+    for (int e : candidates())
+      if (e != d) avoid.push_back(Hover{goals_[e], modes_.of(d, e)});
+    std::vector<std::pair<double, Eigen::Vector3d>> spots;
+    for (double r : {0.35, 0.5, 0.7, 1.0, 1.4, 2.0})
+      for (int k = 0; k < 12; ++k)
+        for (double dz : {0.0, 0.4, -0.4, 0.9, -0.9}) {
+          const double a = k * M_PI / 6.0;
+          const Eigen::Vector3d q = pos_[d] + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), dz);
+          spots.emplace_back(path_duration({pos_[d], q}, c_.profile().limits()), q);
+        }
+    for (double dz : {0.9, -0.9, 1.3, -1.3}) spots.emplace_back(path_duration({pos_[d], pos_[d] + Eigen::Vector3d(0, 0, dz)}, c_.profile().limits()), pos_[d] + Eigen::Vector3d(0, 0, dz));
+    std::sort(spots.begin(), spots.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [t, q] : spots) {
+      if (!room_.contains(q) || !c_.pose_clear(q, avoid) || crossed_by_others(d, q)) continue;
+      if (auto path = find_path(c_, pos_[d], q, h, room_, opt_.path)) return path;
+    }
+    return std::nullopt;
+  }
+
+  // Has another drone already flown past q? (Its delays would then meet the spot's hold.)
+  bool crossed_by_others(int d, const Eigen::Vector3d& q) const {
+    for (const Flown& f : flown_)
+      if (f.drone != d && c_.flight_clash(f.segment, q, modes_.of(d, f.drone))) return true;
+    return false;
+  }
+
+  bool park_one() {
+    std::vector<std::pair<int, int>> by_blocking;
+    for (int d : candidates())
+      if (parks_[d] < opt_.max_parks_per_drone) by_blocking.emplace_back(-goals_blocked_by(d), d);
+    std::sort(by_blocking.begin(), by_blocking.end());
+    for (const auto& [neg, d] : by_blocking) {
+      if (neg == 0) break;  // parking it frees no goal
+      if (auto path = park_path(d)) {
+        ++parks_[d];
+        ghosts_.emplace_back(d, path->back());
+        fly(d, std::move(*path), false);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  std::string stuck_message() const {
+    std::ostringstream msg;
+    msg << "no room for the detours: ";
+    int shown = 0;
+    for (int d : candidates()) {
+      if (shown++ == 8) {
+        msg << ", ...";
+        break;
+      }
+      const std::vector<Hover> h = others(d);
+      msg << (shown > 1 ? "; " : "") << "drone " << d;
+      if (!goal_free(d, h)) {
+        msg << "'s goal is taken by drone";
+        for (int e = 0; e < static_cast<int>(pos_.size()); ++e)
+          if (e != d && c_.hover_clash(goals_[d], pos_[e], modes_.of(d, e))) msg << ' ' << e;
+      } else {
+        msg << " finds no clear path to its goal";
+      }
+    }
+    msg << " (" << remaining() << " drones left; a larger arena or spacing would leave room)";
+    return msg.str();
+  }
+
+  const StaticClearance& c_;
+  const std::vector<Eigen::Vector3d>& goals_;
+  const PairModes& modes_;
+  const Box& room_;
+  const SequentialOptions& opt_;
+  std::vector<Eigen::Vector3d> pos_;
+  std::vector<bool> done_;
+  std::vector<int> parks_;
+  std::vector<bool> detoured_;
+  struct Flown {
+    int drone;
+    StraightLineMotion segment;
+  };
+  std::vector<Flown> flown_;
+  std::vector<std::pair<int, Eigen::Vector3d>> ghosts_;
+  SequentialLegs out_;
+};
+
+}  // namespace
+
+SequentialLegs sequential_legs(const StaticClearance& clearance, const std::vector<Eigen::Vector3d>& starts,
+                               const std::vector<Eigen::Vector3d>& goals, const PairModes& modes, const Box& room,
+                               const SequentialOptions& options) {
+  if (starts.size() != goals.size()) throw std::invalid_argument("sequential legs: as many starts as goals needed");
+  return Construction(clearance, starts, goals, modes, room, options).run();
+}
+
+}  // namespace windres

@@ -1,0 +1,89 @@
+"""Detours where start times cannot help (docs/planner.md, "Detours"): the sequential construction
+of the C++ core (an order of flights, each clear of the other drones where they hover, with
+detours and parking spots where needed), scheduled like straight lines, then joined back into one
+flight per drone."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from windres import _core
+from windres.errors import InputError
+
+# The static checks use intervals at least this long: longer intervals sweep larger buffers (still
+# conservative for the refinement's shorter ones) and cost fewer tests.
+STATIC_CHECK_INTERVAL = 0.05
+# Without an arena, detours stay within the poses' bounding box grown by this much sideways and
+# upwards, and never go below the lowest pose (the floor is not known).
+ROOM_MARGIN = 1.0
+
+
+@dataclass
+class DetouredFlights:
+    """One entry per real drone: its path (None for the straight line) and its start step."""
+
+    paths: dict  # drone -> (waypoints (K, 3), holds (K,)) for drones not flown straight
+    start_steps: np.ndarray
+    schedule: object  # the legs' Schedule (lower_bound, evaluations, ...)
+    detoured: list
+    parked: list
+    legs: int
+
+
+def room_of(problem) -> tuple[np.ndarray, np.ndarray]:
+    if problem.arena is not None:
+        return np.array(problem.arena.low, float), np.array(problem.arena.high, float)
+    points = np.vstack([problem.starts, problem.goals])
+    low, high = points.min(axis=0), points.max(axis=0)
+    return low - np.array([ROOM_MARGIN, ROOM_MARGIN, 0.0]), high + ROOM_MARGIN
+
+
+def clearance_of(profile, grid, exact_interval: float):
+    return _core.StaticClearance(profile, max(float(exact_interval), STATIC_CHECK_INTERVAL), grid.dt)
+
+
+def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interval: float, threads: int) -> DetouredFlights:
+    """Legs for every drone, scheduled with the same delays and Algorithm 1 as straight lines."""
+    if exact_interval <= 0:
+        raise InputError("detours need the exact refinement (exact_interval > 0)")
+    low, high = room_of(problem)
+    sequence = _core.sequential_legs(clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes,
+                                     low, high)
+    legs = list(sequence.legs)
+    formation = _core.Formation(problem.profile, np.array([l.waypoints[0] for l in legs]),
+                                np.array([l.waypoints[-1] for l in legs]), grid, threads)
+    sample_dt = formation.check_interval(exact_interval)
+    for k, leg in enumerate(legs):
+        if len(leg.waypoints) > 2:
+            formation.set_path(k, _core.WaypointPath(leg.waypoints, problem.profile.limits), sample_dt)
+    legs_of: dict[int, list[int]] = {}
+    for k, leg in enumerate(legs):
+        legs_of.setdefault(leg.drone, []).append(k)
+    for ks in legs_of.values():
+        for a, b in zip(ks, ks[1:]):
+            formation.chain(a, b)
+    leg_modes = _core.PairModes(modes.base, [(a, b) for i, j in modes.relaxed for a in legs_of[i] for b in legs_of[j]])
+    schedule = formation.schedule(leg_modes, options)
+    return _join_legs(problem, legs, legs_of, formation, schedule, grid)
+
+
+def _join_legs(problem, legs, legs_of, formation, schedule, grid) -> DetouredFlights:
+    steps = np.asarray(schedule.start_steps, dtype=np.int64)
+    durations = np.asarray(formation.durations, dtype=float)
+    paths, start_steps = {}, np.zeros(problem.n, dtype=np.int64)
+    for drone, ks in legs_of.items():
+        start_steps[drone] = steps[ks[0]]
+        waypoints = [np.asarray(legs[ks[0]].waypoints[0], float)]
+        holds = [0.0]
+        for a, k in enumerate(ks):
+            if a > 0:  # hover at the junction until the next leg leaves
+                holds[-1] = float(steps[k] * grid.dt - (steps[ks[a - 1]] * grid.dt + durations[ks[a - 1]]))
+            for w in legs[k].waypoints[1:]:
+                waypoints.append(np.asarray(w, float))
+                holds.append(0.0)
+        if len(waypoints) > 2:
+            paths[drone] = (np.array(waypoints), np.maximum(np.array(holds), 0.0))
+    detoured = sorted(d for d, ks in legs_of.items() if any(len(legs[k].waypoints) > 2 for k in ks))
+    parked = sorted(d for d, ks in legs_of.items() if len(ks) > 1)
+    return DetouredFlights(paths, start_steps, schedule, detoured, parked, len(legs))
