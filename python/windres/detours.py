@@ -14,6 +14,8 @@ from windres.errors import InputError
 # The static checks use intervals at least this long: longer intervals sweep larger buffers (still
 # conservative for the refinement's shorter ones) and cost fewer tests.
 STATIC_CHECK_INTERVAL = 0.05
+# Paths tried on the critical flights after the construction (each costs one rescheduling).
+SHORTENING_TRIALS = 16
 # Without an arena, detours stay within the poses' bounding box grown by this much sideways and
 # upwards, and never go below the lowest pose (the floor is not known).
 ROOM_MARGIN = 1.0
@@ -50,7 +52,7 @@ def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interv
     low, high = room_of(problem)
     sequence = _core.sequential_legs(clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes,
                                      low, high)
-    legs = list(sequence.legs)
+    legs = [_LegView(l.drone, [np.asarray(w, float) for w in l.waypoints]) for l in sequence.legs]
     formation = _core.Formation(problem.profile, np.array([l.waypoints[0] for l in legs]),
                                 np.array([l.waypoints[-1] for l in legs]), grid, threads)
     sample_dt = formation.check_interval(exact_interval)
@@ -65,7 +67,86 @@ def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interv
             formation.chain(a, b)
     leg_modes = _core.PairModes(modes.base, [(a, b) for i, j in modes.relaxed for a in legs_of[i] for b in legs_of[j]])
     schedule = formation.schedule(leg_modes, options)
+    shortening = _Shortening(formation, legs, leg_modes, options, problem.profile.limits, (low, high), sample_dt)
+    schedule = shortening.run(schedule, SHORTENING_TRIALS)
     return _join_legs(problem, legs, legs_of, formation, schedule, grid)
+
+
+class _Shortening:
+    """The construction only guarantees that a schedule exists. Measured on the schedule, the flight
+    that finishes last, or one whose delay holds it back, may do better on its straight line or on a
+    quicker detour that the construction's order ruled out: try those, keep what shortens the
+    makespan (and still schedules), until a pass improves nothing or the trials are spent."""
+
+    def __init__(self, formation, legs, modes, options, limits, room, sample_dt):
+        self.formation, self.legs, self.modes, self.options = formation, legs, modes, options
+        self.limits, self.room, self.sample_dt = limits, room, sample_dt
+
+    def run(self, schedule, trials: int):
+        tried: set = set()
+        while trials > 0:
+            improved = False
+            for k in self._critical_legs(schedule):
+                for waypoints in self._alternatives(k):
+                    key = (k, tuple(np.round(np.ravel(waypoints), 6)))
+                    if key in tried or trials <= 0:
+                        continue
+                    tried.add(key)
+                    trials -= 1
+                    better = self._try(k, waypoints, schedule.makespan)
+                    if better is not None:
+                        schedule, improved = better, True
+                        break
+                if improved:
+                    break
+            if not improved:
+                break
+        return schedule
+
+    def _critical_legs(self, schedule) -> list[int]:
+        """The leg that finishes last, then the legs whose delays set its start."""
+        steps = np.asarray(schedule.start_steps, dtype=np.int64)
+        finish = steps * self.formation.grid.dt + np.asarray(self.formation.durations)
+        last = int(np.argmax(finish))
+        delays = self.formation.delays(self.modes, self.options.exact_interval).to_numpy()
+        holding = [j for j in range(len(steps)) if j != last and delays[j, last] > 0 and steps[j] + delays[j, last] == steps[last]]
+        return [last] + holding
+
+    def _alternatives(self, k: int) -> list:
+        a, b = np.asarray(self.legs[k].waypoints[0]), np.asarray(self.legs[k].waypoints[-1])
+        now = self.formation.durations[k]
+        low, high = self.room
+        out = [[a, b]] if len(self.legs[k].waypoints) > 2 else []
+        for w in _core.standard_detours(a, b, self.limits):
+            inside = all(np.all(p >= low - 1e-9) and np.all(p <= high + 1e-9) for p in w)
+            if inside and _core.WaypointPath(w, self.limits).duration < now - 1e-9:
+                out.append(w)
+        return out
+
+    def _fly(self, k: int, waypoints) -> None:
+        if len(waypoints) == 2:
+            self.formation.set_goal(k, np.asarray(waypoints[-1], float))
+        else:
+            self.formation.set_path(k, _core.WaypointPath([np.asarray(w, float) for w in waypoints], self.limits), self.sample_dt)
+        self.legs[k] = _LegView(self.legs[k].drone, [np.asarray(w, float) for w in waypoints])
+
+    def _try(self, k: int, waypoints, makespan: float):
+        before = self.legs[k]
+        self._fly(k, waypoints)
+        try:
+            schedule = self.formation.schedule(self.modes, self.options)
+            if schedule.makespan < makespan - 1e-9:
+                return schedule
+        except RuntimeError:
+            pass
+        self._fly(k, before.waypoints)
+        return None
+
+
+@dataclass
+class _LegView:
+    drone: int
+    waypoints: list
 
 
 def _join_legs(problem, legs, legs_of, formation, schedule, grid) -> DetouredFlights:

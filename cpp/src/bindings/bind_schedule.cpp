@@ -37,6 +37,23 @@ void bind_schedule(py::module_& m) {
               Compatibility mode) { return c.flight_clash(StraightLineMotion(a, b, c.profile().limits()), q, mode); },
            py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"));
 
+  m.def(
+      "find_path",
+      [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Formation::Points& hovers,
+         const std::vector<Compatibility>& modes, const Eigen::Vector3d& low, const Eigen::Vector3d& high, bool lattice) {
+        if (static_cast<std::size_t>(hovers.rows()) != modes.size()) throw std::invalid_argument("find_path: one mode per hover");
+        std::vector<Hover> h;
+        for (Eigen::Index i = 0; i < hovers.rows(); ++i) h.push_back(Hover{hovers.row(i).transpose(), modes[i]});
+        PathSearchOptions options;
+        options.lattice_search = lattice;
+        return find_path(c, a, b, h, Box{low, high}, options);
+      },
+      py::arg("clearance"), py::arg("a"), py::arg("b"), py::arg("hovers"), py::arg("modes"), py::arg("low"), py::arg("high"),
+      py::arg("lattice") = true, "Waypoints from a to b clear of drones hovering at `hovers`, or None");
+
+  m.def("standard_detours", &standard_detours, py::arg("a"), py::arg("b"), py::arg("limits"),
+        "The standard detours from a to b (waypoint lists), quickest first");
+
   py::class_<Leg>(m, "Leg").def_readonly("drone", &Leg::drone).def_readonly("waypoints", &Leg::waypoints);
   py::class_<SequentialLegs>(m, "SequentialLegs")
       .def_readonly("legs", &SequentialLegs::legs)

@@ -26,9 +26,13 @@ bool path_clear(const StaticClearance& c, const Path& p, const std::vector<Hover
   return true;
 }
 
-// Standard detours, quickest first: a waypoint beside or above/below the middle of the line, a lane
-// beside the line (step out, fly parallel, step in), an altitude layer (climb or sink, fly, return).
-std::vector<Path> standard_detours(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const MotionLimits& limits) {
+}  // namespace
+
+// A waypoint beside or above/below the middle of the line, a lane beside the line (step out, fly
+// parallel, step in), an altitude layer (climb or sink, fly, return).
+std::vector<std::vector<Eigen::Vector3d>> standard_detours(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                           const MotionLimits& limits) {
+  using Path = std::vector<Eigen::Vector3d>;
   Eigen::Vector3d along(b.x() - a.x(), b.y() - a.y(), 0.0);
   if (along.norm() < 1e-9) along = Eigen::Vector3d::UnitX();
   along.normalize();
@@ -51,6 +55,8 @@ std::vector<Path> standard_detours(const Eigen::Vector3d& a, const Eigen::Vector
   for (const auto& [t, k] : by_time) sorted.push_back(out[k]);
   return sorted;
 }
+
+namespace {
 
 class Lattice {
  public:

@@ -8,21 +8,28 @@ namespace windres {
 
 namespace {
 
+// The drones a construction could not bring to their goals.
+struct Stuck {
+  std::vector<int> drones;
+  std::string message;
+};
+
 class Construction {
  public:
   Construction(const StaticClearance& c, const std::vector<Eigen::Vector3d>& starts, const std::vector<Eigen::Vector3d>& goals,
                const PairModes& modes, const Box& room, const SequentialOptions& opt)
-      : c_(c), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
+      : c_(c), starts_(starts), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
         parks_(starts.size(), 0), detoured_(starts.size(), false) {}
 
-  SequentialLegs run() {
+  // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck ones).
+  SequentialLegs run(const std::vector<int>& first) {
     const int n = static_cast<int>(pos_.size());
     for (int d = 0; d < n; ++d)
       if ((pos_[d] - goals_[d]).norm() < 1e-12) done_[d] = true;
     for (long guard = 0; remaining() > 0; ++guard) {
-      if (guard > static_cast<long>(n) * (opt_.max_parks_per_drone + 3)) throw std::runtime_error(stuck_message());
-      if (move_straight() || move_detoured() || park_one()) continue;
-      throw std::runtime_error(stuck_message());
+      if (guard > static_cast<long>(n) * (opt_.max_parks_per_drone + 3)) throw Stuck{candidates(), stuck_message()};
+      if (move_first(first) || move_straight() || move_detoured() || park_one()) continue;
+      throw Stuck{candidates(), stuck_message()};
     }
     out_.detoured_drones = static_cast<int>(std::count(detoured_.begin(), detoured_.end(), true));
     for (int p : parks_) out_.parked_drones += p > 0;
@@ -77,21 +84,58 @@ class Construction {
     return moved;
   }
 
-  // The quickest standard detour among the drones whose goal is free; failing that, the first
-  // lattice path found (the lattice search costs far more).
+  // The first of `first` that can fly to its goal now does.
+  bool move_first(const std::vector<int>& first) {
+    for (int d : first) {
+      if (done_[d]) continue;
+      const std::vector<Hover> h = others(d);
+      if (!goal_free(d, h)) continue;
+      if (auto path = find_path(c_, pos_[d], goals_[d], h, room_, opt_.path)) {
+        fly(d, std::move(*path), true);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Drone d's current hovers plus every other drone's start and goal, except those its own
+  // endpoints already clash with: a path clear of these meets no drone at rest, whenever it flies,
+  // so it adds no ordering to the schedule (only timing with other flights).
+  std::vector<Hover> every_pose(int d) const {
+    std::vector<Hover> h = others(d);
+    for (int e = 0; e < static_cast<int>(pos_.size()); ++e) {
+      if (e == d) continue;
+      const Compatibility m = modes_.of(d, e);
+      for (const Eigen::Vector3d& q : {starts_[e], goals_[e]})
+        if (!c_.hover_clash(pos_[d], q, m) && !c_.hover_clash(goals_[d], q, m)) h.push_back(Hover{q, m});
+    }
+    return h;
+  }
+
+  // Among the drones whose goal is free, the standard detour that costs least over the straight
+  // line; a detour clear of every pose is preferred unless it costs more than kUniversalPremium
+  // times the quickest one. Failing both, the first lattice path found (it costs far more).
+  static constexpr double kUniversalPremium = 1.25;
+
   bool move_detoured() {
     PathSearchOptions quick = opt_.path;
     quick.lattice_search = false;
     int best = -1;
     std::vector<Eigen::Vector3d> best_path;
-    double best_t = 1e300;
+    double best_cost = 1e300;
+    const MotionLimits& limits = c_.profile().limits();
     for (int d : candidates()) {
       const std::vector<Hover> h = others(d);
       if (!goal_free(d, h)) continue;
       auto path = find_path(c_, pos_[d], goals_[d], h, room_, quick);
       if (!path) continue;
-      const double t = path_duration(*path, c_.profile().limits());
-      if (t < best_t) best = d, best_t = t, best_path = std::move(*path);
+      double t = path_duration(*path, limits);
+      if (auto universal = find_path(c_, pos_[d], goals_[d], every_pose(d), room_, quick)) {
+        const double tu = path_duration(*universal, limits);
+        if (tu <= kUniversalPremium * t) path = std::move(universal), t = tu;
+      }
+      const double cost = t - path_duration({pos_[d], goals_[d]}, limits);
+      if (cost < best_cost) best = d, best_cost = cost, best_path = std::move(*path);
     }
     for (int d : best < 0 && opt_.path.lattice_search ? candidates() : std::vector<int>{}) {
       const std::vector<Hover> h = others(d);
@@ -186,6 +230,7 @@ class Construction {
   }
 
   const StaticClearance& c_;
+  const std::vector<Eigen::Vector3d>& starts_;
   const std::vector<Eigen::Vector3d>& goals_;
   const PairModes& modes_;
   const Box& room_;
@@ -209,7 +254,19 @@ SequentialLegs sequential_legs(const StaticClearance& clearance, const std::vect
                                const std::vector<Eigen::Vector3d>& goals, const PairModes& modes, const Box& room,
                                const SequentialOptions& options) {
   if (starts.size() != goals.size()) throw std::invalid_argument("sequential legs: as many starts as goals needed");
-  return Construction(clearance, starts, goals, modes, room, options).run();
+  // Prioritised planning's usual remedy: a drone that finds no way late gets to fly first.
+  std::vector<int> first;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      return Construction(clearance, starts, goals, modes, room, options).run(first);
+    } catch (const Stuck& stuck) {
+      std::vector<int> promoted;
+      for (int d : stuck.drones)
+        if (std::find(first.begin(), first.end(), d) == first.end()) promoted.push_back(d);
+      if (attempt >= options.max_attempts || promoted.empty()) throw std::runtime_error(stuck.message);
+      first.insert(first.begin(), promoted.begin(), promoted.end());
+    }
+  }
 }
 
 }  // namespace windres

@@ -22,6 +22,10 @@ std::optional<std::vector<Eigen::Vector3d>> find_path(const StaticClearance& cle
                                                       const Eigen::Vector3d& b, const std::vector<Hover>& hovers,
                                                       const Box& room, const PathSearchOptions& options);
 
+// The standard detours from a to b (waypoints a, ..., b), quickest first.
+std::vector<std::vector<Eigen::Vector3d>> standard_detours(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                           const MotionLimits& limits);
+
 // Duration of rest-to-rest flights through the waypoints.
 double path_duration(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits);
 
