@@ -96,8 +96,10 @@ def plan(
         else:
             schedule = formation.schedule(bound.modes_for([int(g) for g in goal_index]), options)
     except RuntimeError as exc:
-        if not detours or not str(exc).startswith("no valid ordering"):
+        if not str(exc).startswith("no valid ordering"):
             raise
+        if not detours:
+            raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
         if exact_interval <= 0:
             raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
                                "detour can still look blocked") from None
@@ -190,11 +192,20 @@ def _apply_detours(result: TimedPlan, problem: Problem, detoured, grid) -> None:
 
 
 def _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured):
-    if detoured is not None:
-        # Predicted reservations reschedule whole drones; a detoured plan keeps its legs' timing.
-        result.extra["prediction"] = {"skipped": "detoured plan: deviations are not predicted along detours"}
+    """Reserve predicted deviations; a detoured plan is rescheduled as whole drones along their
+    joined paths, and keeps its nominal schedule (said in extra["prediction"]) if none exists."""
+    compat = _core.Compatibility.PARTIAL
+    if detoured is None:
+        return _reserve_predicted_deviations(formation, result, schedule, compat, options, predictor, seed)
+    from windres.validation import formation_of
+
+    nominal = (result.start_times.copy(), dict(result.reserved))
+    try:
+        return _reserve_predicted_deviations(formation_of(result), result, schedule, compat, options, predictor, seed)
+    except RuntimeError as exc:
+        result.start_times, result.reserved = nominal
+        result.extra["prediction"] = {"deviated_drones": [], "kept_nominal": f"no schedule honours the predictions ({exc})"}
         return schedule
-    return _reserve_predicted_deviations(formation, result, schedule, _core.Compatibility.PARTIAL, options, predictor, seed)
 
 
 def _timed_plan(problem, goals, grid, exact_interval, mode, method, assign, seed, goal_index) -> TimedPlan:

@@ -119,10 +119,10 @@ def test_does_not_overwrite_without_force(tmp_path, run_cli):
     assert code == 0, err
 
 
-def test_blocking_pair_is_one_line(tmp_path, run_cli):
+def test_blocking_pair_without_detours_is_one_line(tmp_path, run_cli):
     write_csv(tmp_path / "s.csv", [[0, 0, 1], [3, 0, 1]])
     write_csv(tmp_path / "g.csv", [[3, 0, 1], [0, 0, 1]])
-    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "plan.json", "--assign", "identity")
+    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "plan.json", "--assign", "identity", "--no-detours")
     assert_one_line_error(code, out, err, "drones 0 and 1")
     assert not (tmp_path / "plan.json").exists()
 

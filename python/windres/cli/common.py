@@ -4,17 +4,23 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from windres.assignment import ASSIGNMENTS
 from windres.errors import InputError
+from windres.planner import MODES
 
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--profile", default="crazyflie21", help="built-in profile name or a .yaml/.json profile file (default: crazyflie21)")
     p.add_argument("--cell", type=float, default=0.1, help="reservation grid cell size in metres (default 0.1)")
     p.add_argument("--dt", type=float, default=0.1, help="reservation grid time step in seconds (default 0.1)")
-    p.add_argument("--mode", choices=("full", "partial"), default="full",
-                   help="full: no safety buffer enters another's wind buffer (default); partial: safety buffers only")
-    p.add_argument("--assign", choices=("hungarian", "identity"), default="hungarian",
-                   help="hungarian: min sum of squared distances (default); identity: drone i to goal row i")
+    p.add_argument("--mode", choices=MODES, default="auto",
+                   help="auto: full compatibility except for the pairs whose own poses put one drone in the other's wind "
+                        "(default); full: no safety buffer ever enters another's wind buffer; partial: safety buffers only")
+    p.add_argument("--assign", choices=ASSIGNMENTS, default="bottleneck",
+                   help="bottleneck: least makespan of straight flights (default); hungarian: least sum of squared "
+                        "distances (CAPT); identity: drone i to goal row i")
+    p.add_argument("--no-detours", action="store_true",
+                   help="refuse a transition that start times alone cannot solve instead of detouring drones")
     p.add_argument("--method", choices=("schedule", "swap"), default="schedule",
                    help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it")
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
@@ -29,7 +35,7 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
 
 def planning_kwargs(args) -> dict:
     return dict(method=args.method, mode=args.mode, assign=args.assign, cell=args.cell, dt=args.dt, k_max=args.k_max, restarts=args.restarts,
-                exact_interval=args.exact_interval, predict=args.predict)
+                exact_interval=args.exact_interval, predict=args.predict, detours=not args.no_detours)
 
 
 def output_path(path: str, force: bool) -> Path:

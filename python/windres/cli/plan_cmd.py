@@ -5,7 +5,7 @@ from windres.cli.common import add_planning_options, output_path, planning_kwarg
 
 
 def register(sub) -> None:
-    p = sub.add_parser("plan", help="plan a formation transition (start times of straight-line flights)",
+    p = sub.add_parser("plan", help="plan a formation transition (start times of straight flights, detours where needed)",
                        description="Plan a valid, short transition from the formation in START.csv to the one in GOAL.csv.")
     p.add_argument("start_csv", metavar="START.csv", help="start positions: header x,y,z, one row per drone (m)")
     p.add_argument("goal_csv", metavar="GOAL.csv", help="goal positions: header x,y,z, one row per drone (m)")
@@ -26,6 +26,19 @@ def run(args) -> int:
         raise RuntimeError(f"internal error: planned schedule fails validation ({report.first_violation})")
     plan.save(out)
     info = plan.extra["planner"]
-    print(f"planned {problem.n} drones ({args.mode} compatibility): makespan {plan.makespan:.2f} s, "
-          f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed; wrote {out}")
+    print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
+          f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "
+          f"{len(info['detoured_drones'])} detoured, {len(info['parked_drones'])} parked on the way; wrote {out}")
+    print_relaxed(plan.relaxed)
     return 0
+
+
+def print_relaxed(relaxed: list, shown: int = 10) -> None:
+    """The pairs held to partial compatibility, and why (auto mode)."""
+    if not relaxed:
+        return
+    print(f"{len(relaxed)} pairs held to partial compatibility (their own poses allow no other):")
+    for r in relaxed[:shown]:
+        print(f"  drones {r['drones'][0]} and {r['drones'][1]}: {r['reason']}")
+    if len(relaxed) > shown:
+        print(f"  ... and {len(relaxed) - shown} more (the plan file lists them all)")

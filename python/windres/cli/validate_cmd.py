@@ -6,12 +6,15 @@ def register(sub) -> None:
     p = sub.add_parser("validate", help="check a plan file for collisions and wind entries",
                        description="Reserve every drone's footprint at its start time; report incompatible pairs.")
     p.add_argument("plan", metavar="plan.json")
-    p.add_argument("--mode", choices=("full", "partial"), default=None, help="compatibility to check (default: the plan's mode)")
+    p.add_argument("--mode", choices=("auto", "full", "partial"), default=None,
+                   help="compatibility to check (default: the plan's mode; auto allows wind entries only between the "
+                        "plan's relaxed pairs)")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     import windres
+    from windres.cli.plan_cmd import print_relaxed
 
     plan = windres.TimedPlan.load(args.plan)
     report = windres.validate(plan, args.mode)
@@ -22,4 +25,6 @@ def run(args) -> int:
         print(f"  {v}")
     if len(report.violations) > 10:
         print(f"  ... and {len(report.violations) - 10} more")
+    if report.mode == "auto":
+        print_relaxed(report.relaxed)
     return 0 if report.valid else 1

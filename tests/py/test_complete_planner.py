@@ -1,0 +1,197 @@
+"""The complete planner: compatibility per pair (auto mode), detours and parking where start times
+cannot help, the bottleneck assignment; every plan re-checked by the sampling validator."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import windres
+from windres import _core
+from windres.assignment import bottleneck_assignment, flight_times
+from windres.formations import random_formation
+from conftest import write_csv
+
+ROOM = (0, 0, 0, 5, 5, 3)
+
+
+def line_swap(n=10):
+    line = np.array([[0.5 + 0.4 * i, 2.0, 1.5] for i in range(n)])
+    return line, line[::-1].copy()
+
+
+def cycle():
+    tri = np.array([[1.0, 1.0, 1.5], [2.0, 1.0, 1.5], [1.5, 1.8, 1.5]])
+    return tri, tri[[1, 2, 0]]
+
+
+def parked_on_path():
+    # Drone 1 stays where it is, on drone 0's straight line.
+    return np.array([[1.0, 2.0, 1.5], [2.0, 2.0, 1.5]]), np.array([[3.0, 2.0, 1.5], [2.0, 2.0, 1.5]])
+
+
+def stacked():
+    # Three drones 0.5 m above each other: each hovers in the wind of the one above, at the start and the goal.
+    s = np.array([[1.0, 1.0, 1.0], [1.0, 1.0, 1.5], [1.0, 1.0, 2.0]])
+    return s, s + [2.0, 2.0, 0.0]
+
+
+def assert_flyable(plan, sample_dt=0.002):
+    """Valid on the grid and under exact geometry sampled every sample_dt, in the plan's own mode."""
+    assert windres.validate(plan).valid
+    exact = windres.validate(plan, sample_dt=sample_dt)
+    assert exact.valid, exact.first_violation
+    np.testing.assert_allclose(plan.positions([plan.makespan + 0.5])[0], plan.goals, atol=1e-9)
+    np.testing.assert_allclose(plan.positions([0.0])[0], plan.starts, atol=1e-9)
+
+
+@pytest.mark.parametrize("scene, needs", [(line_swap, "parked"), (cycle, "parked"), (parked_on_path, "detoured")])
+def test_transitions_start_times_cannot_solve_get_detours(scene, needs):
+    s, g = scene()
+    problem = windres.Problem(s, g, arena=ROOM)
+    with pytest.raises(RuntimeError, match="no valid ordering exists: .*drones .*allow detours"):
+        windres.plan(problem, assign="identity", detours=False)
+    plan = windres.plan(problem, assign="identity")
+    assert plan.extra["planner"][f"{needs}_drones"], "the scene must need what it tests"
+    assert_flyable(plan)
+    for i in plan.paths:  # detoured drones rest at every waypoint and fly within the profile's limits
+        assert len(plan.pieces[i]) <= 31
+    speeds = np.linalg.norm(plan.velocities(np.arange(0, plan.makespan, 0.01))[:, :, :2], axis=2)
+    assert speeds.max() <= 1.0 + 1e-6
+
+
+def test_detoured_plan_flies_in_the_simulator_without_collision():
+    s, g = line_swap()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    run = windres.simulate(plan)
+    assert run.collision_count == 0
+    assert run.min_separation > 2 * windres.load_profile("crazyflie21").safety_radius
+
+
+def test_stacked_poses_relax_only_their_pairs_in_auto_mode_and_full_mode_refuses():
+    s, g = stacked()
+    problem = windres.Problem(s, g, arena=ROOM)
+    with pytest.raises(RuntimeError, match=r"full compatibility is impossible for drones 0 and 1: drone 0 hovers inside "
+                                           r"drone 1's wind buffer at the start .*use --mode auto"):
+        windres.plan(problem, assign="identity", mode="full")
+    plan = windres.plan(problem, assign="identity")
+    assert [r["drones"] for r in plan.relaxed] == [[0, 1], [1, 2]]
+    assert "wind buffer at the start" in plan.relaxed[0]["reason"]
+    report = windres.validate(plan)
+    assert report.valid and report.relaxed == plan.relaxed
+    assert windres.validate(plan, sample_dt=0.002).valid
+    assert not windres.validate(plan, "full").valid  # the relaxed pairs do meet wind buffers
+
+
+def test_auto_mode_holds_unrelaxed_pairs_to_full_compatibility():
+    # A plan whose wind entries are between unrelaxed pairs is refused in auto mode, accepted in partial.
+    s = np.array([[0.0, 1.0, 1.5], [1.5, 0.0, 2.0]])
+    g = np.array([[3.0, 1.0, 1.5], [1.5, 2.5, 2.0]])
+    plan = windres.plan(windres.Problem(s, g), assign="identity", mode="partial")
+    entries = windres.validate(plan, "partial").wind_entries
+    if not entries:
+        plan.start_times = np.array([0.0, 1.2])  # both cross (1.5, 1) at about the same time
+    assert windres.validate(plan, "partial").wind_entries
+    plan.mode, plan.relaxed = "auto", []
+    report = windres.validate(plan)
+    assert not report.valid and report.first_violation.kind == "wind"
+    plan.relaxed = [{"drones": [0, 1], "reason": "test"}]
+    assert windres.validate(plan).valid
+
+
+def test_truly_impossible_transition_names_the_drones_and_the_room():
+    # Two drones swap the ends of an arena no wider than their own buffers: no way round, no parking.
+    s = np.array([[0.5, 0.5, 1.0], [2.5, 0.5, 1.0]])
+    problem = windres.Problem(s, s[::-1].copy(), arena=(0, 0.45, 0.95, 3, 0.55, 1.05))
+    with pytest.raises(RuntimeError, match=r"no room for the detours: drone \d.*larger arena"):
+        windres.plan(problem, assign="identity")
+
+
+@pytest.mark.parametrize("assign", ["identity", "bottleneck"])
+def test_random_transitions_in_the_paper_room_always_plan_and_validate(assign):
+    rng = np.random.default_rng(7 if assign == "identity" else 8)
+    for _ in range(6):
+        n = int(rng.integers(5, 41))
+        s = random_formation(n, rng, (0, 0, 0.3), (5, 5, 3), 0.35)
+        g = random_formation(n, rng, (0, 0, 0.3), (5, 5, 3), 0.35)
+        plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign=assign)
+        assert_flyable(plan, sample_dt=0.005)
+
+
+def test_goal_swapping_and_detours_in_auto_mode():
+    s, g = line_swap(6)
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), method="swap")
+    assert_flyable(plan)
+    assert sorted(plan.goal_index.tolist()) == list(range(6))
+
+
+def test_detoured_plan_survives_save_and_load(tmp_path):
+    s, g = cycle()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    plan.save(tmp_path / "plan.json")
+    again = windres.TimedPlan.load(tmp_path / "plan.json")
+    assert set(again.paths) == set(plan.paths)
+    np.testing.assert_allclose(again.positions(np.arange(0, plan.makespan, 0.05)), plan.positions(np.arange(0, plan.makespan, 0.05)))
+    report = windres.validate(again)
+    assert report.valid and report.method == "grid"  # paths are re-reserved, not sampled
+    obj = json.loads((tmp_path / "plan.json").read_text())
+    obj["drones"][next(iter(plan.paths))]["path"]["waypoints"][0] = [9, 9, 9]
+    (tmp_path / "bad.json").write_text(json.dumps(obj))
+    with pytest.raises(windres.InputError, match="path must begin at the drone's start"):
+        windres.TimedPlan.load(tmp_path / "bad.json")
+
+
+def test_bottleneck_assignment_is_the_dense_optimum():
+    from scipy.optimize import linear_sum_assignment
+
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(3)
+    for n in (4, 12, 40):
+        s, g = rng.uniform(0, 5, (n, 3)), rng.uniform(0, 5, (n, 3))
+        rows, cols = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+        t = flight_times(s, g, rows.ravel(), cols.ravel(), limits).reshape(n, n)
+        # Reference: the least threshold admitting a full matching, then least squares below it.
+        for bound in np.unique(t):
+            cost = np.where(t <= bound, t**2, 1e9)
+            r, c = linear_sum_assignment(cost)
+            if cost[r, c].max() < 1e9:
+                break
+        got = bottleneck_assignment(s, g, limits)
+        assert sorted(got) == list(range(n))
+        assert t[np.arange(n), got].max() == pytest.approx(bound)
+        assert (t[np.arange(n), got] ** 2).sum() == pytest.approx((t[r, c] ** 2).sum())
+        # Vertical flights are slower: the bottleneck never loses to the distance-based Hungarian.
+        hungarian = windres.assign_goals(s, g, "hungarian") if hasattr(windres, "assign_goals") else None
+        if hungarian is not None:
+            assert t[np.arange(n), got].max() <= t[np.arange(n), hungarian].max() + 1e-12
+
+
+def test_flight_times_match_the_motion_model():
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(0)
+    s, g = rng.uniform(0, 3, (20, 3)), rng.uniform(0, 3, (20, 3))
+    t = flight_times(s, g, np.arange(20), np.arange(20), limits)
+    assert t == pytest.approx([_core.StraightLineMotion(a, b, limits).duration for a, b in zip(s, g)])
+
+
+def test_cli_reports_detours_and_relaxed_pairs(tmp_path, run_cli):
+    s, g = stacked()
+    write_csv(tmp_path / "s.csv", s)
+    write_csv(tmp_path / "g.csv", g)
+    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "plan.json", "--assign", "identity")
+    assert code == 0, err
+    assert "auto compatibility" in out and "2 pairs held to partial compatibility" in out
+    assert "drones 0 and 1: drone 0 hovers inside drone 1's wind buffer at the start" in out
+    code, out, err = run_cli("validate", "plan.json")
+    assert code == 0 and out.startswith("VALID (auto compatibility)") and "drones 1 and 2" in out
+    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "full.json", "--mode", "full", "--assign", "identity")
+    assert code == 2 and not (tmp_path / "full.json").exists()
+    assert err.count("\n") == 1 and "use --mode auto" in err
+    ls, lg = line_swap(6)
+    write_csv(tmp_path / "ls.csv", ls)
+    write_csv(tmp_path / "lg.csv", lg)
+    code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity", "--no-detours")
+    assert code == 2 and "allow detours" in err and not (tmp_path / "swap.json").exists()
+    code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity")
+    assert code == 0 and " detoured" in out and " parked on the way" in out
