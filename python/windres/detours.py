@@ -62,7 +62,8 @@ def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interv
     sample_dt = formation.check_interval(exact_interval)
     for k, leg in enumerate(legs):
         if len(leg.waypoints) > 2:
-            formation.set_path(k, _core.WaypointPath(leg.waypoints, problem.profile.limits), sample_dt)
+            leg.path = _core.WaypointPath.step_aligned(leg.waypoints, problem.profile.limits, grid.dt)
+            formation.set_path(k, leg.path, sample_dt)
     legs_of: dict[int, list[int]] = {}
     for k, leg in enumerate(legs):
         legs_of.setdefault(leg.drone, []).append(k)
@@ -123,16 +124,19 @@ class _Shortening:
         out = [[a, b]] if len(self.legs[k].waypoints) > 2 else []
         for w in _core.standard_detours(a, b, self.limits):
             inside = all(np.all(p >= low - 1e-9) and np.all(p <= high + 1e-9) for p in w)
-            if inside and _core.WaypointPath(w, self.limits).duration < now - 1e-9:
+            if inside and _core.WaypointPath.step_aligned(w, self.limits, self.formation.grid.dt).duration < now - 1e-9:
                 out.append(w)
         return out
 
     def _fly(self, k: int, waypoints) -> None:
+        waypoints = [np.asarray(w, float) for w in waypoints]
+        path = None
         if len(waypoints) == 2:
-            self.formation.set_goal(k, np.asarray(waypoints[-1], float))
+            self.formation.set_goal(k, waypoints[-1])
         else:
-            self.formation.set_path(k, _core.WaypointPath([np.asarray(w, float) for w in waypoints], self.limits), self.sample_dt)
-        self.legs[k] = _LegView(self.legs[k].drone, [np.asarray(w, float) for w in waypoints])
+            path = _core.WaypointPath.step_aligned(waypoints, self.limits, self.formation.grid.dt)
+            self.formation.set_path(k, path, self.sample_dt)
+        self.legs[k] = _LegView(self.legs[k].drone, waypoints, path)
 
     def _try(self, k: int, waypoints, makespan: float):
         before = self.legs[k]
@@ -151,6 +155,7 @@ class _Shortening:
 class _LegView:
     drone: int
     waypoints: list
+    path: object = None  # the step-aligned WaypointPath of a detoured leg
 
 
 def _join_legs(problem, legs, legs_of, formation, schedule, grid) -> DetouredFlights:
@@ -164,9 +169,10 @@ def _join_legs(problem, legs, legs_of, formation, schedule, grid) -> DetouredFli
         for a, k in enumerate(ks):
             if a > 0:  # hover at the junction until the next leg leaves
                 holds[-1] = float(steps[k] * grid.dt - (steps[ks[a - 1]] * grid.dt + durations[ks[a - 1]]))
-            for w in legs[k].waypoints[1:]:
+            leg_holds = list(legs[k].path.holds) if legs[k].path is not None else [0.0, 0.0]
+            for w, h in zip(legs[k].waypoints[1:], leg_holds[1:]):
                 waypoints.append(np.asarray(w, float))
-                holds.append(0.0)
+                holds.append(float(h))
         if len(waypoints) > 2:
             paths[drone] = (np.array(waypoints), np.maximum(np.array(holds), 0.0))
     detoured = sorted(d for d, ks in legs_of.items() if any(len(legs[k].waypoints) > 2 for k in ks))

@@ -44,6 +44,9 @@ void bind_motion(py::module_& m) {
   py::class_<WaypointPath>(m, "WaypointPath", "Rest-to-rest straight segments through waypoints, with holds")
       .def(py::init<const std::vector<Eigen::Vector3d>&, const MotionLimits&, const std::vector<double>&>(),
            py::arg("waypoints"), py::arg("limits"), py::arg("holds") = std::vector<double>{})
+      .def_static("step_aligned", &WaypointPath::step_aligned, py::arg("waypoints"), py::arg("limits"), py::arg("step"),
+                  "The path holding at each inner waypoint until the next multiple of step")
+      .def("aligned_to", &WaypointPath::aligned_to, py::arg("step"))
       .def_property_readonly("waypoints", &WaypointPath::waypoints)
       .def_property_readonly("holds", &WaypointPath::holds)
       .def_property_readonly("duration", &WaypointPath::duration)

@@ -1,5 +1,6 @@
 #include "windres/motion/waypoint_path.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,32 @@ WaypointPath::WaypointPath(const std::vector<Eigen::Vector3d>& waypoints, const 
     segments_.emplace_back(waypoints[k], waypoints[k + 1], limits);
     duration_ += holds_[k] + segments_.back().duration();
   }
+}
+
+WaypointPath WaypointPath::step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits, double step) {
+  if (!(step > 0.0)) throw std::invalid_argument("waypoint path: step must be positive");
+  std::vector<double> holds(waypoints.size(), 0.0);
+  double t = 0.0;
+  for (std::size_t k = 0; k + 1 < waypoints.size(); ++k) {
+    const double leave = std::ceil(t / step - 1e-9) * step;
+    holds[k] = k == 0 ? 0.0 : std::max(0.0, leave - t);
+    t = leave + StraightLineMotion(waypoints[k], waypoints[k + 1], limits).duration();
+  }
+  return WaypointPath(waypoints, limits, holds);
+}
+
+double WaypointPath::segment_start(std::size_t k) const {
+  double t = 0.0;
+  for (std::size_t i = 0; i < k; ++i) t += holds_[i] + segments_[i].duration();
+  return t + holds_.at(k);
+}
+
+bool WaypointPath::aligned_to(double step) const {
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    const double q = segment_start(k) / step;
+    if (std::abs(q - std::round(q)) > 1e-6) return false;
+  }
+  return true;
 }
 
 Eigen::Vector3d WaypointPath::position(double t) const {

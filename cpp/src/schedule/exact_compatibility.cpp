@@ -68,8 +68,23 @@ IntervalTrack::IntervalTrack(const DroneProfile& profile, const std::vector<Eige
   goal_ = Piece{positions.back(), positions.back(), profile.wind_scale(0.0)};
 }
 
+IntervalTrack::IntervalTrack(const DroneProfile& profile, const WaypointPath& path, double interval) {
+  if (!path.aligned_to(interval)) throw std::invalid_argument("interval track: path segments must leave on the interval grid");
+  const auto& segments = path.segments();
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const long leave = std::lround(path.segment_start(k) / interval);
+    const Eigen::Vector3d& w = path.waypoints()[k];
+    while (static_cast<long>(flight_.size()) < leave) flight_.push_back(Piece{w, w, profile.wind_scale(0.0)});
+    const IntervalTrack part(profile, segments[k], interval);
+    for (long i = 0; i < part.count(); ++i) flight_.push_back(part.at(i));
+  }
+  start_ = Piece{path.waypoints().front(), path.waypoints().front(), profile.wind_scale(0.0)};
+  goal_ = Piece{path.waypoints().back(), path.waypoints().back(), profile.wind_scale(0.0)};
+}
+
 IntervalTrack FlightShape::track(const DroneProfile& profile, double interval) const {
   if (samples) return IntervalTrack(profile, *samples, sample_dt, interval);
+  if (path) return IntervalTrack(profile, *path, interval);
   return IntervalTrack(profile, *line, interval);
 }
 
@@ -138,16 +153,22 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
 
 DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
                           const DroneProfile& profile, double step, const PairModes& modes, double interval,
-                          int threads) {
+                          int threads, const EarlierRefinement& reuse) {
   const int n = grid.size();
   if (static_cast<int>(flights.size()) != n) throw std::invalid_argument("refine_delays: one flight per drone needed");
   const ExactPairCheck check(profile, interval, step);
   std::vector<std::pair<int, int>> pairs;
   std::vector<int> track_of(n, -1);
   std::vector<int> involved;
+  DelayMatrix out = grid;
+  const bool can_reuse = reuse.grid && reuse.refined && reuse.changed && reuse.grid->size() == n;
   for (int i = 0; i < n; ++i)
     for (int j : grid.neighbours(i))
       if (grid.at(i, j) != 0) {
+        if (can_reuse && !(*reuse.changed)[i] && !(*reuse.changed)[j] && reuse.grid->at(i, j) == grid.at(i, j)) {
+          out.set(i, j, reuse.refined->at(i, j));
+          continue;
+        }
         pairs.emplace_back(i, j);
         for (int d : {i, j})
           if (track_of[d] < 0) {
@@ -183,7 +204,6 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
       }
     refined[k] = delta;
   });
-  DelayMatrix out = grid;
   for (std::size_t k = 0; k < pairs.size(); ++k) out.set(pairs[k].first, pairs[k].second, refined[k]);
   out.finalize();
   return out;

@@ -23,13 +23,16 @@ Formation::Formation(DroneProfile profile, const Points& starts, const Points& g
   samples_.assign(motions_.size(), {});
   sample_dt_.assign(motions_.size(), 0.0);
   path_duration_.assign(motions_.size(), -1.0);
+  paths_.assign(motions_.size(), std::nullopt);
 }
 
 std::vector<FlightShape> Formation::flights() const {
   std::vector<FlightShape> out(motions_.size());
   for (std::size_t i = 0; i < motions_.size(); ++i) {
     out[i].line = &motions_[i];
-    if (sampled_[i]) {
+    if (paths_[i]) {
+      out[i].path = &*paths_[i];
+    } else if (sampled_[i]) {
       out[i].samples = &samples_[i];
       out[i].sample_dt = sample_dt_[i];
     }
@@ -41,6 +44,8 @@ void Formation::set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>
   if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
   if (positions.size() < 2) throw std::invalid_argument("formation: drone " + std::to_string(i) + " needs at least 2 trajectory samples");
   footprints_[i] = compute_footprint_sampled(profile_, positions, sample_dt, grid_, true);
+  changed(i);
+  paths_[i].reset();
   sampled_[i] = true;
   samples_[i] = positions;
   sample_dt_[i] = sample_dt;
@@ -50,7 +55,16 @@ void Formation::set_path(int i, const WaypointPath& path, double sample_dt) {
   if (i < 0 || i >= size()) throw std::invalid_argument("formation: no drone " + std::to_string(i));
   if ((path.waypoints().front() - motions_[i].start()).norm() > 1e-9 || (path.waypoints().back() - motions_[i].goal()).norm() > 1e-9)
     throw std::invalid_argument("formation: drone " + std::to_string(i) + "'s path must start at its start and end at its goal");
-  set_sampled_trajectory(i, path.samples(sample_dt), sample_dt);
+  if (path.aligned_to(grid_.step())) {
+    footprints_[i] = compute_footprint_path(profile_, path, grid_, true);
+    changed(i);
+    sampled_[i] = true;  // checked on its own track, like sampled flights
+    samples_[i].clear();
+    paths_[i] = path;
+  } else {
+    set_sampled_trajectory(i, path.samples(sample_dt), sample_dt);
+    paths_[i].reset();
+  }
   path_duration_[i] = path.duration();
 }
 
@@ -95,9 +109,11 @@ void Formation::set_goal(int i, const Eigen::Vector3d& goal) {
   if (!goal.allFinite()) throw std::invalid_argument("formation: drone " + std::to_string(i) + " gets a non-finite goal");
   motions_[i] = StraightLineMotion(motions_[i].start(), goal, profile_.limits());
   footprints_[i] = compute_footprint(profile_, motions_[i], grid_, true);
+  changed(i);
   sampled_[i] = false;
   samples_[i].clear();
   path_duration_[i] = -1.0;
+  paths_[i].reset();
 }
 
 std::vector<double> Formation::durations() const {
@@ -121,11 +137,22 @@ DelayMatrix Formation::delays(const PairModes& modes, double exact_interval) con
   DelayMatrix d = pairwise_delays(footprints_, modes);
   bool refine = exact_interval > 0.0;
   for (std::size_t i = 0; refine && i < sampled_.size(); ++i)
-    if (sampled_[i] && std::abs(sample_dt_[i] - check_interval(exact_interval)) > 1e-12)
+    if (sampled_[i] && !paths_[i] && std::abs(sample_dt_[i] - check_interval(exact_interval)) > 1e-12)
       refine = false;  // sampled at another period than the exact check: keep the grid's delays
-  if (refine) d = refine_delays(d, flights(), profile_, grid_.step(), modes, exact_interval, threads_);
+  if (refine) {
+    const bool same = cache_ && cache_->interval == exact_interval && cache_->modes.base() == modes.base() &&
+                      cache_->modes.relaxed() == modes.relaxed();
+    const EarlierRefinement reuse = same ? EarlierRefinement{&cache_->grid, &cache_->refined, &cache_->changed} : EarlierRefinement{};
+    DelayMatrix refined = refine_delays(d, flights(), profile_, grid_.step(), modes, exact_interval, threads_, reuse);
+    cache_ = RefinementCache{modes, exact_interval, std::move(d), refined, std::vector<bool>(motions_.size(), false)};
+    d = std::move(refined);
+  }
   apply_chains(d);
   return d;
+}
+
+void Formation::changed(int i) {
+  if (cache_) cache_->changed[i] = true;
 }
 
 ValidationReport Formation::validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval) const {

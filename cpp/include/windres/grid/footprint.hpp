@@ -10,6 +10,7 @@
 #include "windres/geometry/drone_profile.hpp"
 #include "windres/grid/grid_spec.hpp"
 #include "windres/motion/straight_line_motion.hpp"
+#include "windres/motion/waypoint_path.hpp"
 
 namespace windres {
 
@@ -50,5 +51,10 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
 // for the interval's velocity. The drone hovers at the first sample before and at the last after.
 Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions,
                                     double sample_dt, const GridSpec& grid, bool with_wind);
+
+// The footprint of a detour whose segments all leave on grid steps (WaypointPath::step_aligned):
+// each segment's straight-line footprint shifted to its step, holds at the waypoints included.
+Footprint compute_footprint_path(const DroneProfile& profile, const WaypointPath& path, const GridSpec& grid,
+                                 bool with_wind);
 
 }  // namespace windres

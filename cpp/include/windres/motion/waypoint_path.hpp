@@ -17,6 +17,14 @@ class WaypointPath {
   WaypointPath(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits,
                const std::vector<double>& holds = {});
 
+  // The path through `waypoints` holding at each inner waypoint just long enough that every
+  // segment leaves at a multiple of `step` (so its footprint is a straight line's, shifted).
+  static WaypointPath step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits, double step);
+  // Does every segment leave at a multiple of `step`?
+  bool aligned_to(double step) const;
+  // When segment k leaves (local flight time, after the hold before it).
+  double segment_start(std::size_t k) const;
+
   const std::vector<StraightLineMotion>& segments() const { return segments_; }
   const std::vector<Eigen::Vector3d>& waypoints() const { return waypoints_; }
   const std::vector<double>& holds() const { return holds_; }

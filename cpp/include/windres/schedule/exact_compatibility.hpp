@@ -12,6 +12,7 @@
 #include "windres/geometry/buffer_geometry.hpp"
 #include "windres/grid/compatibility.hpp"
 #include "windres/motion/straight_line_motion.hpp"
+#include "windres/motion/waypoint_path.hpp"
 #include "windres/schedule/pairwise_delays.hpp"
 
 namespace windres {
@@ -28,6 +29,9 @@ class IntervalTrack {
   // A sampled flight (positions every sample_dt from its start, linear between samples),
   // resampled at the interval; each piece is one linear segment plus its stopping distance.
   IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt, double interval);
+  // A detour whose segments all leave on the interval grid: its segments' pieces in turn, the
+  // drone hovering at each waypoint in between.
+  IntervalTrack(const DroneProfile& profile, const WaypointPath& path, double interval);
   long count() const { return static_cast<long>(flight_.size()); }
   const Piece& at(long k) const { return k < 0 ? start_ : (k >= count() ? goal_ : flight_[k]); }
 
@@ -67,17 +71,26 @@ class ExactPairCheck {
 // Refine grid delays with the exact check: delta_exact = 1 + the largest clashing shift below the
 // grid's delta (the grid is conservative, so no clash exists at or above it). Pairs the grid does
 // not constrain are kept as they are.
-// A drone's flight for the exact check: its straight line, or sampled positions when it is
-// reserved along a predicted trajectory.
+// A drone's flight for the exact check: its straight line, its detour, or sampled positions when
+// it is reserved along a predicted trajectory.
 struct FlightShape {
   const StraightLineMotion* line = nullptr;
+  const WaypointPath* path = nullptr;
   const std::vector<Eigen::Vector3d>* samples = nullptr;
   double sample_dt = 0.0;
   IntervalTrack track(const DroneProfile& profile, double interval) const;
 };
 
+// `reuse`: an earlier refinement of the same drones with the same modes and interval; pairs whose
+// drones have not changed since (`changed`) and whose grid delay is the same keep its value.
+struct EarlierRefinement {
+  const DelayMatrix* grid = nullptr;
+  const DelayMatrix* refined = nullptr;
+  const std::vector<bool>* changed = nullptr;
+};
+
 DelayMatrix refine_delays(const DelayMatrix& grid_delays, const std::vector<FlightShape>& flights,
                           const DroneProfile& profile, double step, const PairModes& modes, double interval,
-                          int threads = 0);
+                          int threads = 0, const EarlierRefinement& reuse = {});
 
 }  // namespace windres

@@ -3,6 +3,7 @@
 // through waypoints) and their footprints, computed once and shared by the delay computation, the
 // schedule search and validation.
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "windres/grid/plan_validation.hpp"
@@ -33,9 +34,10 @@ class Formation {
   // when they are taken at its interval; otherwise the drone's pairs keep the grid's delays.
   void set_sampled_trajectory(int i, const std::vector<Eigen::Vector3d>& positions, double sample_dt);
   bool sampled(int i) const { return sampled_.at(i); }
-  // Fly drone i along a detour instead of its straight line: reserved along the path sampled at
-  // `sample_dt` (pass check_interval(exact_interval) so the exact refinement follows it too);
-  // its duration becomes the path's.
+  // Fly drone i along a detour instead of its straight line; its duration becomes the path's. A
+  // step-aligned path (WaypointPath::step_aligned) is reserved segment by segment, exactly as
+  // straight lines are; any other is reserved along its samples every `sample_dt` (pass
+  // check_interval(exact_interval) so that the exact refinement follows them too).
   void set_path(int i, const WaypointPath& path, double sample_dt);
   // Drone `next` continues the flight of drone `first` (one real drone flown in two legs, e.g. to
   // a parking spot and on): `next` leaves once `first` has arrived, never before, and the two never
@@ -62,8 +64,19 @@ class Formation {
   std::vector<std::vector<Eigen::Vector3d>> samples_;  // sampled flights (empty: the straight line)
   std::vector<double> sample_dt_;
   std::vector<double> path_duration_;  // < 0: the straight line's
+  std::vector<std::optional<WaypointPath>> paths_;  // step-aligned detours
   std::vector<std::pair<int, int>> chains_;
   void apply_chains(DelayMatrix& d) const;
+  void changed(int i);
+  // The last refinement, reused for the pairs of drones that have not changed since (a local search
+  // over one drone's path then refines only that drone's pairs).
+  struct RefinementCache {
+    PairModes modes;
+    double interval = -1.0;
+    DelayMatrix grid, refined;
+    std::vector<bool> changed;
+  };
+  mutable std::optional<RefinementCache> cache_;
   std::vector<FlightShape> flights() const;
   std::vector<StraightLineMotion> motions_;
   std::vector<Footprint> footprints_;

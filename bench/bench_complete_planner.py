@@ -1,0 +1,203 @@
+"""The complete planner, measured side by side (issue: every valid transition gets a plan).
+
+1. Random transitions of 5-40 drones in the paper's 5 x 5 x 3 m room (poses >= 0.35 m apart), for
+   interchangeable drones (bottleneck assignment) and fixed roles (identity), in each mode: share
+   planned, share valid by windres.validate(plan, sample_dt=0.001) (exact geometry every
+   millisecond), makespan / bound (the assignment's slowest straight flight), planning time,
+   drones detoured, pairs relaxed; and the same scenes planned as before this planner (start times
+   only: detours off, full mode, Hungarian assignment) for the refusal count.
+2. Random 100-drone transitions of interchangeable drones in a 4.8 x 4.8 x 2.4 m box: bottleneck
+   and Hungarian assignments, makespan / the bottleneck bound.
+3. Planar fixed-role transitions (30 and 60 drones at one height in a 4.4 m square) and 10 drones
+   on a line swapping ends: windres (auto mode) next to ORCA (pyrvo, bench-only dependency; radius =
+   the safety radius) as it is and with its preferred velocity changing no faster than the
+   profile's acceleration limit, each against its own bound.
+
+    python bench/bench_complete_planner.py                 # everything (about an hour on 2 cores)
+    python bench/bench_complete_planner.py --scenes 20     # fewer random scenes
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOM = (0.0, 0.0, 0.0, 5.0, 5.0, 3.0)
+MODES = ("auto", "full", "partial")
+ROLES = {"interchangeable": "bottleneck", "fixed": "identity"}
+
+
+def random_scene(seed: int):
+    from windres.formations import random_formation
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(5, 41))
+    low, high = (0.0, 0.0, 0.3), (5.0, 5.0, 3.0)
+    return random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35)
+
+
+def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
+    import windres
+
+    problem = windres.Problem(starts, goals, arena=arena)
+    t0 = time.perf_counter()
+    try:
+        plan = windres.plan(problem, **options)
+    except RuntimeError as exc:
+        return {"n": len(starts), "planned": False, "error": str(exc)[:200]}
+    seconds = time.perf_counter() - t0
+    info = plan.extra["planner"]
+    exact = windres.validate(plan, sample_dt=sample_dt) if sample_dt else None
+    return {"n": len(starts), "planned": True, "valid": bool(exact.valid) if exact else None, "seconds": seconds,
+            "makespan": plan.makespan, "bound": info["lower_bound"], "ratio": plan.makespan / info["lower_bound"],
+            "detoured": len(info["detoured_drones"]), "parked": len(info["parked_drones"]), "relaxed": len(plan.relaxed)}
+
+
+def random_job(args) -> dict:
+    seed, roles, mode = args
+    s, g = random_scene(seed)
+    if mode == "before":
+        out = plan_and_check(s, g, ROOM, sample_dt=None, mode="full", detours=False,
+                             assign="hungarian" if roles == "interchangeable" else "identity")
+    else:
+        out = plan_and_check(s, g, ROOM, mode=mode, assign=ROLES[roles])
+    return {"seed": seed, "roles": roles, "mode": mode, **out}
+
+
+def large_job(args) -> dict:
+    from windres.formations import random_formation
+
+    seed, assign, mode = args
+    rng = np.random.default_rng(1000 + seed)
+    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
+    s, g = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+    out = plan_and_check(s, g, None, sample_dt=0.005, mode=mode, assign=assign)
+    if out["planned"]:  # against the bottleneck bound, whatever the assignment
+        import windres
+        from windres.assignment import bottleneck_assignment, flight_times
+
+        limits = windres.load_profile("crazyflie21").limits
+        best = bottleneck_assignment(s, g, limits)
+        out["bound"] = float(flight_times(s, g, np.arange(100), best, limits).max())
+        out["ratio"] = out["makespan"] / out["bound"]
+    return {"seed": seed, "assign": assign, "mode": mode, **out}
+
+
+def planar_scenes():
+    from windres.formations import random_formation
+
+    scenes = {}
+    for n in (30, 60):
+        rng = np.random.default_rng(n)
+        low, high = (0.3, 0.3, 1.5), (4.7, 4.7, 1.5)
+        scenes[f"planar {n}"] = (random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35))
+    line = np.array([[0.5 + 0.4 * i, 2.5, 1.5] for i in range(10)])
+    scenes["line swap 10"] = (line, line[::-1].copy())
+    return scenes
+
+
+def planar_job(name) -> dict:
+    import windres
+    from orca_baseline import fly_orca
+
+    s, g = planar_scenes()[name]
+    profile = windres.load_profile("crazyflie21")
+    ours = plan_and_check(s, g, ROOM, mode="auto", assign="identity")
+    lim = profile.limits
+    orca_bound = float(np.linalg.norm(g - s, axis=1).max() / lim.v_horizontal)
+    rows = {"windres": ours}
+    for label, accel in (("ORCA", None), ("ORCA, accel-limited", lim.a_horizontal)):
+        run = fly_orca(s, g, profile.safety_radius, lim.v_horizontal, accel)
+        rows[label] = {"planned": run.completed, "makespan": run.makespan, "bound": orca_bound,
+                       "ratio": run.makespan / orca_bound, "min_distance": run.min_distance,
+                       "collides": run.min_distance < 2 * profile.safety_radius - 1e-3}
+    return {"scene": name, **rows}
+
+
+def summarise_random(rows: list) -> list[str]:
+    out = [f"{'roles':16s}{'mode':8s}{'scenes':>7s}{'planned':>9s}{'valid':>8s}{'ratio mean':>11s}{'ratio max':>10s}"
+           f"{'plan s mean':>12s}{'plan s max':>11s}{'detoured':>9s}{'relaxed':>8s}"]
+    for roles in ROLES:
+        for mode in ("before",) + MODES:
+            sel = [r for r in rows if r["roles"] == roles and r["mode"] == mode]
+            ok = [r for r in sel if r["planned"]]
+            if not ok:
+                out.append(f"{roles:16s}{mode:8s}{len(sel):7d}{0:9d}")
+                continue
+            valid = "-" if mode == "before" else f"{sum(bool(r['valid']) for r in ok)}"
+            ratio = [r["ratio"] for r in ok]
+            secs = [r["seconds"] for r in ok]
+            out.append(f"{roles:16s}{mode:8s}{len(sel):7d}{len(ok):9d}{valid:>8s}{np.mean(ratio):11.2f}{np.max(ratio):10.2f}"
+                       f"{np.mean(secs):12.3f}{np.max(secs):11.3f}{np.mean([r['detoured'] for r in ok]):9.2f}"
+                       f"{np.mean([r['relaxed'] for r in ok]):8.2f}")
+    return out
+
+
+def summarise_large(rows: list) -> list[str]:
+    out = [f"{'assign':12s}{'mode':8s}{'planned':>8s}{'valid':>6s}{'ratio mean':>11s}{'ratio max':>10s}{'plan s':>8s}{'detoured':>9s}"]
+    for assign in ("bottleneck", "hungarian"):
+        for mode in ("auto", "partial"):
+            sel = [r for r in rows if r["assign"] == assign and r["mode"] == mode]
+            ok = [r for r in sel if r["planned"]]
+            if not ok:
+                out.append(f"{assign:12s}{mode:8s}{0:8d}")
+                continue
+            out.append(f"{assign:12s}{mode:8s}{len(ok):5d}/{len(sel):<2d}{sum(bool(r['valid']) for r in ok):6d}"
+                       f"{np.mean([r['ratio'] for r in ok]):11.2f}{np.max([r['ratio'] for r in ok]):10.2f}"
+                       f"{np.mean([r['seconds'] for r in ok]):8.2f}{np.mean([r['detoured'] for r in ok]):9.1f}")
+    return out
+
+
+def summarise_planar(rows: list) -> list[str]:
+    out = [f"{'scene':14s}{'method':22s}{'done':>5s}{'makespan s':>11s}{'bound s':>8s}{'ratio':>7s}{'check':>22s}"]
+    for r in rows:
+        for label in ("windres", "ORCA", "ORCA, accel-limited"):
+            x = r[label]
+            if label == "windres":
+                check = "valid (1 ms exact)" if x.get("valid") else "INVALID"
+            else:
+                check = f"min dist {x['min_distance']:.3f} m" + (" COLLIDES" if x["collides"] else "")
+            if not x["planned"]:
+                out.append(f"{r['scene']:14s}{label:22s}{'no':>5s}{'-':>11s}")
+                continue
+            out.append(f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}")
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
+    ap.add_argument("--large", type=int, default=5, help="random 100-drone scenes (default 5)")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
+    args = ap.parse_args()
+    sys.path.insert(0, str(Path(__file__).parent))
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(args.workers) as pool:
+        planar = list(pool.map(planar_job, list(planar_scenes())))
+        large = list(pool.map(large_job, [(s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian")
+                                          for m in ("auto", "partial")]))
+        jobs = [(seed, roles, mode) for roles in ROLES for mode in ("before",) + MODES for seed in range(args.scenes)]
+        rows = list(pool.map(random_job, jobs, chunksize=4))
+    lines = [f"bench_complete_planner.py: {args.scenes} random scenes per kind of roles, {args.large} 100-drone scenes, "
+             f"{time.perf_counter() - t0:.0f} s with {args.workers} workers", "",
+             "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)"]
+    lines += summarise_random(rows)
+    lines += ["", "2. Random 100-drone transitions, interchangeable drones, 4.8 x 4.8 x 2.4 m (ratio to the bottleneck bound)"]
+    lines += summarise_large(large)
+    lines += ["", "3. Planar fixed roles and the line swap: windres (auto) vs ORCA, each against its own bound"]
+    lines += summarise_planar(planar)
+    text = "\n".join(lines)
+    print(text)
+    Path(args.out + ".txt").write_text(text + "\n")
+    Path(args.out + ".json").write_text(json.dumps({"random": rows, "large": large, "planar": planar}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
