@@ -151,6 +151,20 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
   return -1.0;
 }
 
+std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const IntervalTrack& tj,
+                               std::int64_t grid_delay, double step, Compatibility mode) {
+  std::int64_t top = grid_delay;
+  if (top == DelayMatrix::kNone) {
+    // Once i has parked, a later start of j changes nothing: this shift decides existence.
+    const std::int64_t parked = static_cast<std::int64_t>(std::ceil(ti.count() * check.interval() / step)) + 1;
+    if (check.clash_at_shift(ti, tj, parked, mode)) return DelayMatrix::kNone;
+    top = parked;
+  }
+  for (std::int64_t m = top - 1; m >= 0; --m)
+    if (check.clash_at_shift(ti, tj, m, mode)) return m + 1;
+  return 0;
+}
+
 DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
                           const DroneProfile& profile, double step, const PairModes& modes, double interval,
                           int threads, const EarlierRefinement& reuse) {
@@ -186,23 +200,7 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
     const Compatibility mode = modes.of(i, j);
     const IntervalTrack& ti = *tracks[track_of[i]];
     const IntervalTrack& tj = *tracks[track_of[j]];
-    std::int64_t top = grid.at(i, j);
-    if (top == DelayMatrix::kNone) {
-      // Once i has parked, a later start of j changes nothing: this shift decides existence.
-      const std::int64_t parked = static_cast<std::int64_t>(std::ceil(ti.count() * check.interval() / step)) + 1;
-      if (check.clash_at_shift(ti, tj, parked, mode)) {
-        refined[k] = DelayMatrix::kNone;
-        return;
-      }
-      top = parked;
-    }
-    std::int64_t delta = 0;
-    for (std::int64_t m = top - 1; m >= 0; --m)
-      if (check.clash_at_shift(ti, tj, m, mode)) {
-        delta = m + 1;
-        break;
-      }
-    refined[k] = delta;
+    refined[k] = refine_pair_delay(check, ti, tj, grid.at(i, j), step, mode);
   });
   for (std::size_t k = 0; k < pairs.size(); ++k) out.set(pairs[k].first, pairs[k].second, refined[k]);
   out.finalize();

@@ -74,7 +74,7 @@ void Formation::chain(int first, int next) {
   if ((motions_[first].goal() - motions_[next].start()).norm() > 1e-9)
     throw std::invalid_argument("formation: drone " + std::to_string(next) + " must start where drone " + std::to_string(first) + " ends");
   for (const auto& [a, b] : chains_)
-    if (a == first || b == next || b == first)
+    if (a == first || b == next)
       throw std::invalid_argument("formation: chains must form simple sequences (drone " + std::to_string(first) + " -> " +
                                   std::to_string(next) + ")");
   chains_.emplace_back(first, next);

@@ -1,6 +1,8 @@
 #include "windres/schedule/sequential_legs.hpp"
 
 #include <algorithm>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,10 +10,11 @@ namespace windres {
 
 namespace {
 
-// The drones a construction could not bring to their goals.
+// The drones a construction could not bring to their goals, and a drone to park early for them.
 struct Stuck {
   std::vector<int> drones;
   std::string message;
+  std::optional<std::pair<int, int>> blocked_by;  // (stuck drone, drone in its way): park it early
 };
 
 class Construction {
@@ -21,15 +24,18 @@ class Construction {
       : c_(c), starts_(starts), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
         parks_(starts.size(), 0), detoured_(starts.size(), false) {}
 
-  // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck ones).
-  SequentialLegs run(const std::vector<int>& first) {
+  // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck
+  // ones); `make_way`: (drone, drone in its way): the second parks before it takes its goal, and
+  // takes it only once the first has arrived.
+  SequentialLegs run(const std::vector<int>& first, const std::vector<std::pair<int, int>>& make_way) {
+    for (const auto& [d, e] : make_way) waits_for_[e].push_back(d), parks_first_.push_back(e);
     const int n = static_cast<int>(pos_.size());
     for (int d = 0; d < n; ++d)
       if ((pos_[d] - goals_[d]).norm() < 1e-12) done_[d] = true;
     for (long guard = 0; remaining() > 0; ++guard) {
-      if (guard > static_cast<long>(n) * (opt_.max_parks_per_drone + 3)) throw Stuck{candidates(), stuck_message()};
-      if (move_first(first) || move_straight() || move_detoured() || park_one()) continue;
-      throw Stuck{candidates(), stuck_message()};
+      if (guard > static_cast<long>(n) * (opt_.max_parks_per_drone + 3)) throw stuck();
+      if (park_first() || move_first(first) || move_straight() || move_detoured() || park_one()) continue;
+      throw stuck();
     }
     out_.detoured_drones = static_cast<int>(std::count(detoured_.begin(), detoured_.end(), true));
     for (int p : parks_) out_.parked_drones += p > 0;
@@ -74,6 +80,7 @@ class Construction {
     for (bool again = true; again;) {
       again = false;
       for (int d : candidates()) {
+        if (!may_take_goal(d)) continue;
         const std::vector<Hover> h = others(d);
         if (goal_free(d, h) && c_.flight_clear(pos_[d], goals_[d], h)) {
           fly(d, {pos_[d], goals_[d]}, true);
@@ -84,10 +91,34 @@ class Construction {
     return moved;
   }
 
+  Stuck stuck() const { return Stuck{candidates(), stuck_message(), blocker()}; }
+
+
+  // May drone e fly to its goal now (it is not making way for a drone still on its way)?
+  bool may_take_goal(int e) const {
+    const auto it = waits_for_.find(e);
+    if (it == waits_for_.end()) return true;
+    return std::all_of(it->second.begin(), it->second.end(), [&](int d) { return done_[d]; });
+  }
+
+  // The first drone that makes way and has not parked yet parks now, if it can.
+  bool park_first() {
+    for (int e : parks_first_) {
+      if (done_[e] || parks_[e] > 0 || may_take_goal(e)) continue;
+      if (auto path = park_path(e)) {
+        ++parks_[e];
+        ghosts_.emplace_back(e, path->back());
+        fly(e, std::move(*path), false);
+        return true;
+      }
+    }
+    return false;
+  }
+
   // The first of `first` that can fly to its goal now does.
   bool move_first(const std::vector<int>& first) {
     for (int d : first) {
-      if (done_[d]) continue;
+      if (done_[d] || !may_take_goal(d)) continue;
       const std::vector<Hover> h = others(d);
       if (!goal_free(d, h)) continue;
       if (auto path = find_path(c_, pos_[d], goals_[d], h, room_, opt_.path)) {
@@ -125,6 +156,7 @@ class Construction {
     double best_cost = 1e300;
     const MotionLimits& limits = c_.profile().limits();
     for (int d : candidates()) {
+      if (!may_take_goal(d)) continue;
       const std::vector<Hover> h = others(d);
       if (!goal_free(d, h)) continue;
       auto path = find_path(c_, pos_[d], goals_[d], h, room_, quick);
@@ -138,6 +170,7 @@ class Construction {
       if (cost < best_cost) best = d, best_cost = cost, best_path = std::move(*path);
     }
     for (int d : best < 0 && opt_.path.lattice_search ? candidates() : std::vector<int>{}) {
+      if (!may_take_goal(d)) continue;
       const std::vector<Hover> h = others(d);
       if (!goal_free(d, h)) continue;
       if (auto path = find_path(c_, pos_[d], goals_[d], h, room_, opt_.path)) {
@@ -159,8 +192,10 @@ class Construction {
     return k;
   }
 
-  // A spot near drone d's position, clear of every drone and every remaining goal.
-  std::optional<std::vector<Eigen::Vector3d>> park_path(int d) const {
+  // A spot near drone d's position, clear of every drone and every remaining goal (and of the
+  // flight `keep_clear` of drone `for_drone`, when given).
+  std::optional<std::vector<Eigen::Vector3d>> park_path(int d, const std::vector<Eigen::Vector3d>* keep_clear = nullptr,
+                                                        int for_drone = -1) const {
     std::vector<Hover> h = others(d);
     std::vector<Hover> avoid = h;
     for (int e : candidates())
@@ -177,9 +212,49 @@ class Construction {
     std::sort(spots.begin(), spots.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [t, q] : spots) {
       if (!room_.contains(q) || !c_.pose_clear(q, avoid) || crossed_by_others(d, q)) continue;
+      if (keep_clear && crosses(*keep_clear, q, modes_.of(d, for_drone))) continue;
       if (auto path = find_path(c_, pos_[d], q, h, room_, opt_.path)) return path;
     }
     return std::nullopt;
+  }
+
+  bool crosses(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& q, Compatibility mode) const {
+    for (std::size_t k = 0; k + 1 < path.size(); ++k)
+      if (c_.flight_clash(StraightLineMotion(path[k], path[k + 1], c_.profile().limits()), q, mode)) return true;
+    return false;
+  }
+
+  // For a drone whose goal is free but which finds no way there: one drone hovering in its way
+  // whose absence would open one. The next attempt parks that drone before it gets there (a drone
+  // that reached its goal cannot leave it again: the delays hold a goal from arrival on).
+  std::optional<std::pair<int, int>> blocker() const {
+    const double reach = c_.reach_xy() + c_.reach_z();
+    for (int d : candidates()) {
+      if (!goal_free(d, others(d))) continue;
+      std::vector<std::pair<double, int>> near;
+      for (int e = 0; e < static_cast<int>(pos_.size()); ++e) {
+        const double dist = distance_to_segment(pos_[e], pos_[d], goals_[d]);
+        if (e != d && dist < 2.0 * reach) near.emplace_back(dist, e);
+      }
+      std::sort(near.begin(), near.end());
+      for (std::size_t k = 0; k < near.size() && k < kMakeWayTries; ++k) {
+        const int e = near[k].second;
+        std::vector<Hover> without;
+        for (int x = 0; x < static_cast<int>(pos_.size()); ++x)
+          if (x != d && x != e) without.push_back(Hover{pos_[x], modes_.of(d, x)});
+        for (const auto& [x, q] : ghosts_)
+          if (x != d && x != e) without.push_back(Hover{q, modes_.of(d, x)});
+        if (find_path(c_, pos_[d], goals_[d], without, room_, opt_.path)) return std::make_pair(d, e);
+      }
+    }
+    return std::nullopt;
+  }
+  static constexpr std::size_t kMakeWayTries = 12;
+
+  static double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - p).norm();
   }
 
   // Has another drone already flown past q? (Its delays would then meet the spot's hold.)
@@ -245,6 +320,8 @@ class Construction {
   };
   std::vector<Flown> flown_;
   std::vector<std::pair<int, Eigen::Vector3d>> ghosts_;
+  std::map<int, std::vector<int>> waits_for_;  // drone -> the drones that must arrive before it takes its goal
+  std::vector<int> parks_first_;               // drones making way: they park before they take their goals
   SequentialLegs out_;
 };
 
@@ -254,17 +331,31 @@ SequentialLegs sequential_legs(const StaticClearance& clearance, const std::vect
                                const std::vector<Eigen::Vector3d>& goals, const PairModes& modes, const Box& room,
                                const SequentialOptions& options) {
   if (starts.size() != goals.size()) throw std::invalid_argument("sequential legs: as many starts as goals needed");
-  // Prioritised planning's usual remedy: a drone that finds no way late gets to fly first.
+  // Prioritised planning's usual remedy: a drone that finds no way late gets to fly first; and
+  // the drone that would be in its way parks before it takes its goal.
   std::vector<int> first;
+  std::vector<std::pair<int, int>> make_way;
   for (int attempt = 0;; ++attempt) {
     try {
-      return Construction(clearance, starts, goals, modes, room, options).run(first);
+      return Construction(clearance, starts, goals, modes, room, options).run(first, make_way);
     } catch (const Stuck& stuck) {
-      std::vector<int> promoted;
-      for (int d : stuck.drones)
-        if (std::find(first.begin(), first.end(), d) == first.end()) promoted.push_back(d);
-      if (attempt >= options.max_attempts || promoted.empty()) throw std::runtime_error(stuck.message);
-      first.insert(first.begin(), promoted.begin(), promoted.end());
+      bool changed = false;
+      auto promote = [&](int d) {
+        if (std::find(first.begin(), first.end(), d) == first.end()) first.insert(first.begin(), d), changed = true;
+      };
+      for (int d : stuck.drones) {
+        promote(d);
+        // The drones waiting on its goal must leave before it can arrive: they fly first of all.
+        for (int e = 0; e < static_cast<int>(starts.size()); ++e)
+          if (e != d && clearance.hover_clash(goals[d], starts[e], modes.of(d, e))) promote(e);
+      }
+      if (stuck.blocked_by) {
+        const auto [d, e] = *stuck.blocked_by;
+        if (std::find(make_way.begin(), make_way.end(), std::make_pair(d, e)) == make_way.end())
+          make_way.emplace_back(d, e), changed = true;
+        if (std::find(first.begin(), first.end(), d) == first.end()) first.insert(first.begin(), d), changed = true;
+      }
+      if (attempt >= options.max_attempts || !changed) throw std::runtime_error(stuck.message);
     }
   }
 }

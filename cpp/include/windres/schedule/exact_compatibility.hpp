@@ -81,6 +81,10 @@ struct FlightShape {
   IntervalTrack track(const DroneProfile& profile, double interval) const;
 };
 
+// One pair's refined delay (drone j after drone i, in grid steps) from its grid delay.
+std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const IntervalTrack& tj,
+                               std::int64_t grid_delay, double step, Compatibility mode);
+
 // `reuse`: an earlier refinement of the same drones with the same modes and interval; pairs whose
 // drones have not changed since (`changed`) and whose grid delay is the same keep its value.
 struct EarlierRefinement {

@@ -25,7 +25,7 @@ struct Leg {
 struct SequentialOptions {
   PathSearchOptions path;
   int max_parks_per_drone = 2;
-  int max_attempts = 8;  // constructions, each flying the drones stuck in the one before first
+  int max_attempts = 12;  // constructions, each flying the drones stuck in the one before first
 };
 
 struct SequentialLegs {
