@@ -61,8 +61,9 @@ def test_tiny_experiment_has_every_method_and_plans_fly_safely(tiny):
             assert math.isnan(r["plan_makespan"]) and r["collisions"] >= 0
     full = [r for r in tiny if r["method"] == "wr" and not r["plan_error"]]
     assert full and all(r["collisions"] == 0 and r["success"] for r in full)
-    assert all(r["wind_time"] == 0 for r in full)  # full compatibility: no drone sits in another's wind buffer
-    assert all(r["max_deviation"] < 0.05 for r in full)  # and none is pushed off its nominal trajectory
+    strict = [r for r in full if r["relaxed_pairs"] == 0]  # auto mode: full compatibility for every pair
+    assert strict and all(r["wind_time"] == 0 for r in strict)  # no drone sits in another's wind buffer
+    assert all(r["max_deviation"] < 0.05 for r in strict)  # and none is pushed off its nominal trajectory
 
 
 def test_full_mode_plans_have_no_collisions_in_the_simulator():
@@ -76,6 +77,24 @@ def test_parallel_workers_give_the_same_rows(tiny):
     rows = run_experiment(1, drones=[4], trials=2, seed=0, workers=2, progress=False)
     strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMING} for r in rs]  # noqa: E731
     assert repr(strip(rows)) == repr(strip(tiny))
+
+
+def test_ray_tasks_give_the_same_rows(tiny):
+    import ray
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        rows = run_experiment(1, drones=[4], trials=2, seed=0, progress=False, use_ray=True)
+    finally:
+        ray.shutdown()
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMING} for r in rs]  # noqa: E731
+    assert repr(strip(rows)) == repr(strip(tiny))
+
+
+def test_dense_scenarios_that_needed_more_than_start_times_now_plan():
+    # Experiment 1 at 20 drones: the straight-line planner refused some of these in full mode.
+    rows = run_experiment(1, drones=[20], trials=2, seed=0, workers=1, methods="wr", progress=False)
+    assert all(not r["plan_error"] for r in rows), [r["plan_error"] for r in rows]
+    assert all(r["collisions"] == 0 and r["reached"] for r in rows)
 
 
 def test_failed_plan_is_recorded_not_raised(monkeypatch):

@@ -30,6 +30,8 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder (created; must be empty)")
     p.add_argument("--force", action="store_true", help="write into an existing non-empty folder (overwrites our files)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--ray", action="store_true",
+                   help="run the scenarios as Ray tasks (ray.init(); RAY_ADDRESS selects a cluster; needs windres[ray])")
     p.set_defaults(run=run)
 
 
@@ -79,7 +81,7 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     rows = run_experiment(experiment, drones, trials, seed, workers, methods, progress=not args.no_progress,
-                          poses=args.poses)
+                          poses=args.poses, use_ray=args.ray)
     wall = time.perf_counter() - t0
     summary = summarize(rows)
     write_results(out / "results.csv", rows)
@@ -93,7 +95,7 @@ def run(args) -> int:
         print(f"windres experiment: no figure ({exc})")
     trials_used = trials if trials is not None else exp.default_trials
     print(f"Experiment {experiment}: {exp.name}; n = {', '.join(map(str, drones))}; {trials_used} trials; seed {seed}; poses {args.poses}; "
-          f"wind on; {len(rows)} runs in {wall:.0f} s ({workers} workers)")
+          f"wind on; {len(rows)} runs in {wall:.0f} s ({'Ray' if args.ray else f'{workers} workers'})")
     print(format_table(summary))
     print("makespan (common): mean ± std (s) over the scenarios every method completed (count); own mean: over the "
           "runs the method completed; success: reached every goal without a collision; max dev: largest "

@@ -1,7 +1,9 @@
 """The methods compared in the paper's experiments (Sec. VIII) and one run of a method on a
-scenario: the four windres variants (EWF: entering wind fields, mode partial; GW: goal swapping,
-Algorithm 2), planned with the identity as the initial formation plan and flown by the simulator's
-plan follower, and the reactive baselines IM, BVC and APF flown by the simulator. Wind is on."""
+scenario: the four windres variants (EWF: entering wind fields, mode partial; EWF off: mode auto,
+full compatibility for every pair whose poses allow it; GW: goal swapping, Algorithm 2), planned
+with the identity as the initial formation plan (with detours where start times cannot help) and
+flown by the simulator's plan follower, and the reactive baselines IM, BVC and APF flown by the
+simulator. Wind is on."""
 from __future__ import annotations
 
 import math
@@ -18,7 +20,7 @@ class Method:
     key: str
     label: str
     controller: str  # "plan" for windres, else the baseline controller
-    mode: str | None = None  # windres: "full" (EWF off) or "partial" (EWF on)
+    mode: str | None = None  # windres: "auto" (EWF off: full where the poses allow) or "partial" (EWF on)
     method: str | None = None  # windres: "schedule" (GW off) or "swap" (GW on)
     predict: bool = False  # windres partial mode: reserve predicted deviated trajectories (Sec. VI)
 
@@ -30,8 +32,8 @@ class Method:
 METHODS = {
     m.key: m
     for m in (
-        Method("wr", "windres (EWF off, GW off)", "plan", "full", "schedule"),
-        Method("wr-gw", "windres (EWF off, GW on)", "plan", "full", "swap"),
+        Method("wr", "windres (EWF off, GW off)", "plan", "auto", "schedule"),
+        Method("wr-gw", "windres (EWF off, GW on)", "plan", "auto", "swap"),
         Method("wr-ewf", "windres (EWF on, GW off)", "plan", "partial", "schedule"),
         Method("wr-ewf-gw", "windres (EWF on, GW on)", "plan", "partial", "swap"),
         Method("im", "IM (intersection management)", "im"),
@@ -50,8 +52,12 @@ RUN_FIELDS = (
     "experiment", "poses", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
     "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
     "wind_time", "plan_min_separation", "max_deviation", "plan_seconds", "sim_seconds", "swaps_kept", "predicted_drones",
-    "success",
+    "relaxed_pairs", "detoured_drones", "success",
 )
+
+
+# What a planner's refusal says (anything else is a bug and propagates).
+PLANNING_FAILURES = ("no valid ordering", "no room for the detours", "full compatibility is impossible")
 
 
 def min_pair_distance(positions: np.ndarray) -> float:
@@ -91,7 +97,7 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
         "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
         "wind_time": math.nan, "plan_min_separation": math.nan, "max_deviation": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan, "predicted_drones": math.nan,
-        "success": False,
+        "relaxed_pairs": math.nan, "detoured_drones": math.nan, "success": False,
     }
     if m.planned:
         problem = windres.Problem(scenario.starts, scenario.goals, arena=scenario.arena)
@@ -106,7 +112,7 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
             plan = windres.plan(problem, method=m.method, mode=m.mode, assign="identity", seed=scenario.seed,
                                 threads=threads, **extra)
         except RuntimeError as exc:
-            if "no valid ordering" not in str(exc):
+            if not any(why in str(exc) for why in PLANNING_FAILURES):
                 raise
             row["plan_seconds"] = time.perf_counter() - t0
             row["plan_error"] = str(exc).splitlines()[0][:200]
@@ -114,6 +120,8 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         row["plan_seconds"] = time.perf_counter() - t0
         row["plan_makespan"] = float(plan.makespan)
         row["swaps_kept"] = plan.extra.get("planner", {}).get("swaps_kept", math.nan)
+        row["relaxed_pairs"] = len(plan.relaxed)
+        row["detoured_drones"] = len(plan.extra["planner"]["detoured_drones"])
         if m.predict:  # drones reserved along predicted deviated trajectories
             row["predicted_drones"] = len(plan.extra.get("prediction", {}).get("deviated_drones", []))
         t0 = time.perf_counter()

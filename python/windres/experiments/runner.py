@@ -1,8 +1,10 @@
 """Run an experiment: every (n, trial) scenario with every method, in parallel worker processes
-(spawned, so each has its own copy of the C++ module), deterministic per seed: the rows depend
-only on the options, never on the number of workers or the order in which scenarios finish."""
+(spawned, so each has its own copy of the C++ module) or as Ray tasks (use_ray; RAY_ADDRESS picks
+a cluster), deterministic per seed: the rows depend only on the options, never on the number of
+workers, where they ran or the order in which scenarios finish."""
 from __future__ import annotations
 
+import os
 import sys
 
 from windres.errors import InputError
@@ -40,7 +42,7 @@ def experiment_jobs(experiment: int, drones, trials: int, seed: int, methods, po
 
 
 def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, seed: int = 0, workers: int = 2,
-                   methods=None, progress: bool = True, poses: str = "spaced") -> list[dict]:
+                   methods=None, progress: bool = True, poses: str = "spaced", use_ray: bool = False) -> list[dict]:
     """Rows (one per run, see methods.RUN_FIELDS) sorted by (n, trial, method order).
     poses: 'spaced' (poses 0.35 m apart) or 'clear' (and out of each other's hover wind)."""
     exp = setup(experiment)
@@ -60,7 +62,11 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
                file=sys.stderr, dynamic_ncols=True)
     results: dict[int, list[dict]] = {}
     try:
-        if workers == 1 or len(jobs) == 1:
+        if use_ray:
+            for i, rows in _on_ray(jobs):
+                results[i] = rows
+                bar.update(1)
+        elif workers == 1 or len(jobs) == 1:
             for i, job in enumerate(jobs):
                 results[i] = run_scenario(job)
                 bar.update(1)
@@ -82,3 +88,25 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
         bar.close()
     return [row for i in range(len(jobs)) for row in results[i]]
 
+
+
+def _single_threaded_scenario(job) -> list[dict]:
+    from windres.sim import set_default_threads
+
+    set_default_threads(1)  # tasks run side by side, as the local workers do
+    return run_scenario(job)
+
+
+def _on_ray(jobs):
+    """(job index, rows) as Ray tasks finish."""
+    try:
+        import ray
+    except ImportError:
+        raise InputError("--ray needs Ray, which is not installed: pip install 'windres[ray]'") from None
+    if not ray.is_initialized():
+        ray.init(address=os.environ.get("RAY_ADDRESS") or None, ignore_reinit_error=True, log_to_driver=False)
+    task = ray.remote(_single_threaded_scenario)
+    pending = {task.remote(job): i for i, job in enumerate(jobs)}
+    while pending:
+        done, _ = ray.wait(list(pending), num_returns=1)
+        yield pending.pop(done[0]), ray.get(done[0])
