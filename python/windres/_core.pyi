@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__ = ['BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PolynomialTrajectory', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SimConfig', 'SimDrone', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WindReadings', 'compute_footprint', 'fit_wind_shape', 'optimize_by_goal_swapping', 'schedule_from_order', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+__all__ = ['BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'compute_footprint', 'find_path', 'fit_wind_shape', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
 class BufferKind:
     """
     Members:
@@ -307,7 +307,11 @@ class Formation:
         ...
     def brute_force_delay(self, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex, mode: Compatibility) -> int | None:
         ...
-    def delays(self, mode: Compatibility, exact_interval: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> DelayMatrix:
+    def chain(self, first: typing.SupportsInt | typing.SupportsIndex, next: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def check_interval(self, exact_interval: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        ...
+    def delays(self, modes: PairModes, exact_interval: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> DelayMatrix:
         ...
     def footprint(self, i: typing.SupportsInt | typing.SupportsIndex) -> Footprint:
         ...
@@ -317,9 +321,11 @@ class Formation:
         ...
     def sampled(self, i: typing.SupportsInt | typing.SupportsIndex) -> bool:
         ...
-    def schedule(self, mode: Compatibility, options: ScheduleOptions) -> Schedule:
+    def schedule(self, modes: PairModes, options: ScheduleOptions) -> Schedule:
         ...
     def set_goal(self, i: typing.SupportsInt | typing.SupportsIndex, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    def set_path(self, i: typing.SupportsInt | typing.SupportsIndex, path: WaypointPath, sample_dt: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     def set_sampled_trajectory(self, i: typing.SupportsInt | typing.SupportsIndex, positions: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], sample_dt: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
@@ -404,6 +410,16 @@ class GridSpec:
         ...
     @property
     def dt(self) -> float:
+        ...
+class Leg:
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    @property
+    def drone(self) -> int:
+        ...
+    @property
+    def waypoints(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
         ...
 class MotionLimits:
     @staticmethod
@@ -491,6 +507,23 @@ class OctreeReservationGrid:
     @property
     def cell_count(self) -> int:
         ...
+class PairModes:
+    """
+    Compatibility per pair: a base mode and the pairs held to partial
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    def __init__(self, base: Compatibility, relaxed: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]] = []) -> None:
+        ...
+    def of(self, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex) -> Compatibility:
+        ...
+    @property
+    def base(self) -> Compatibility:
+        ...
+    @property
+    def relaxed(self) -> list[tuple[int, int]]:
+        ...
 class PolynomialTrajectory:
     """
     Piecewise polynomial (degree <= 7, ascending powers)
@@ -511,6 +544,17 @@ class PolynomialTrajectory:
         ...
     @property
     def pieces(self) -> list[tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 8]"]]]:
+        ...
+class PoseBoundPairs:
+    """
+    Pairs wind-bound at their starts (drones) and goals (goal rows)
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    def __init__(self, base: Compatibility, start_drones: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]], goal_rows: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]) -> None:
+        ...
+    def modes_for(self, assignment: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> PairModes:
         ...
 class ReservationGrid:
     """
@@ -785,6 +829,19 @@ class ScheduleOptions:
     @property
     def seed(self) -> int:
         ...
+class SequentialLegs:
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    @property
+    def detoured_drones(self) -> int:
+        ...
+    @property
+    def legs(self) -> list[Leg]:
+        ...
+    @property
+    def parked_drones(self) -> int:
+        ...
 class SimConfig:
     """
     Simulation settings
@@ -967,6 +1024,25 @@ class SimDrone:
     @wind_growth_per_speed.setter
     def wind_growth_per_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class StaticClearance:
+    """
+    Clearance checks against drones hovering where they are
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    def __init__(self, profile: DroneProfile, interval: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def flight_clash(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
+        ...
+    def hover_clash(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
+        ...
+    @property
+    def hover_reach_xy(self) -> float:
+        ...
+    @property
+    def hover_reach_z(self) -> float:
+        ...
 class StoppingDistanceTable:
     """
     Measured stopping distance s(speed, elevation), paper Fig. 3
@@ -1131,6 +1207,38 @@ class Violation:
     @property
     def wind(self) -> bool:
         ...
+class WaypointPath:
+    """
+    Rest-to-rest straight segments through waypoints, with holds
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    @staticmethod
+    def step_aligned(waypoints: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]], limits: MotionLimits, step: typing.SupportsFloat | typing.SupportsIndex) -> WaypointPath:
+        """
+        The path holding at each inner waypoint until the next multiple of step
+        """
+    def __init__(self, waypoints: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]], limits: MotionLimits, holds: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = []) -> None:
+        ...
+    def aligned_to(self, step: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+        ...
+    def position(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    def to_polynomial(self) -> PolynomialTrajectory:
+        ...
+    @property
+    def duration(self) -> float:
+        ...
+    @property
+    def holds(self) -> list[float]:
+        ...
+    @property
+    def segments(self) -> list[StraightLineMotion]:
+        ...
+    @property
+    def waypoints(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
 class WindReadings:
     """
     Max wind speeds on an (height, radius) grid around a hovering drone, paper Fig. 4
@@ -1151,16 +1259,24 @@ class WindReadings:
         ...
 def compute_footprint(profile: DroneProfile, motion: StraightLineMotion, grid: GridSpec, with_wind: bool = True) -> Footprint:
     ...
+def find_path(clearance: StaticClearance, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], hovers: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], modes: collections.abc.Sequence[Compatibility], low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], lattice: bool = True) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]] | None:
+    """
+    Waypoints from a to b clear of drones hovering at `hovers`, or None
+    """
 def fit_wind_shape(readings: WindReadings, threshold: typing.SupportsFloat | typing.SupportsIndex) -> VerticalSolid:
     """
     Smallest star-shaped cylinder + cone union containing every reading above the threshold
     """
-def optimize_by_goal_swapping(formation: ..., goals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], assignment: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], mode: Compatibility, options: GoalSwapOptions) -> GoalSwapResult:
+def optimize_by_goal_swapping(formation: ..., goals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], assignment: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], bound: PoseBoundPairs, options: GoalSwapOptions) -> GoalSwapResult:
     """
     Algorithm 2: goal swapping with rescheduling; modifies the formation to the best assignment
     """
 def schedule_from_order(delays: DelayMatrix, order: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], independent_pairs: bool = True) -> list[int]:
     ...
+def sequential_legs(clearance: StaticClearance, starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], goals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], modes: PairModes, low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], lattice: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> SequentialLegs:
+    """
+    An order of flights, one drone at a time, each clear of the others where they hover (detours, parking)
+    """
 def sim_drone_from_profile(profile: DroneProfile) -> SimDrone:
     ...
 def sim_run_plan(drone: SimDrone, starts: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], goals: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], start_times: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], trajectories: collections.abc.Sequence[PolynomialTrajectory], config: SimConfig = ..., scripted: collections.abc.Mapping[typing.SupportsInt | typing.SupportsIndex, typing.Annotated[numpy.typing.ArrayLike, numpy.float64]] = {}, scripted_dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> RunResult:
@@ -1178,6 +1294,10 @@ def sim_run_references(drone: SimDrone, references: typing.Annotated[numpy.typin
 def sim_threads_for(threads: typing.SupportsInt | typing.SupportsIndex, drones: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
     threads a simulation of `drones` drones uses when SimConfig.threads = `threads` (0: automatic)
+    """
+def standard_detours(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], limits: MotionLimits) -> list[list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]]:
+    """
+    The standard detours from a to b (waypoint lists), quickest first
     """
 def straight_line_durations(starts: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], goals: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], limits: MotionLimits) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """

@@ -250,6 +250,8 @@ def _reserve_predicted_deviations(formation, plan, schedule, compat, options, pr
         reserved = {}
         for i in sorted(deviated):
             flight = dev.deviated_flight(plan, i, times, predicted)
+            if len(flight) < 2:  # a drone that never leaves: only flights are predicted (docs/planner.md)
+                continue
             formation.set_sampled_trajectory(i, flight, dev.SAMPLE_DT)
             reserved[i] = (dev.SAMPLE_DT, flight)
         schedule = formation.schedule(compat, options)

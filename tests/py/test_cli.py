@@ -46,7 +46,7 @@ def test_validate_reports_an_invalid_plan(tmp_path, run_cli):
 def test_demo_runs(run_cli):
     code, out, err = run_cli("demo")
     assert code == 0, err
-    assert "windres (full)" in out and "valid" in out
+    assert "windres (auto)" in out and "valid" in out
 
 
 @pytest.mark.parametrize(

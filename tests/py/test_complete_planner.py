@@ -195,3 +195,17 @@ def test_cli_reports_detours_and_relaxed_pairs(tmp_path, run_cli):
     assert code == 2 and "allow detours" in err and not (tmp_path / "swap.json").exists()
     code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity")
     assert code == 0 and " detoured" in out and " parked on the way" in out
+
+
+def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path):
+    from windres.crazyflie import poly4d
+    from windres.crazyflie.export import plan_trajectories
+
+    s, g = line_swap()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    trajectories, reports = plan_trajectories(plan)  # refuses any drone over the 4096-byte memory
+    assert all(r.n_pieces_out == r.n_pieces_in for r in reports)  # no refit needed
+    for i, traj in enumerate(trajectories):
+        for t in np.linspace(0.0, plan.durations[i], 25):
+            np.testing.assert_allclose(poly4d.evaluate(traj.pieces, t)[:3],
+                                       plan.positions([plan.start_times[i] + t])[0, i], atol=1e-9)

@@ -84,3 +84,26 @@ def test_shipped_model_plans_the_demo():
     plan = windres.plan(windres.Problem(s, g, arena=arena), assign="identity", mode="partial", predict=True)
     assert plan.extra["prediction"]["deviated_drones"]
     assert windres.validate(plan).valid
+
+
+def test_detoured_plan_reserves_predicted_deviations_too():
+    # Drone 1 stays on drone 0's line, so drone 0 detours; drone 2 crosses above. Drone 0's
+    # predicted sink is reserved along its detour, and the plan validates with it.
+    s = np.array([[1.0, 2.0, 1.5], [2.0, 2.0, 1.5], [2.0, 1.0, 1.8]])
+    g = np.array([[3.0, 2.0, 1.5], [2.0, 2.0, 1.5], [2.0, 3.0, 1.8]])
+    problem = windres.Problem(s, g, arena=(0, 0, 0, 5, 5, 3))
+    plan = windres.plan(problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.1))
+    assert 0 in plan.paths and 0 in plan.reserved
+    assert plan.extra["prediction"]["max_deviation"]["0"] == pytest.approx(0.1)
+    assert windres.validate(plan).valid
+
+
+def test_parked_plan_keeps_its_schedule_when_predictions_allow_none():
+    # A head-on swap parks a drone; rescheduling whole drones cannot keep the parking, so the
+    # nominal schedule stays, and the plan says why.
+    starts = np.array([[1.0, 2.0, 1.5], [3.0, 2.0, 1.5]])
+    problem = windres.Problem(starts, starts[::-1].copy(), arena=(0, 0, 0, 5, 5, 3))
+    plan = windres.plan(problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3))
+    assert plan.extra["planner"]["parked_drones"]
+    assert plan.extra["prediction"]["kept_nominal"].startswith("no schedule honours the predictions")
+    assert not plan.reserved and windres.validate(plan).valid

@@ -122,7 +122,7 @@ void bind_schedule(py::module_& m) {
 
   m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"), py::arg("independent_pairs") = true);
 
-  py::class_<Formation>(m, "Formation", "Straight-line motions and footprints of a formation plan")
+  py::class_<Formation>(m, "Formation", "The flights (straight lines or detours) and footprints of a formation plan")
       .def(py::init<DroneProfile, const Formation::Points&, const Formation::Points&, GridSpec, int>(), py::arg("profile"),
            py::arg("starts"), py::arg("goals"), py::arg("grid"), py::arg("threads") = 0,
            py::call_guard<py::gil_scoped_release>())

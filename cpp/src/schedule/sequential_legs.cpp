@@ -101,14 +101,19 @@ class Construction {
     return std::all_of(it->second.begin(), it->second.end(), [&](int d) { return done_[d]; });
   }
 
+  // Drone d flies to a parking spot, which stays held for the others from now on.
+  void park(int d, std::vector<Eigen::Vector3d> path) {
+    ++parks_[d];
+    ghosts_.emplace_back(d, path.back());
+    fly(d, std::move(path), false);
+  }
+
   // The first drone that makes way and has not parked yet parks now, if it can.
   bool park_first() {
     for (int e : parks_first_) {
       if (done_[e] || parks_[e] > 0 || may_take_goal(e)) continue;
       if (auto path = park_path(e)) {
-        ++parks_[e];
-        ghosts_.emplace_back(e, path->back());
-        fly(e, std::move(*path), false);
+        park(e, std::move(*path));
         return true;
       }
     }
@@ -272,9 +277,7 @@ class Construction {
     for (const auto& [neg, d] : by_blocking) {
       if (neg == 0) break;  // parking it frees no goal
       if (auto path = park_path(d)) {
-        ++parks_[d];
-        ghosts_.emplace_back(d, path->back());
-        fly(d, std::move(*path), false);
+        park(d, std::move(*path));
         return true;
       }
     }

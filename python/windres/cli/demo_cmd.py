@@ -12,7 +12,7 @@ def register(sub) -> None:
     p = sub.add_parser("demo", help="plan and validate a built-in transition of 20 Crazyflies",
                        description="20 Crazyflies take off from a pad grid and form a ring, each drone three slots "
                                    "round from its nearest one, in a 5 x 5 x 3 m room.")
-    p.add_argument("-o", "--output", default=None, metavar="plan.json", help="also write the full-mode plan here")
+    p.add_argument("-o", "--output", default=None, metavar="plan.json", help="also write the auto-mode plan here")
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(run=run)
@@ -28,7 +28,7 @@ def run(args) -> int:
     problem = windres.Problem(starts, goals, profile="crazyflie21", arena=arena)
     rows = []
     plans = {}
-    for mode in ("full", "partial"):
+    for mode in ("auto", "partial"):
         t0 = time.perf_counter()
         plan = windres.plan(problem, seed=args.seed, mode=mode, assign="identity")
         elapsed = time.perf_counter() - t0
@@ -39,7 +39,7 @@ def run(args) -> int:
                      "valid" if report.valid else "INVALID", f"{elapsed * 1000:.0f} ms"])
     # What a synchronised straight-line transition (everyone leaves at t = 0) would do, checked with
     # the buffers' exact geometry every 5 ms.
-    sync = plans["full"]
+    sync = plans["auto"]
     sync_plan = windres.TimedPlan(sync.starts, sync.goals, np.zeros(problem.n), sync.pieces, profile=sync.profile,
                                   grid=sync.grid, arena=sync.arena, mode="partial")
     sync_full = windres.validate(sync_plan, "full", sample_dt=0.005)
@@ -47,7 +47,7 @@ def run(args) -> int:
     rows.append(["synchronous start", sync_plan.makespan, sync.extra["planner"]["lower_bound"], 0, len(collisions),
                  len(sync_full.violations) - len(collisions), "valid" if not collisions else "COLLIDES", "-"])
 
-    plan = plans["full"]
+    plan = plans["auto"]
     print(f"windres demo: {problem.n} Crazyflie 2.1, pad grid -> ring (each drone 3 slots round), arena 5 x 5 x 3 m, "
           f"grid {plan.grid['cell']} m / {plan.grid['dt']} s\n")
     per_drone = []
@@ -64,5 +64,5 @@ def run(args) -> int:
     print("the other's wind buffer; lower bound: the slowest drone's straight-line time")
     if out:
         plan.save(out)
-        print(f"\nwrote the full-mode plan to {out}")
+        print(f"\nwrote the auto-mode plan to {out}")
     return 0 if all(windres.validate(p).valid for p in plans.values()) else 1
