@@ -4,6 +4,7 @@
 
 #include "test_support.hpp"
 #include "windres/grid/continuous_validation.hpp"
+#include "windres/schedule/pairwise_delays.hpp"
 #include "windres/schedule/formation.hpp"
 #include "windres/schedule/sequential_legs.hpp"
 
@@ -183,5 +184,36 @@ TEST(SequentialLegs, NoRoomNamesTheDrone) {
     FAIL() << "expected no room";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no room for the detours: drone"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PathFootprint, CoversEveryInstantAndAgreesWithTheBruteForce) {
+  const DroneProfile profile = fixtures::test_profile();
+  const GridSpec grid(0.1, 0.1);
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 20; ++k) {
+    auto p = [&] { return fixtures::random_point(rng, 1.5, 1.5, 0.5, 2.0); };
+    const WaypointPath path = WaypointPath::step_aligned({p(), p(), p()}, profile.limits(), grid.step());
+    ASSERT_TRUE(path.aligned_to(grid.step()));
+    const Footprint fp = compute_footprint_path(profile, path, grid, true);
+    EXPECT_EQ(fp.flight_steps, static_cast<std::int64_t>(std::ceil(path.duration() / grid.step() - 1e-9)));
+    // The cell holding the drone's centre at any instant is reserved for that instant's step.
+    for (double t = 0.0; t < path.duration(); t += 0.013) {
+      const PackedCell c = pack(grid.key_of(path.position(t)));
+      const std::int64_t step = static_cast<std::int64_t>(std::floor(t / grid.step()));
+      const bool covered = std::any_of(fp.safety.begin(), fp.safety.end(), [&](const StepRun& r) {
+        return r.cell == c && (r.first == StepRun::kBeforeStart || r.first <= step) &&
+               (r.last == StepRun::kAfterArrival || r.last >= step);
+      });
+      ASSERT_TRUE(covered) << "path " << k << " t = " << t;
+    }
+    // Against a straight flight, the delays from the inverted index equal the paper's brute force.
+    const Footprint line = compute_footprint(profile, StraightLineMotion(p(), p(), profile.limits()), grid, true);
+    const DelayMatrix d = pairwise_delays({fp, line}, Compatibility::Full);
+    for (auto [i, j] : {std::pair{0, 1}, std::pair{1, 0}}) {
+      const auto reference = brute_force_delay(i == 0 ? fp : line, j == 0 ? fp : line, grid, Compatibility::Full);
+      ASSERT_EQ(d.exists(i, j), reference.has_value()) << "path " << k;
+      if (reference) EXPECT_EQ(d.at(i, j), *reference) << "path " << k;
+    }
   }
 }
