@@ -55,7 +55,8 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
     exact = windres.validate(plan, sample_dt=sample_dt) if sample_dt else None
     return {"n": len(starts), "planned": True, "valid": bool(exact.valid) if exact else None, "seconds": seconds,
             "makespan": plan.makespan, "bound": info["lower_bound"], "ratio": plan.makespan / info["lower_bound"],
-            "detoured": len(info["detoured_drones"]), "parked": len(info["parked_drones"]), "relaxed": len(plan.relaxed)}
+            "detoured": len(info["detoured_drones"]), "parked": len(info["parked_drones"]), "relaxed": len(plan.relaxed),
+            "assignment_used": info.get("assignment_used")}
 
 
 def random_job(args) -> dict:
@@ -66,7 +67,20 @@ def random_job(args) -> dict:
                              assign="hungarian" if roles == "interchangeable" else "identity")
     else:
         out = plan_and_check(s, g, ROOM, mode=mode, assign=ROLES[roles])
+    if out["planned"] and roles == "interchangeable":
+        _against_bottleneck_bound(out, s, g)
     return {"seed": seed, "roles": roles, "mode": mode, **out}
+
+
+def _against_bottleneck_bound(out: dict, starts, goals) -> None:
+    """Interchangeable drones: the ratio is to the bottleneck bound, whichever assignment was flown."""
+    import windres
+    from windres.assignment import bottleneck_assignment, flight_times
+
+    limits = windres.load_profile("crazyflie21").limits
+    best = bottleneck_assignment(starts, goals, limits)
+    out["bound"] = float(flight_times(starts, goals, np.arange(len(starts)), best, limits).max())
+    out["ratio"] = out["makespan"] / out["bound"]
 
 
 def large_job(args) -> dict:
@@ -77,14 +91,8 @@ def large_job(args) -> dict:
     low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
     s, g = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
     out = plan_and_check(s, g, None, sample_dt=0.005, mode=mode, assign=assign)
-    if out["planned"]:  # against the bottleneck bound, whatever the assignment
-        import windres
-        from windres.assignment import bottleneck_assignment, flight_times
-
-        limits = windres.load_profile("crazyflie21").limits
-        best = bottleneck_assignment(s, g, limits)
-        out["bound"] = float(flight_times(s, g, np.arange(100), best, limits).max())
-        out["ratio"] = out["makespan"] / out["bound"]
+    if out["planned"]:
+        _against_bottleneck_bound(out, s, g)
     return {"seed": seed, "assign": assign, "mode": mode, **out}
 
 

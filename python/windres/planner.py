@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -84,28 +85,10 @@ def plan(
     options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
     t0 = time.perf_counter()
-    formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
-    t1 = time.perf_counter()
-    swaps = detoured = None
-    try:
-        if method == "swap":
-            swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], bound,
-                                                    _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
-            schedule = swaps.schedule
-            goal_index = np.asarray(swaps.assignment, dtype=int)
-        else:
-            schedule = formation.schedule(bound.modes_for([int(g) for g in goal_index]), options)
-    except RuntimeError as exc:
-        if not str(exc).startswith("no valid ordering"):
-            raise
-        if not detours:
-            raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
-        if exact_interval <= 0:
-            raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
-                               "detour can still look blocked") from None
-        detoured = plan_detoured(problem, problem.goals[goal_index], grid, bound.modes_for([int(g) for g in goal_index]),
-                                 options, float(exact_interval), threads)
-        schedule = detoured.schedule
+    attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
+                                exact_interval, threads, assign)
+    formation, schedule, goal_index, swaps, detoured = (attempt.formation, attempt.schedule, attempt.goal_index,
+                                                        attempt.swaps, attempt.detoured)
     t2 = time.perf_counter()
 
     goals = problem.goals[goal_index]
@@ -127,8 +110,8 @@ def plan(
         "independent_pairs": independent_pairs,
         "detoured_drones": [] if detoured is None else detoured.detoured,
         "parked_drones": [] if detoured is None else detoured.parked,
-        "seconds_footprints": t1 - t0,
-        "seconds_delays_and_search": t2 - t1,
+        "assignment_used": attempt.assign,
+        "seconds_planning": t2 - t0,
         "seconds_prediction": t3 - t2,
     }
     if swaps is not None:
@@ -136,6 +119,66 @@ def plan(
             swaps_tried=swaps.swaps_tried, swaps_kept=swaps.swaps_kept, makespan_before_swaps=swaps.initial_makespan
         )
     return result
+
+
+@dataclass
+class _Attempt:
+    """One assignment planned: straight flights with start times, or detours where those fail."""
+
+    formation: object
+    schedule: object
+    goal_index: np.ndarray
+    assign: str
+    swaps: object = None
+    detoured: object = None
+
+
+def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval,
+                      threads, assign) -> _Attempt:
+    """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
+    also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
+    where straight flights block each other, the assignment of least distances often needs fewer
+    detours, and may plan where the other finds no room)."""
+    attempts, errors = [], []
+    candidates = [(assign, goal_index)]
+    for name, index in candidates:
+        try:
+            attempts.append(_attempt(problem, index, grid, bound, options, method, swap_k_max, seed, detours,
+                                     exact_interval, threads, name))
+        except RuntimeError as exc:
+            if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
+                raise
+            errors.append(exc)
+        if name == "bottleneck" and (not attempts or attempts[-1].detoured is not None):
+            other = assign_goals(problem.starts, problem.goals, "hungarian")
+            if not np.array_equal(other, index):
+                candidates.append(("hungarian", other))
+    if not attempts:
+        raise errors[0]
+    return min(attempts, key=lambda a: a.schedule.makespan)
+
+
+def _attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval, threads,
+             assign) -> _Attempt:
+    formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
+    try:
+        if method == "swap":
+            swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], bound,
+                                                    _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
+            return _Attempt(formation, swaps.schedule, np.asarray(swaps.assignment, dtype=int), assign, swaps=swaps)
+        return _Attempt(formation, formation.schedule(bound.modes_for([int(g) for g in goal_index]), options),
+                        goal_index, assign)
+    except RuntimeError as exc:
+        if not str(exc).startswith("no valid ordering"):
+            raise
+        if not detours:
+            raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
+        if exact_interval <= 0:
+            raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
+                               "detour can still look blocked") from None
+    detoured = plan_detoured(problem, problem.goals[goal_index], grid, bound.modes_for([int(g) for g in goal_index]),
+                             options, float(exact_interval), threads)
+    return _Attempt(formation, detoured.schedule, goal_index, assign, detoured=detoured)
 
 
 def _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict) -> None:

@@ -112,7 +112,8 @@ def test_head_on_swap_without_detours_is_refused_naming_the_pair():
 def test_full_mode_is_never_faster_than_partial():
     s, g, arena = demo_scenario()
     p = windres.Problem(s, g, arena=arena)
-    assert windres.plan(p, mode="full").makespan >= windres.plan(p, mode="partial").makespan - 1e-9
+    # For one assignment (the demo's roles) full compatibility only adds constraints.
+    assert windres.plan(p, mode="full", assign="identity").makespan >= windres.plan(p, mode="partial", assign="identity").makespan - 1e-9
 
 
 def test_save_load_round_trip(tmp_path):

@@ -175,7 +175,7 @@ class Construction {
       if (cost < best_cost) best = d, best_cost = cost, best_path = std::move(*path);
     }
     for (int d : best < 0 && opt_.path.lattice_search ? candidates() : std::vector<int>{}) {
-      if (!may_take_goal(d)) continue;
+      if (!may_take_goal(d) || !worth_a_lattice_search(d)) continue;
       const std::vector<Hover> h = others(d);
       if (!goal_free(d, h)) continue;
       if (auto path = find_path(c_, pos_[d], goals_[d], h, room_, opt_.path)) {
@@ -183,10 +183,22 @@ class Construction {
         best_path = std::move(*path);
         break;
       }
+      lattice_failed_at_[d] = out_.legs.size();
     }
     if (best < 0) return false;
     fly(best, std::move(best_path), true);
     return true;
+  }
+
+  // A lattice search that failed can only succeed once some drone near the way has moved.
+  bool worth_a_lattice_search(int d) const {
+    const auto it = lattice_failed_at_.find(d);
+    if (it == lattice_failed_at_.end()) return true;
+    const double near = 2.0 * (c_.reach_xy() + c_.reach_z());
+    for (std::size_t k = it->second; k < out_.legs.size(); ++k)
+      for (const Eigen::Vector3d* p : {&out_.legs[k].waypoints.front(), &out_.legs[k].waypoints.back()})
+        if (distance_to_segment(*p, pos_[d], goals_[d]) < near) return true;
+    return false;
   }
 
   // How many remaining drones' goals drone d's position blocks.
@@ -323,6 +335,7 @@ class Construction {
   };
   std::vector<Flown> flown_;
   std::vector<std::pair<int, Eigen::Vector3d>> ghosts_;
+  std::map<int, std::size_t> lattice_failed_at_;  // drone -> legs flown when its lattice search failed
   std::map<int, std::vector<int>> waits_for_;  // drone -> the drones that must arrive before it takes its goal
   std::vector<int> parks_first_;               // drones making way: they park before they take their goals
   SequentialLegs out_;
