@@ -298,7 +298,7 @@ class Footprint:
         ...
 class Formation:
     """
-    Straight-line motions and footprints of a formation plan
+    The flights (straight lines or detours) and footprints of a formation plan
     """
     @staticmethod
     def _pybind11_conduit_v1_(*args, **kwargs):

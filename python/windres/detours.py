@@ -11,8 +11,9 @@ import numpy as np
 from windres import _core
 from windres.errors import InputError
 
-# The static checks use intervals at least this long: longer intervals sweep larger buffers (still
-# conservative for the refinement's shorter ones) and cost fewer tests.
+# The static checks use intervals about this long, each a whole number of the refinement's: a longer
+# interval's swept buffers contain those of the shorter intervals inside it, so a flight clear here
+# is clear for the refinement too, at fewer tests.
 STATIC_CHECK_INTERVAL = 0.05
 # Paths tried on the critical flights after the construction (each costs one rescheduling).
 SHORTENING_TRIALS = 16
@@ -42,7 +43,13 @@ def room_of(problem) -> tuple[np.ndarray, np.ndarray]:
 
 
 def clearance_of(profile, grid, exact_interval: float):
-    return _core.StaticClearance(profile, max(float(exact_interval), STATIC_CHECK_INTERVAL), grid.dt)
+    """Static checks over intervals that nest the refinement's: the refinement cuts a grid step into
+    `fine` intervals; the static check into the largest divisor of `fine` that keeps its intervals
+    at least STATIC_CHECK_INTERVAL long (at least one per step)."""
+    fine = max(1, int(np.ceil(grid.dt / float(exact_interval) - 1e-9)))
+    most = max(1, int(grid.dt / STATIC_CHECK_INTERVAL + 1e-9))
+    per_step = max(q for q in range(1, fine + 1) if fine % q == 0 and q <= most)
+    return _core.StaticClearance(profile, grid.dt / per_step, grid.dt)
 
 
 def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interval: float, threads: int) -> DetouredFlights:

@@ -1,8 +1,8 @@
 #pragma once
 // Clearance against drones that hover where they are: the checks of the sequential detour
 // construction (sequential_legs.hpp). They use the exact pair check of the delay refinement, over
-// intervals at least as long as its own, so a flight found clear here is clear there too (a longer
-// interval's swept buffers contain the shorter ones').
+// intervals that are whole multiples of its own, so a flight found clear here is clear there too (a
+// longer interval's swept buffers contain those of the shorter intervals inside it).
 #include <Eigen/Core>
 #include <vector>
 
