@@ -1,7 +1,7 @@
 """Deviation dataset: generator (determinism, parallel path, Ray), format, wind-field membership."""
 from __future__ import annotations
 
-import importlib.util
+import sys
 
 import numpy as np
 import pytest
@@ -35,8 +35,8 @@ def test_worker_processes_give_the_same_dataset():
     assert np.array_equal(one.in_wind, two.in_wind)
 
 
-@pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="Ray is installed")
-def test_ray_without_ray_says_how_to_install_it():
+def test_ray_without_ray_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # as if Ray were not installed: `import ray` fails
     with pytest.raises(InputError, match="pip install ray"):
         generate_dataset(small(sequences=1), use_ray=True, progress=False)
 
