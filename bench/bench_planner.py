@@ -111,10 +111,12 @@ def fixed_roles(sizes=(10, 25, 50), seeds=5) -> list[dict]:
             problem = windres.Problem(s, g)
             try:
                 t0 = time.perf_counter()
-                a = windres.plan(problem, assign="identity", mode="partial", seed=seed)
+                # Start times only (the paper's setting): bench_complete_planner.py measures detours.
+                a = windres.plan(problem, assign="identity", mode="partial", seed=seed, detours=False)
                 t1 = time.perf_counter()
-                b = windres.plan(problem, assign="identity", mode="partial", seed=seed, exact_interval=0.0, independent_pairs=False)
-                c = windres.plan(problem, method="swap", assign="identity", mode="partial", seed=seed)
+                b = windres.plan(problem, assign="identity", mode="partial", seed=seed, exact_interval=0.0,
+                                 independent_pairs=False, detours=False)
+                c = windres.plan(problem, method="swap", assign="identity", mode="partial", seed=seed, detours=False)
             except RuntimeError:
                 continue  # drones that block each other in every order
             planned += 1
