@@ -9,7 +9,7 @@ import pytest
 
 import windres
 from windres import _core
-from windres.assignment import bottleneck_assignment, flight_times
+from windres.assignment import assign_goals, bottleneck_assignment, flight_times
 from windres.formations import random_formation
 from conftest import write_csv
 
@@ -162,9 +162,8 @@ def test_bottleneck_assignment_is_the_dense_optimum():
         assert t[np.arange(n), got].max() == pytest.approx(bound)
         assert (t[np.arange(n), got] ** 2).sum() == pytest.approx((t[r, c] ** 2).sum())
         # Vertical flights are slower: the bottleneck never loses to the distance-based Hungarian.
-        hungarian = windres.assign_goals(s, g, "hungarian") if hasattr(windres, "assign_goals") else None
-        if hungarian is not None:
-            assert t[np.arange(n), got].max() <= t[np.arange(n), hungarian].max() + 1e-12
+        hungarian = assign_goals(s, g, "hungarian")
+        assert t[np.arange(n), got].max() <= t[np.arange(n), hungarian].max() + 1e-12
 
 
 def test_flight_times_match_the_motion_model():
