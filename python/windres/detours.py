@@ -31,7 +31,6 @@ class DetouredFlights:
     schedule: object  # the legs' Schedule (lower_bound, evaluations, ...)
     detoured: list
     parked: list
-    legs: int
 
 
 def room_of(problem) -> tuple[np.ndarray, np.ndarray]:
@@ -184,4 +183,4 @@ def _join_legs(problem, legs, legs_of, formation, schedule, grid) -> DetouredFli
             paths[drone] = (np.array(waypoints), np.maximum(np.array(holds), 0.0))
     detoured = sorted(d for d, ks in legs_of.items() if any(len(legs[k].waypoints) > 2 for k in ks))
     parked = sorted(d for d, ks in legs_of.items() if len(ks) > 1)
-    return DetouredFlights(paths, start_steps, schedule, detoured, parked, len(legs))
+    return DetouredFlights(paths, start_steps, schedule, detoured, parked)

@@ -80,7 +80,8 @@ def plan(
     _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict)
     grid = grid_spec(cell, dt)
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or dt, float(dt))
-    bound = _pose_bound_pairs(problem, mode, clearance)
+    at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
+    bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
     options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
@@ -98,7 +99,7 @@ def plan(
         result.start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
     else:
         _apply_detours(result, problem, detoured, grid)
-    result.relaxed = [p.to_json() for p in relaxed_pairs(problem.starts, goals, clearance)] if mode == "auto" else []
+    result.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, goal_index)]
     if predict:
         schedule = _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured)
     t3 = time.perf_counter()
@@ -196,11 +197,11 @@ def _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mo
         raise InputError("predict needs mode='partial': in full mode no drone ever enters another's wind buffer")
 
 
-def _pose_bound_pairs(problem: Problem, mode: str, clearance):
-    """The compatibility of each pair: auto relaxes the wind-bound pairs; full refuses them."""
-    base = compatibility(mode)
+def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, list]:
+    """The pairs auto mode relaxes: wind-bound drone pairs at the starts and goal rows at the goals
+    (none in partial mode, which needs no relaxing; full mode refuses them)."""
     if mode == "partial":
-        return _core.PoseBoundPairs(base, [], [])
+        return [], []
     at_start = wind_bound_pairs(problem.starts, clearance)
     at_goal = wind_bound_pairs(problem.goals, clearance)
     if mode == "full" and (at_start or at_goal):
@@ -213,7 +214,7 @@ def _pose_bound_pairs(problem: Problem, mode: str, clearance):
             + (f" and {count - 1} more pairs hover so" if count > 1 else "")
             + "; use --mode auto (mode='auto') to hold only such pairs to partial compatibility"
         )
-    return _core.PoseBoundPairs(base, at_start, at_goal)
+    return at_start, at_goal
 
 
 def _xyz(p) -> str:

@@ -31,9 +31,9 @@ class RelaxedPair:
         return {"drones": list(self.drones), "reason": self.reason}
 
 
-def wind_bound_pairs(points: np.ndarray, clearance) -> list[RelaxedPair]:
-    """Pairs of poses that clash under full compatibility (their safety buffers are apart, as
-    Problem checks, so the clash is a drone inside the other's wind buffer)."""
+def wind_bound_pairs(points: np.ndarray, clearance) -> list[tuple[int, int]]:
+    """Pairs of poses (lower, upper) that clash under full compatibility (their safety buffers are
+    apart, as Problem checks, so the clash is the lower one inside the upper one's wind buffer)."""
     from scipy.spatial import cKDTree
 
     radius = float(np.hypot(clearance.hover_reach_xy, clearance.hover_reach_z))
@@ -45,12 +45,16 @@ def wind_bound_pairs(points: np.ndarray, clearance) -> list[RelaxedPair]:
     return out
 
 
-def relaxed_pairs(starts: np.ndarray, goals: np.ndarray, clearance) -> list[RelaxedPair]:
+def relaxed_pairs(at_start: list, at_goal_rows: list, goal_index: np.ndarray) -> list[RelaxedPair]:
     """Every pair that poses alone keep from full compatibility, with the pose that does (the start
-    when both do)."""
+    when both do): `at_start` are wind-bound drone pairs, `at_goal_rows` wind-bound goal rows, and
+    drone i flies to goal row goal_index[i]."""
+    drone_at = {int(row): i for i, row in enumerate(goal_index)}
     found: dict[tuple[int, int], RelaxedPair] = {}
-    for where, points in (("start", starts), ("goal", goals)):
-        for lower, upper in wind_bound_pairs(points, clearance):
-            pair = RelaxedPair(lower, upper, where)
+    for lower, upper in at_start:
+        found.setdefault(RelaxedPair(lower, upper, "start").drones, RelaxedPair(lower, upper, "start"))
+    for lower, upper in at_goal_rows:
+        if lower in drone_at and upper in drone_at:
+            pair = RelaxedPair(drone_at[lower], drone_at[upper], "goal")
             found.setdefault(pair.drones, pair)
     return [found[k] for k in sorted(found)]

@@ -56,9 +56,9 @@ def formation_of(plan: TimedPlan, profile=None, exact_interval: float | None = N
     grid = grid_spec(float(plan.grid["cell"]), float(plan.grid["dt"]))
     formation = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
     interval = float(plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval)
-    sample_dt = formation.check_interval(interval) if interval > 0 else grid.dt / 5
+    path_sample_dt = formation.check_interval(interval) if interval > 0 else grid.dt / 5
     for i in plan.paths:
-        formation.set_path(int(i), path_of(plan, i, profile), sample_dt)
+        formation.set_path(int(i), path_of(plan, i, profile), path_sample_dt)
     for i, (sample_dt, positions) in plan.reserved.items():
         formation.set_sampled_trajectory(int(i), np.asarray(positions, float), float(sample_dt))
     return formation

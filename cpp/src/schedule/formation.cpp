@@ -63,7 +63,6 @@ void Formation::set_path(int i, const WaypointPath& path, double sample_dt) {
     paths_[i] = path;
   } else {
     set_sampled_trajectory(i, path.samples(sample_dt), sample_dt);
-    paths_[i].reset();
   }
   path_duration_[i] = path.duration();
 }

@@ -22,7 +22,7 @@ class Construction {
   Construction(const StaticClearance& c, const std::vector<Eigen::Vector3d>& starts, const std::vector<Eigen::Vector3d>& goals,
                const PairModes& modes, const Box& room, const SequentialOptions& opt)
       : c_(c), starts_(starts), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
-        parks_(starts.size(), 0), detoured_(starts.size(), false) {}
+        parks_(starts.size(), 0) {}
 
   // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck
   // ones); `make_way`: (drone, drone in its way): the second parks before it takes its goal, and
@@ -37,7 +37,9 @@ class Construction {
       if (park_first() || move_first(first) || move_straight() || move_detoured() || park_one()) continue;
       throw stuck();
     }
-    out_.detoured_drones = static_cast<int>(std::count(detoured_.begin(), detoured_.end(), true));
+    std::vector<bool> detoured(pos_.size(), false);
+    for (const Leg& leg : out_.legs) detoured[leg.drone] = detoured[leg.drone] || leg.waypoints.size() > 2;
+    out_.detoured_drones = static_cast<int>(std::count(detoured.begin(), detoured.end(), true));
     for (int p : parks_) out_.parked_drones += p > 0;
     return out_;
   }
@@ -45,21 +47,21 @@ class Construction {
  private:
   int remaining() const { return static_cast<int>(std::count(done_.begin(), done_.end(), false)); }
 
-  // Every other drone hovering where it is now, seen by drone d, and every parking spot chosen so
-  // far: the legs' delays hold a parking spot from before its drone arrives until after it has left.
-  std::vector<Hover> others(int d) const {
+  // Every other drone (but `absent`) hovering where it is now, seen by drone d, and every parking
+  // spot chosen so far: the legs' delays hold a parking spot from before its drone arrives until
+  // after it has left.
+  std::vector<Hover> others(int d, int absent = -1) const {
     std::vector<Hover> h;
     h.reserve(pos_.size() + ghosts_.size());
     for (int e = 0; e < static_cast<int>(pos_.size()); ++e)
-      if (e != d) h.push_back(Hover{pos_[e], modes_.of(d, e)});
+      if (e != d && e != absent) h.push_back(Hover{pos_[e], modes_.of(d, e)});
     for (const auto& [e, q] : ghosts_)
-      if (e != d) h.push_back(Hover{q, modes_.of(d, e)});
+      if (e != d && e != absent) h.push_back(Hover{q, modes_.of(d, e)});
     return h;
   }
   bool goal_free(int d, const std::vector<Hover>& hovers) const { return c_.pose_clear(goals_[d], hovers); }
 
   void fly(int d, std::vector<Eigen::Vector3d> waypoints, bool to_goal) {
-    if (waypoints.size() > 2) detoured_[d] = true;
     for (std::size_t k = 0; k + 1 < waypoints.size(); ++k)
       flown_.push_back(Flown{d, StraightLineMotion(waypoints[k], waypoints[k + 1], c_.profile().limits())});
     pos_[d] = waypoints.back();
@@ -67,7 +69,7 @@ class Construction {
     out_.legs.push_back(Leg{d, std::move(waypoints)});
   }
 
-  // Drones still to fly, those whose start blocks the most other flights first.
+  // Drones not on their goals yet, in index order.
   std::vector<int> candidates() const {
     std::vector<int> ds;
     for (int d = 0; d < static_cast<int>(pos_.size()); ++d)
@@ -92,7 +94,6 @@ class Construction {
   }
 
   Stuck stuck() const { return Stuck{candidates(), stuck_message(), blocker()}; }
-
 
   // May drone e fly to its goal now (it is not making way for a drone still on its way)?
   bool may_take_goal(int e) const {
@@ -217,15 +218,14 @@ class Construction {
     std::vector<Hover> avoid = h;
     for (int e : candidates())
       if (e != d) avoid.push_back(Hover{goals_[e], modes_.of(d, e)});
-    std::vector<std::pair<double, Eigen::Vector3d>> spots;
+    std::vector<std::pair<double, Eigen::Vector3d>> spots;  // (flight time there, spot)
+    auto add = [&](const Eigen::Vector3d& offset) {
+      spots.emplace_back(path_duration({pos_[d], pos_[d] + offset}, c_.profile().limits()), pos_[d] + offset);
+    };
     for (double r : {0.35, 0.5, 0.7, 1.0, 1.4, 2.0})
       for (int k = 0; k < 12; ++k)
-        for (double dz : {0.0, 0.4, -0.4, 0.9, -0.9}) {
-          const double a = k * M_PI / 6.0;
-          const Eigen::Vector3d q = pos_[d] + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), dz);
-          spots.emplace_back(path_duration({pos_[d], q}, c_.profile().limits()), q);
-        }
-    for (double dz : {0.9, -0.9, 1.3, -1.3}) spots.emplace_back(path_duration({pos_[d], pos_[d] + Eigen::Vector3d(0, 0, dz)}, c_.profile().limits()), pos_[d] + Eigen::Vector3d(0, 0, dz));
+        for (double dz : {0.0, 0.4, -0.4, 0.9, -0.9}) add(Eigen::Vector3d(r * std::cos(k * M_PI / 6.0), r * std::sin(k * M_PI / 6.0), dz));
+    for (double dz : {0.9, -0.9, 1.3, -1.3}) add(Eigen::Vector3d(0, 0, dz));
     std::sort(spots.begin(), spots.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [t, q] : spots) {
       if (!room_.contains(q) || !c_.pose_clear(q, avoid) || crossed_by_others(d, q)) continue;
@@ -256,12 +256,7 @@ class Construction {
       std::sort(near.begin(), near.end());
       for (std::size_t k = 0; k < near.size() && k < kMakeWayTries; ++k) {
         const int e = near[k].second;
-        std::vector<Hover> without;
-        for (int x = 0; x < static_cast<int>(pos_.size()); ++x)
-          if (x != d && x != e) without.push_back(Hover{pos_[x], modes_.of(d, x)});
-        for (const auto& [x, q] : ghosts_)
-          if (x != d && x != e) without.push_back(Hover{q, modes_.of(d, x)});
-        if (find_path(c_, pos_[d], goals_[d], without, room_, opt_.path)) return std::make_pair(d, e);
+        if (find_path(c_, pos_[d], goals_[d], others(d, e), room_, opt_.path)) return std::make_pair(d, e);
       }
     }
     return std::nullopt;
@@ -328,7 +323,6 @@ class Construction {
   std::vector<Eigen::Vector3d> pos_;
   std::vector<bool> done_;
   std::vector<int> parks_;
-  std::vector<bool> detoured_;
   struct Flown {
     int drone;
     StraightLineMotion segment;
@@ -369,7 +363,7 @@ SequentialLegs sequential_legs(const StaticClearance& clearance, const std::vect
         const auto [d, e] = *stuck.blocked_by;
         if (std::find(make_way.begin(), make_way.end(), std::make_pair(d, e)) == make_way.end())
           make_way.emplace_back(d, e), changed = true;
-        if (std::find(first.begin(), first.end(), d) == first.end()) first.insert(first.begin(), d), changed = true;
+        promote(d);
       }
       if (attempt >= options.max_attempts || !changed) throw std::runtime_error(stuck.message);
     }

@@ -33,18 +33,15 @@ bool StaticClearance::near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
 }
 
 bool StaticClearance::flight_clash(const StraightLineMotion& flight, const Eigen::Vector3d& q, Compatibility mode) const {
-  const Eigen::Vector3d lo = flight.start().cwiseMin(flight.goal()), hi = flight.start().cwiseMax(flight.goal());
-  if (!near(lo, hi, q)) return false;
-  const IntervalTrack track(profile_, flight, check_.interval());
-  const IntervalTrack::Piece parked{q, q, profile_.wind_scale(0.0)};
-  for (long k = -1; k <= track.count(); ++k)
-    if (check_.clash(track.at(k), parked, mode)) return true;
-  return false;
+  return !clear(flight, {Hover{q, mode}});
 }
 
 bool StaticClearance::flight_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Hover>& hovers) const {
-  const StraightLineMotion flight(a, b, profile_.limits());
-  const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  return clear(StraightLineMotion(a, b, profile_.limits()), hovers);
+}
+
+bool StaticClearance::clear(const StraightLineMotion& flight, const std::vector<Hover>& hovers) const {
+  const Eigen::Vector3d lo = flight.start().cwiseMin(flight.goal()), hi = flight.start().cwiseMax(flight.goal());
   std::vector<const Hover*> close;
   for (const Hover& h : hovers)
     if (near(lo, hi, h.at)) close.push_back(&h);

@@ -44,6 +44,7 @@ class StaticClearance {
 
  private:
   bool near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& q) const;
+  bool clear(const StraightLineMotion& flight, const std::vector<Hover>& hovers) const;
   const DroneProfile& profile_;
   ExactPairCheck check_;
   double reach_xy_ = 0.0, reach_z_ = 0.0, hover_reach_xy_ = 0.0, hover_reach_z_ = 0.0;
