@@ -1,5 +1,5 @@
 #pragma once
-// Pairwise minimum delays delta_ij (paper Sec. VII-A, DESIGN.md section 2): with t_i = 0, the least
+// Pairwise minimum delays delta_ij (paper Sec. VII-A; docs/planner.md, stage 4): with t_i = 0, the least
 // delay (in grid steps) such that drone j starting at ANY delay >= delta_ij is compatible with i.
 //
 // Instead of the paper's brute force (raise the delay and re-reserve every tile), the delay follows
