@@ -1,7 +1,6 @@
 """Shared fixtures: small planning problems and a CLI runner that captures one-line errors."""
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -10,9 +9,6 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED_DATA = REPO.parent / "shared" / "data"
-# The installed package cannot know where the checkout is: point it at the real flights next to it.
-os.environ.setdefault("WINDRES_REAL_FLIGHTS", str(SHARED_DATA / "neural-swarm"))
 
 
 @pytest.fixture

@@ -5,7 +5,6 @@ import pytest
 from windres.sim import calibration
 
 DATA = calibration.default_data_dir()
-pytestmark = pytest.mark.skipif(not DATA.is_dir(), reason="neural-swarm data not available")
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ def register(subparsers) -> None:
         "evaluate-predictor",
         help="ADE/FDE of the deviation predictor vs. nominal-line and constant-velocity baselines",
         description="Evaluate a deviation predictor (default: the shipped one) on a held-out simulated set "
-                    "and on the real flights in ../shared/data/neural-swarm.",
+                    "and on real Neural-Swarm flights (default: the trimmed copy shipped with windres).",
     )
     p.add_argument("--model", default=None, help="model file (.pt); default: the shipped model")
     p.add_argument("--observed-only", action="store_true",
@@ -21,7 +21,8 @@ def register(subparsers) -> None:
     p.add_argument("--test-data", default=None, help="held-out simulated dataset (.npz); default: generate one")
     p.add_argument("--sequences", type=int, default=100, help="held-out sequences to generate (default 100)")
     p.add_argument("--seed", type=int, default=1_000_003, help="seed of the generated held-out set (default 1000003)")
-    p.add_argument("--real-data", default=None, help="folder of the real flights (default ../shared/data/neural-swarm)")
+    p.add_argument("--real-data", default=None, help="folder of Neural-Swarm flight logs, cfXX_NN.csv at any depth "
+                   "(default: $WINDRES_REAL_FLIGHTS, else the shipped copy)")
     p.add_argument("--no-real", action="store_true", help="skip the real flights")
     p.add_argument("--json", default=None, help="also write the results to this JSON file")
     p.add_argument("--force", action="store_true", help="overwrite the --json file")

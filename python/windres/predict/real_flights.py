@@ -1,5 +1,5 @@
-"""The real Crazyflie 2.1 swap flights of Neural-Swarm (Shi et al. 2020; ../shared/data/neural-swarm,
-see its README) as a deviation dataset, held out for evaluation.
+"""The real Crazyflie 2.1 swap flights of Neural-Swarm (Shi et al. 2020; shipped trimmed in
+windres/data/neural-swarm, see the README there) as a deviation dataset.
 
 Each flight's drones are interpolated onto a common 0.01 s grid. The intended path is not logged,
 so it is reconstructed: every swap (a horizontal move between hovers on opposite sides of the
@@ -11,30 +11,25 @@ swap (the earliest drone's start), when it fits inside the flight.
 """
 from __future__ import annotations
 
+import os
 import re
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
+from windres.data import neural_swarm_dir
 from windres.errors import InputError
 from windres.predict.dataset import DeviationDataset, WindShapeTable, wind_entries
 
-DEFAULT_ROOT = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "neural-swarm"
+LOG_NAME = re.compile(r"(cf\d+)_(\d+)\.csv(\.gz)?$")  # cf50_03.csv, or trimmed: cf50_03.csv.gz
 
 
 def default_root() -> Path:
-    """$WINDRES_REAL_FLIGHTS, else ../shared/data/neural-swarm next to the source checkout or the
-    current directory."""
-    import os
-
+    """$WINDRES_REAL_FLIGHTS (a folder of Neural-Swarm logs, e.g. a full copy of the data set), else
+    the trimmed flights shipped with the package."""
     env = os.environ.get("WINDRES_REAL_FLIGHTS")
-    if env:
-        return Path(env)
-    for cand in (DEFAULT_ROOT, Path.cwd() / ".." / "shared" / "data" / "neural-swarm"):
-        if cand.resolve().is_dir():
-            return cand.resolve()
-    return DEFAULT_ROOT.resolve()
+    return Path(env) if env else neural_swarm_dir()
 
 
 def _smooth_step(u: np.ndarray) -> np.ndarray:
@@ -59,17 +54,25 @@ def read_log(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def find_flights(root: Path) -> dict[str, list[Path]]:
-    """{flight name: [drone log files]} grouped by folder and the `_NN` suffix."""
+    """{flight name: [drone log files]}: every cfXX_NN.csv (or .csv.gz) under root, at any depth,
+    grouped by folder and the `_NN` suffix; a flight is named "<folder>/<NN>"."""
     root = Path(root)
     if not root.is_dir():
         raise InputError(f"real-flight folder not found: {root}")
-    flights: dict[str, list[Path]] = defaultdict(list)
-    for f in sorted(root.glob("*/cf*_*.csv")):
-        m = re.match(r"(cf\d+)_(\d+)\.csv$", f.name)
-        if m:
-            flights[f"{f.parent.name}/{m.group(2)}"].append(f)
-    if not flights:
+    logs: dict[tuple[str, str, str], Path] = {}
+    for f in sorted(root.rglob("cf*_*.csv*")):
+        m = LOG_NAME.match(f.name)
+        if not m or not f.is_file():
+            continue
+        folder = f.parent.relative_to(root).as_posix()
+        key = (root.name if folder == "." else folder, m.group(2), m.group(1))
+        if key not in logs or not m.group(3):  # a plain .csv wins over its .gz twin
+            logs[key] = f
+    if not logs:
         raise InputError(f"no cfXX_NN.csv flight logs under {root}")
+    flights: dict[str, list[Path]] = defaultdict(list)
+    for (folder, number, _drone), f in sorted(logs.items()):
+        flights[f"{folder}/{number}"].append(f)
     return dict(flights)
 
 
@@ -140,7 +143,7 @@ def intended_path(t: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, list[float]
 
 
 def load_real_flights(root=None, duration: float = 5.0, dt: float = 0.01, profile: str = "crazyflie21") -> DeviationDataset:
-    """All windows of all flights under root (default ../shared/data/neural-swarm)."""
+    """All windows of all flights under root (default: default_root())."""
     root = Path(root) if root is not None else default_root()
     flights = find_flights(root)
     T = int(round(duration / dt)) + 1

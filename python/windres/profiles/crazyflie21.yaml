@@ -61,6 +61,6 @@ wind:
     - [0.295, 0.223, 0.095, 0.023, 0.003, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     source: windres.sim downwash model
 sources: {body: 'Crazyflie 2.1 datasheet: 92 mm motor-to-motor, 29 mm high; 65 mm radius covers the propeller tips', safety: body plus 35 mm horizontal and 45 mm vertical margin for position-estimate error
-    (mocap), limits: conservative swarm-show settings for Crazyswarm goTo/trajectories; not a hardware limit, rotor: mass with markers as flown in the Neural-Swarm data (../shared/data/neural-swarm); 47
+    (mocap), limits: conservative swarm-show settings for Crazyswarm goTo/trajectories; not a hardware limit, rotor: mass with markers as flown in the Neural-Swarm data (windres/data/neural-swarm); 47
     mm props, stopping_distance: 'model: 0.1 s reaction + braking at 2 m/s^2 (+/- 1 m/s^2 with elevation); the paper''s Fig. 3 data are not published', wind: readings from the downwash model calibrated
     on Neural-Swarm flights (a drone 0.29 m below sinks 0.13 m); threshold 1.5 m/s}

@@ -1,5 +1,5 @@
 """Calibration of the downwash model on real Crazyflie 2.1 flights (Neural-Swarm data, Shi et al.
-2020): ../shared/data/neural-swarm/uncompensated_swap_sss. The two upper drones (cf51, cf52) are
+2020), shipped trimmed in windres/data/neural-swarm/uncompensated_swap_sss. The two upper drones (cf51, cf52) are
 replayed as scripted drones from their logs; the lowest (cf50) is simulated: it tracks its
 recorded horizontal path at its hover set-point height, and its simulated sink is compared with
 the measured one (docs/simulator.md)."""
@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from windres.data import neural_swarm_dir
 from windres.errors import InputError
 
 DRONES = ("cf50", "cf51", "cf52")  # lowest, middle, top
@@ -17,12 +18,13 @@ GRID_DT = 0.01
 
 
 def default_data_dir() -> Path:
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        cand = parent.parent / "shared" / "data" / "neural-swarm" / "uncompensated_swap_sss"
-        if cand.is_dir():
-            return cand
-    return Path("../shared/data/neural-swarm/uncompensated_swap_sss")
+    return neural_swarm_dir() / "uncompensated_swap_sss"
+
+
+def log_path(data_dir: Path, drone: str) -> Path:
+    """The drone's log of flight 00: cfXX_00.csv of a full copy, or the shipped cfXX_00.csv.gz."""
+    plain = data_dir / f"{drone}_00.csv"
+    return plain if plain.exists() else plain.with_name(plain.name + ".gz")
 
 
 @dataclass
@@ -37,10 +39,10 @@ def load_flight(data_dir=None) -> Flight:
     data_dir = Path(data_dir) if data_dir is not None else default_data_dir()
     logs = {}
     for cf in DRONES:
-        path = data_dir / f"{cf}_00.csv"
+        path = log_path(data_dir, cf)
         if not path.exists():
-            raise InputError(f"calibration data not found: {path}")
-        d = np.loadtxt(path, delimiter=",", comments="#")
+            raise InputError(f"calibration data not found: {data_dir / cf}_00.csv (or .csv.gz)")
+        d = np.loadtxt(path, delimiter=",", comments="#", usecols=(0, 1, 2, 3))
         logs[cf] = (d[:, 0] * 1e-6, d[:, 1:4])  # time column is in microseconds (README)
     t0 = max(t[0] for t, _ in logs.values())
     t1 = min(t[-1] for t, _ in logs.values())

@@ -13,7 +13,7 @@ from windres.sim.result import SimResult
 CONTROLLERS = ("plan", "im", "bvc", "apf")
 
 # The calibrated constants (spreading rate, push coefficient, rejection time constant) are the
-# C++ defaults of DownwashParams / SimConfig, fitted on ../shared/data/neural-swarm by
+# C++ defaults of DownwashParams / SimConfig, fitted on the Neural-Swarm flights (windres/data) by
 # scripts/calibrate_downwash.py (docs/simulator.md); tests/py/test_sim_calibration.py checks them.
 
 
