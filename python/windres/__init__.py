@@ -1,7 +1,7 @@
 """windres: wind-aware formation transition planning for drone swarms.
 
 Plan a transition between two formations so that no drone collides and the makespan is short,
-while accounting for the downwash each drone blows onto the drones near it (DESIGN.md).
+while accounting for the downwash each drone blows onto the drones near it (docs/architecture.md).
 """
 from windres.errors import InputError
 from windres.planner import plan

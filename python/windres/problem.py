@@ -116,7 +116,7 @@ def _check_spacing(points: np.ndarray, profile, what: str) -> None:
 
 
 class Problem:
-    """Start and goal formations for n drones of one profile (DESIGN.md section 4)."""
+    """Start and goal formations for n drones of one profile (docs/architecture.md section 4)."""
 
     def __init__(self, starts, goals, profile: Any = "crazyflie21", arena: Any = None):
         self.starts = _as_points(starts, "starts")

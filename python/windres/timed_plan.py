@@ -50,7 +50,7 @@ class Piece:
 
 @dataclass
 class TimedPlan:
-    """Assignment + start times + polynomial trajectories (DESIGN.md section 4)."""
+    """Assignment + start times + polynomial trajectories (docs/architecture.md section 4)."""
 
     starts: np.ndarray  # (n, 3)
     goals: np.ndarray  # (n, 3) assigned goals

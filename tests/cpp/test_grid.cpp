@@ -15,7 +15,7 @@ namespace {
 const char* name(K k) { return k == K::Exclusive ? "exclusive" : k == K::NonExclusive ? "non-exclusive" : "wind-record"; }
 }  // namespace
 
-// DESIGN.md section 2: exclusive succeeds iff no other drone holds any reservation of the tile;
+// docs/architecture.md section 2: exclusive succeeds iff no other drone holds any reservation of the tile;
 // non-exclusive iff no other drone holds it exclusively; a wind record never blocks and reports
 // another drone's exclusive tile inside it.
 TEST(Reservation, SemanticsTable) {

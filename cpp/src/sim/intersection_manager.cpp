@@ -75,7 +75,7 @@ void IntersectionManager::command(const WorldState& world, std::vector<Command>&
     lookahead[i] = opt_.lookahead_scale * (std::max(kinematic, drone_.stopping_distance(cruise[i] * dir[i])) + drone_.safety_radius);
   }
   // body(i, j): j's safety cylinder is in i's way; sweep(i, j): j's safety buffer (its cylinder
-  // swept along its velocity over its stopping distance, DESIGN.md section 2, sampled) is.
+  // swept along its velocity over its stopping distance, docs/architecture.md section 2, sampled) is.
   auto sweep_blocks = [&](int i, int j) {
     const double sj = world.velocities[j].norm();
     if (reach[j] <= 0.0 || sj <= 1e-6) return false;

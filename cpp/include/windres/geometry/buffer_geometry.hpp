@@ -1,5 +1,5 @@
 #pragma once
-// Exact geometry of one drone's buffers at one instant (paper Sec. IV, DESIGN.md section 2): the
+// Exact geometry of one drone's buffers at one instant (paper Sec. IV, docs/architecture.md section 2): the
 // safety cylinder or the wind shape swept along the stopping segment p -> p + s(|v|, θ) v/|v|.
 // Two tests: an analytic one for two swept vertical cylinders (safety vs safety), and FCL convex
 // polytopes (circumscribed, so a superset) for anything involving the wind shape's cones.

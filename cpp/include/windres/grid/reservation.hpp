@@ -27,7 +27,7 @@ struct ReservationResult {
 };
 
 // What happens when `kind` is requested by `drone` against an existing reservation `r` that
-// overlaps it in time (the semantics table of DESIGN.md section 2).
+// overlaps it in time (the reservation semantics of docs/architecture.md section 2).
 ReservationStatus clash(ReservationKind requested, std::int32_t drone, const Reservation& r);
 
 class CellReservations {
