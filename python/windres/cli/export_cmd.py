@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from windres.showformats.commands import EXPORT_FORMATS, add_export_options, export_show
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -12,14 +14,16 @@ def register(subparsers) -> None:
                     "(4096 bytes = 31 pieces), plus start_times.yaml (the show time each trajectory starts at).",
     )
     p.add_argument("plan", help="plan JSON")
-    p.add_argument("dir", help="output directory (must be empty or new, unless --force)")
-    p.add_argument("--format", choices=("crazyswarm", "poly4d"), default="crazyswarm",
-                   help="crazyswarm: uav_trajectories CSV (33 columns); poly4d: the bytes uploaded to the drone")
+    p.add_argument("dir", help="output directory (must be empty or new, unless --force); for skyc, the show file")
+    p.add_argument("--format", choices=("crazyswarm", "poly4d") + EXPORT_FORMATS, default="crazyswarm",
+                   help="crazyswarm: uav_trajectories CSV (33 columns); poly4d: the bytes uploaded to the drone; "
+                        "skyc: a Skybrush compiled show file (docs/show-tools.md)")
     p.add_argument("--embed-hold", action="store_true",
                    help="prepend a hover piece lasting each drone's start time (all start at show time 0)")
     p.add_argument("--refit", action="store_true", help="refit drones whose trajectory does not fit the memory")
     p.add_argument("--tolerance", type=float, default=0.01, help="largest refit error accepted, m (default 0.01)")
     p.add_argument("--force", action="store_true", help="write into a directory that already has files")
+    add_export_options(p)
     p.set_defaults(run=run)
 
 
@@ -28,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
     from windres.timed_plan import TimedPlan
 
     plan = TimedPlan.load(args.plan)
+    if args.format in EXPORT_FORMATS:
+        return export_show(plan, args)
     paths, reports = export_plan(plan, args.dir, args.format, force=args.force, embed_hold=args.embed_hold,
                                  allow_refit=args.refit, tolerance=args.tolerance)
     for r in reports:
