@@ -17,7 +17,7 @@ def register(subparsers) -> None:
     p.add_argument("dir", help="output directory (must be empty or new, unless --force); for skyc, the show file")
     p.add_argument("--format", choices=("crazyswarm", "poly4d") + EXPORT_FORMATS, default="crazyswarm",
                    help="crazyswarm: uav_trajectories CSV (33 columns); poly4d: the bytes uploaded to the drone; "
-                        "skyc: a Skybrush compiled show file (docs/show-tools.md)")
+                        "skyc: a Skybrush compiled show file; crazyswarm2: a Crazyswarm2 folder (docs/show-tools.md)")
     p.add_argument("--embed-hold", action="store_true",
                    help="prepend a hover piece lasting each drone's start time (all start at show time 0)")
     p.add_argument("--refit", action="store_true", help="refit drones whose trajectory does not fit the memory")
