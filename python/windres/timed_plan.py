@@ -179,6 +179,7 @@ class TimedPlan:
         drones = obj.get("drones")
         if not isinstance(drones, list) or not drones:
             raise InputError(f"{source}: \"drones\" must be a non-empty list")
+        _check_ids(drones, source)
         starts, goals, times, pieces, goal_index, reserved, paths = [], [], [], [], [], {}, {}
         for i, d in enumerate(drones):
             where = f"{source}: drone {i}"
@@ -208,7 +209,7 @@ class TimedPlan:
                 reserved[i] = (sample_dt, positions)
             if "path" in d:
                 paths[i] = _path_from_json(d["path"], s, g, where)
-        return TimedPlan(
+        plan = TimedPlan(
             starts=np.array(starts),
             goals=np.array(goals),
             start_times=np.array(times),
@@ -225,6 +226,8 @@ class TimedPlan:
             paths=paths,
             relaxed=_relaxed_from_json(obj.get("relaxed_pairs", []), len(drones), source),
         )
+        _check_consistency(plan, source)
+        return plan
 
     @staticmethod
     def load(path) -> "TimedPlan":
@@ -235,6 +238,38 @@ class TimedPlan:
         except json.JSONDecodeError as exc:
             raise InputError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
         return TimedPlan.from_json(obj, str(path))
+
+
+def _check_ids(drones: list, source: str) -> None:
+    """Drone ids (optional; default: the position) are 0..n-1, each once, in order."""
+    seen = {}
+    for pos, d in enumerate(drones):
+        if not isinstance(d, dict):
+            raise InputError(f"{source}: drone at position {pos} is not an object")
+        ident = d.get("id", pos)
+        if isinstance(ident, bool) or not isinstance(ident, int):
+            raise InputError(f"{source}: drone at position {pos} has id {ident!r}; ids must be integers")
+        if ident in seen:
+            raise InputError(f"{source}: drones at positions {seen[ident]} and {pos} both have id {ident}; "
+                             f"ids must be unique")
+        seen[ident] = pos
+    n = len(drones)
+    for ident, pos in seen.items():
+        if not 0 <= ident < n:
+            raise InputError(f"{source}: drone at position {pos} has id {ident}; ids must be 0..{n - 1}")
+        if ident != pos:
+            raise InputError(f"{source}: drone at position {pos} has id {ident}; "
+                             f"list the drones in id order 0..{n - 1}")
+
+
+def _check_consistency(plan: "TimedPlan", source: str) -> None:
+    """Every moving drone has pieces, and they begin at its start and end at its goal."""
+    from windres.plan_checks import endpoint_findings, missing_pieces
+
+    problems = missing_pieces(plan) + endpoint_findings(plan)
+    if problems:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise InputError(f"{source}: {problems[0]}{more}")
 
 
 def _path_from_json(obj, start, goal, where: str):

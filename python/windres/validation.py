@@ -1,4 +1,5 @@
-"""windres.validate: reserve every drone's footprint at its start time and report incompatible pairs."""
+"""windres.validate: can the plan be flown as written (windres.plan_checks), and do its drones keep
+their buffers apart (every drone's footprint reserved at its start time; incompatible pairs reported)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -7,6 +8,7 @@ import numpy as np
 
 from windres import _core
 from windres.errors import InputError
+from windres.plan_checks import Finding, check_plan
 from windres.planner import compatibility, grid_spec
 from windres.profiles import build_profile
 from windres.timed_plan import TimedPlan
@@ -39,10 +41,25 @@ class ValidationReport:
     cells: int = 0
     method: str = "grid"  # "grid": reservation grid; "continuous": exact geometry sampled every sample_dt
     relaxed: list = field(default_factory=list)  # auto mode: pairs held to partial ({"drones", "reason"})
+    feasibility: list[Finding] = field(default_factory=list)  # why the plan cannot be flown as written
+    limits_checked: bool = True  # False: geometry only (limits="off")
+    safety_checked: bool = True  # False: trajectories not finite, buffers could not be tested
 
     @property
-    def first_violation(self) -> Violation | None:
-        return self.violations[0] if self.violations else None
+    def first_violation(self) -> Violation | Finding | None:
+        if self.violations:
+            return self.violations[0]
+        return self.feasibility[0] if self.feasibility else None
+
+    @property
+    def safe(self) -> bool:
+        """No collision and no wind entry beyond what the mode allows (safety only)."""
+        return self.safety_checked and not self.violations
+
+    @property
+    def feasible(self) -> bool:
+        """Flyable as written: consistent, continuous, finite, in the arena, within the checked limits."""
+        return not self.feasibility
 
 
 def _convert(v, kind_of) -> Violation:
@@ -94,8 +111,14 @@ def is_planned_flight_plan(plan: TimedPlan, profile) -> bool:
 
 
 def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | None = None,
-             exact_interval: float | None = None) -> ValidationReport:
-    """Partial or full compatibility of every pair of drones of the plan (default: the plan's mode).
+             exact_interval: float | None = None, limits: bool = True,
+             memory_bytes: int | None = None) -> ValidationReport:
+    """Feasibility of every drone's trajectory and partial or full compatibility of every pair of
+    drones of the plan (default: the plan's mode). Valid means both.
+
+    Feasibility (windres.plan_checks): pieces consistent with starts and goals, continuous, finite,
+    inside the plan's arena, within the profile's speed and acceleration limits (limits=False:
+    geometry only), and with memory_bytes, within that much Crazyflie trajectory memory per drone.
 
     By default the plan is checked on its reservation grid (paper Sec. V), and every clash the grid
     reports is confirmed with exact geometry over intervals of exact_interval seconds (default: the
@@ -106,6 +129,10 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
     mode = mode or plan.mode
     compat = _core.Compatibility.PARTIAL if mode == "auto" else compatibility(mode)
     profile = build_profile(plan.profile, "plan profile")
+    findings = check_plan(plan, profile.limits if limits else None, memory_bytes=memory_bytes)
+    if any(f.check == "finite" for f in findings):  # buffers of a trajectory that is nowhere cannot be placed
+        return ValidationReport(False, mode, feasibility=findings, limits_checked=limits, safety_checked=False,
+                                relaxed=list(plan.relaxed) if mode == "auto" else [], method="none")
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
     if sample_dt is None and is_planned_flight_plan(plan, profile):
         interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
@@ -128,9 +155,12 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
         reservations=int(report.reservations),
         cells=int(report.cells),
         method=method,
+        feasibility=findings,
+        limits_checked=limits,
     )
     if mode == "auto":
         _hold_unrelaxed_entries(out, plan.relaxed)
+    out.valid = out.safe and out.feasible
     return out
 
 
@@ -143,4 +173,3 @@ def _hold_unrelaxed_entries(report: ValidationReport, relaxed: list) -> None:
     report.violations.sort(key=lambda v: v.time)
     report.wind_entries = kept
     report.relaxed = list(relaxed)
-    report.valid = not report.violations

@@ -14,10 +14,16 @@ from windres.timed_plan import Piece, TimedPlan
 
 
 def _plan(tmp_path, n_pieces=2, n=2):
-    c = np.zeros((4, 8))
-    c[2, 0] = 1.0
+    from windres.profiles import profile_dict
+
+    def hover(i):
+        c = np.zeros((4, 8))
+        c[0, 0], c[2, 0] = i, 1.0
+        return c
+
     plan = TimedPlan(np.array([[i, 0, 1.0] for i in range(n)]), np.array([[i, 0, 1.0] for i in range(n)]), np.zeros(n),
-                     [[Piece(0.5, c) for _ in range(n_pieces)] for _ in range(n)])
+                     [[Piece(0.5, hover(i)) for _ in range(n_pieces)] for i in range(n)],
+                     profile=profile_dict("crazyflie21"))
     plan.save(tmp_path / "plan.json")
     return tmp_path / "plan.json"
 

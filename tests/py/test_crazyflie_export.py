@@ -15,18 +15,16 @@ from windres.timed_plan import Piece, TimedPlan
 
 
 def _plan():
-    rng = np.random.default_rng(3)
-    pieces = []
-    for i in range(4):
-        ps = []
-        for k in range(1 + i % 3):
-            c = rng.normal(size=(4, 8)) * 0.3
-            ps.append(Piece(float(rng.uniform(0.2, 1.5)), c))
-        pieces.append(ps)
-    pieces.append([])  # a drone whose start equals its goal
-    starts = np.array([poly4d.evaluate(ps, 0.0)[:3] if ps else [3.0, 3.0, 1.0] for ps in pieces])
-    goals = np.array([poly4d.evaluate(ps, 1e9)[:3] if ps else [3.0, 3.0, 1.0] for ps in pieces])
-    return TimedPlan(starts, goals, np.array([0.0, 0.1234567890123, 2.5, 1e-9, 0.7]), pieces)
+    """Four drones 3 m apart (they never meet, whatever their start times), each flying its own
+    line, and a drone whose start equals its goal; start times chosen to test exact round trips."""
+    import windres
+
+    starts = np.array([[3.0 * i, 0.0, 1.0] for i in range(4)] + [[3.0, 3.0, 1.0]])
+    goals = starts + np.array([[0.3, 0.0, 0.0], [1.0, 0.5, 0.2], [0.0, 2.0, 0.0], [0.5, 0.5, 0.5], [0.0, 0.0, 0.0]])
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    plan.start_times = np.array([0.0, 0.1234567890123, 2.5, 1e-9, 0.7])
+    assert windres.validate(plan).valid and not plan.pieces[4]
+    return plan
 
 
 def test_export_import_round_trip_is_lossless(tmp_path, capsys):
@@ -140,8 +138,12 @@ def test_poly4d_export_is_the_uploaded_bytes(tmp_path):
 
 
 def test_export_refuses_a_plan_too_big_for_the_memory(tmp_path, capsys):
+    from windres.profiles import profile_dict
+
     c = np.zeros((4, 8))
-    plan = TimedPlan(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), [[Piece(0.1, c) for _ in range(40)]])
+    c[2, 0] = 1.0  # 40 pieces of hover at 1 m
+    plan = TimedPlan(np.array([[0.0, 0.0, 1.0]]), np.array([[0.0, 0.0, 1.0]]), np.zeros(1),
+                     [[Piece(0.1, c) for _ in range(40)]], profile=profile_dict("crazyflie21"))
     plan.save(tmp_path / "big.json")
     assert main(["export", str(tmp_path / "big.json"), str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err

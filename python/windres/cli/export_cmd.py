@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from windres.cli.flight_gate import add_limits_option, require_valid
 from windres.showformats.commands import EXPORT_FORMATS, add_export_options, export_show
 
 
@@ -23,6 +24,7 @@ def register(subparsers) -> None:
     p.add_argument("--refit", action="store_true", help="refit drones whose trajectory does not fit the memory")
     p.add_argument("--tolerance", type=float, default=0.01, help="largest refit error accepted, m (default 0.01)")
     p.add_argument("--force", action="store_true", help="write into a directory that already has files")
+    add_limits_option(p)
     add_export_options(p)
     p.set_defaults(run=run)
 
@@ -32,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
     from windres.timed_plan import TimedPlan
 
     plan = TimedPlan.load(args.plan)
+    require_valid(plan, args.plan, "export", args.limits)  # every format: nothing unflyable is written
     if args.format in EXPORT_FORMATS:
         return export_show(plan, args)
     paths, reports = export_plan(plan, args.dir, args.format, force=args.force, embed_hold=args.embed_hold,

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import argparse
 
+from windres.cli.flight_gate import add_limits_option, require_valid
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -22,6 +24,7 @@ def register(subparsers) -> None:
                         "uploaded as a first piece and all drones start at show time 0")
     p.add_argument("--refit", action="store_true", help="refit trajectories that do not fit the trajectory memory")
     p.add_argument("--tolerance", type=float, default=0.01, help="largest refit error accepted, m (default 0.01)")
+    add_limits_option(p)
     g = p.add_argument_group("timing (s)")
     g.add_argument("--takeoff-time", type=float, default=2.0)
     g.add_argument("--goto-time", type=float, default=2.0, help="move from takeoff point to the exact start pose")
@@ -61,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if args.trace and Path(args.trace).exists():
         raise InputError(f"{args.trace} exists; refusing to overwrite it (choose another --trace file)")
     plan = TimedPlan.load(args.plan)
+    require_valid(plan, args.plan, "fly", args.limits)  # before any radio traffic
     swarm = load_swarm(args.swarm)
     limits = SafetyLimits(max_deviation=args.max_deviation, link_timeout=args.link_timeout,
                           min_battery_preflight=args.min_battery, min_battery_flight=args.min_battery_flight,

@@ -26,6 +26,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from windres.cli.flight_gate import note_feasibility
     from windres.crazyflie.importer import import_dir, parse_start_time_option
 
     if import_format(args.dir, args.format) in IMPORT_FORMATS:
@@ -33,5 +34,6 @@ def run(args: argparse.Namespace) -> int:
     times = dict(parse_start_time_option(s) for s in args.start_time)
     plan = import_dir(args.dir, times, profile=args.profile)
     plan.save(args.output, overwrite=args.force)
+    note_feasibility(plan, args.output)
     print(f"imported {plan.n} trajectories, makespan {plan.makespan:.3f} s -> {args.output}")
     return 0
