@@ -328,7 +328,8 @@ def _limit_findings(pieces: _Pieces, worst: _Worst, limits, skip) -> list[Findin
             if i in skip:
                 continue
             t = pieces.begin[j] + worst.tau[q][j]
-            over = (value[j] / limit - 1) * 100
+            with np.errstate(over="ignore"):
+                over = (value[j] / limit - 1) * 100
             out.append(Finding("limits", i, k, float(t), float(value[j]), limit,
                                f"drone {i} piece {k}: {what} {value[j]:.3f} {unit} at t = {t:.2f} s exceeds the "
                                f"profile's {limit:g} {unit} by {over:.0f} % (tolerance {LIMIT_TOLERANCE * 100:g} %)"))

@@ -130,22 +130,17 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
     compat = _core.Compatibility.PARTIAL if mode == "auto" else compatibility(mode)
     profile = build_profile(plan.profile, "plan profile")
     findings = check_plan(plan, profile.limits if limits else None, memory_bytes=memory_bytes)
+    unchecked = ValidationReport(False, mode, feasibility=findings, limits_checked=limits, safety_checked=False,
+                                 relaxed=list(plan.relaxed) if mode == "auto" else [], method="none")
     if any(f.check == "finite" for f in findings):  # buffers of a trajectory that is nowhere cannot be placed
-        return ValidationReport(False, mode, feasibility=findings, limits_checked=limits, safety_checked=False,
-                                relaxed=list(plan.relaxed) if mode == "auto" else [], method="none")
+        return unchecked
+    try:
+        report, method = _safety(plan, profile, compat, sample_dt, exact_interval)
+    except ValueError as exc:
+        if isinstance(exc, InputError) or not findings:
+            raise
+        return unchecked  # the core refuses buffers this far from flyable (say, a speed of 1e308 m/s)
     kind = lambda v: "wind" if v.wind else "safety"  # noqa: E731
-    if sample_dt is None and is_planned_flight_plan(plan, profile):
-        interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
-        if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
-            raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
-        report = formation_of(plan, profile, interval).validate(list(map(float, plan.start_times)), compat, float(interval))
-        method = "grid"
-    else:
-        dt = 0.01 if sample_dt is None else float(sample_dt)
-        if not (np.isfinite(dt) and dt > 0):
-            raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
-        report = _core.validate_continuous(profile, trajectories_of(plan), list(map(float, plan.start_times)), dt, compat, True)
-        method = "continuous"
     out = ValidationReport(
         valid=bool(report.valid),
         mode=mode,
@@ -162,6 +157,22 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
         _hold_unrelaxed_entries(out, plan.relaxed)
     out.valid = out.safe and out.feasible
     return out
+
+
+def _safety(plan: TimedPlan, profile, compat, sample_dt, exact_interval):
+    """The core's buffer check: on the reservation grid for windres's own flights, else sampled."""
+    if sample_dt is None and is_planned_flight_plan(plan, profile):
+        interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
+        if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
+            raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
+        formation = formation_of(plan, profile, interval)
+        return formation.validate(list(map(float, plan.start_times)), compat, float(interval)), "grid"
+    dt = 0.01 if sample_dt is None else float(sample_dt)
+    if not (np.isfinite(dt) and dt > 0):
+        raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
+    trajectories = trajectories_of(plan)
+    return _core.validate_continuous(profile, trajectories, list(map(float, plan.start_times)), dt, compat, True), \
+        "continuous"
 
 
 def _hold_unrelaxed_entries(report: ValidationReport, relaxed: list) -> None:

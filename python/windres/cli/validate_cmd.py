@@ -44,7 +44,7 @@ def print_safety(report) -> None:
     from windres.cli.plan_cmd import print_relaxed
 
     if not report.safety_checked:
-        print("safety: not checked (a trajectory is not finite, so its buffers cannot be placed)")
+        print("safety: not checked (a trajectory is not finite or too far from flyable for its buffers to be placed)")
         return
     print(f"safety: {'ok' if report.safe else 'FAILED'} ({report.method} check): {len(report.violations)} incompatible "
           f"pairs, {len(report.wind_entries)} wind entries allowed, {len(report.relaxed)} relaxed pairs")
