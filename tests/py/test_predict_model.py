@@ -1,5 +1,5 @@
-"""The Social-attention LSTM: TorchScript export, baselines at initialisation, equivariance,
-masking, and model averaging (order invariance, batched = per subset)."""
+"""The Social-attention LSTM: TorchScript and torch.export export, baselines at initialisation,
+equivariance, masking, and model averaging (order invariance, batched = per subset)."""
 from __future__ import annotations
 
 import json
@@ -12,7 +12,8 @@ import pytest
 torch = pytest.importorskip("torch")
 
 from windres.predict.averaging import averaged_forward, choose_subsets, per_subset_forward  # noqa: E402
-from windres.predict.export import export_model, load_scripted  # noqa: E402
+from windres.errors import InputError  # noqa: E402
+from windres.predict.export import export_model, jit_script, load_model, load_scripted, supports_export  # noqa: E402
 from windres.predict.metrics import constant_velocity_np  # noqa: E402
 from windres.predict.model import SocialAttentionLSTM  # noqa: E402
 from windres.predict.predictor import DeviationPredictor  # noqa: E402
@@ -57,13 +58,19 @@ def test_untrained_model_is_the_nominal_or_cv_baseline():
     assert np.allclose(y2, constant_velocity_np(obs[None], 8, 0.1)[0], atol=1e-5)
 
 
-def test_scripted_model_equals_eager_and_loads_without_training_code(tmp_path):
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    """tiny() exported once: (model, path of the .pt; the .json and .pt2 lie next to it)."""
     m = tiny()
+    return m, export_model(m, tmp_path_factory.mktemp("export") / "m.pt", {"train_drones": 6})
+
+
+def test_scripted_model_equals_eager_and_loads_without_training_code(tmp_path, exported):
+    m, path = exported
     obs, itd = scene(6, seed=1)
     o, i = as_t(obs, itd)
     eager = m(o, i, None).detach().numpy()
-    path = export_model(m, tmp_path / "m.pt", {"train_drones": 6})
-    meta = json.loads((tmp_path / "m.json").read_text())
+    meta = json.loads(path.with_suffix(".json").read_text())
     assert meta["model"]["horizon_steps"] == 8 and meta["train_drones"] == 6
     module, meta2 = load_scripted(path)
     assert meta2 == meta
@@ -109,9 +116,41 @@ def test_other_drones_change_the_prediction():
     assert np.abs(alone - together).max() > 1e-5
 
 
+@pytest.mark.skipif(not supports_export(), reason="this torch has no torch.export archives")
+def test_exported_archive_equals_eager_for_every_scene_size(exported):
+    m, path = exported
+    module, meta = load_model(path.with_suffix(".pt2"))
+    assert meta == json.loads(path.with_suffix(".json").read_text())
+    rng = np.random.default_rng(3)
+    for batch, drones, horizon in [(1, 6, 8), (3, 4, 5), (2, 1, 8), (1, 2, 1)]:
+        o = torch.from_numpy(rng.uniform(0.5, 2.5, (batch, 4, drones, 3)).astype(np.float32))
+        i = o[:, -1:] + torch.from_numpy(rng.normal(0, 0.05, (batch, horizon, drones, 3)).astype(np.float32))
+        mask = torch.from_numpy(rng.uniform(size=(batch, drones)) < 0.7)
+        with torch.no_grad():
+            for args in [(o, i, None), (o, None, None), (o, i, mask)]:  # None: constant-velocity reference
+                want = m(*args).numpy()
+                assert np.allclose(module(*args).numpy(), want, atol=1e-6), (batch, drones, horizon, args[1] is None)
+    pred = DeviationPredictor.load(path.with_suffix(".pt2"))  # the planner-facing interface reads it too
+    obs, itd = scene(5, seed=4)
+    assert np.allclose(pred.predict(obs, itd), m(*as_t(obs, itd), None)[0].detach().numpy(), atol=1e-6)
+
+
+def test_a_file_that_is_no_model_is_an_input_error(tmp_path):
+    bad = tmp_path / "bad.pt2"
+    bad.write_bytes(b"not an archive")
+    with pytest.raises(InputError, match="bad.pt2"):
+        load_model(bad)
+    with pytest.raises(InputError, match="not found"):
+        load_model(tmp_path / "missing.pt2")
+    junk = tmp_path / "junk.pt"
+    junk.write_bytes(b"junk")
+    with pytest.raises(InputError, match="not a TorchScript model file"):
+        load_model(junk)
+
+
 def _predictor(m, k):
     meta = {"model": m.config(), "train_drones": k, "averaging_rounds": 3}
-    return DeviationPredictor(torch.jit.script(m), meta)
+    return DeviationPredictor(jit_script(m), meta)
 
 
 def test_model_averaging_is_invariant_to_drone_order():
@@ -128,7 +167,7 @@ def test_model_averaging_is_invariant_to_drone_order():
 
 
 def test_batched_averaging_equals_one_subset_at_a_time_and_subsets_hold_their_owner():
-    m = torch.jit.script(tiny())
+    m = jit_script(tiny())
     obs, itd = scene(12, seed=5)
     subsets = choose_subsets(obs, itd, 4, 2, seed=1)
     assert subsets.shape == (24, 4)

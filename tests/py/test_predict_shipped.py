@@ -8,8 +8,10 @@ import pytest
 torch = pytest.importorskip("torch")
 pytest.importorskip("windres._core")
 
+from windres.errors import InputError  # noqa: E402
 from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
+from windres.predict.export import supports_export  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
 from windres.predict.predictor import DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, models_dir  # noqa: E402
 
@@ -105,3 +107,25 @@ def test_mixed_model_beats_the_nominal_line_on_rest_to_rest_flights():
     r = evaluate(pred.module, pred.metadata["model"], flights)
     assert r["model"]["in_wind"]["ade"] < 0.7 * r["nominal line"]["in_wind"]["ade"]
     assert r["model"]["all"]["ade"] < r["nominal line"]["all"]["ade"]
+
+
+@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
+def test_every_shipped_model_has_its_torch_export_archive(name):
+    archive = (models_dir() / name).with_suffix(".pt2")
+    assert archive.exists() and archive.stat().st_size < 3e6
+
+
+@pytest.mark.skipif(not supports_export(), reason="this torch has no torch.export archives")
+def test_shipped_archive_predicts_like_the_torchscript_file(fixed_set):
+    from windres.predict.windows import make_windows
+
+    scripted = DeviationPredictor.load_default(format="torchscript")
+    archived = DeviationPredictor.load_default(format="export")
+    assert archived.metadata == scripted.metadata
+    w = make_windows(fixed_set, scripted.dt, scripted.observe_steps, scripted.horizon_steps)
+    for k in range(2):
+        a = archived.predict(w.observed[k], w.intended[k])
+        assert np.abs(a - w.intended[k]).max() > 1e-3  # it predicts deviations
+        assert np.allclose(a, scripted.predict(w.observed[k], w.intended[k]), atol=1e-5)
+    with pytest.raises(InputError, match="format must be one of"):
+        DeviationPredictor.load_default(format="onnx")

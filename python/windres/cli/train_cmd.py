@@ -1,5 +1,5 @@
 """`windres train`: train the deviation predictor (Social LSTM with attention) and export it
-with TorchScript, its metadata JSON and its loss curve (docs/predictor.md)."""
+with TorchScript (and a torch.export archive), its metadata JSON and its loss curve (docs/predictor.md)."""
 from __future__ import annotations
 
 import json
@@ -13,7 +13,7 @@ from windres.errors import InputError
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "train",
-        help="train the deviation predictor on simulated flights and export it (TorchScript)",
+        help="train the deviation predictor on simulated flights and export it (TorchScript and torch.export)",
         description="Train the Social-attention LSTM deviation predictor. Without --data the default "
                     "simulated dataset (500 sequences of 10 drones, 5 s at 0.01 s) is generated first. "
                     "Writes MODEL.pt, MODEL.json (metadata) and MODEL-loss.png.",
@@ -44,7 +44,7 @@ def _outputs(path: str, force: bool) -> tuple[Path, Path, Path]:
     png = out.with_name(out.stem + "-loss.png")
     if not out.parent.exists():
         raise InputError(f"output folder {out.parent} does not exist")
-    for p in (out, meta, png):
+    for p in (out, meta, png, out.with_suffix(".pt2")):  # the .pt2 archive is written next to the .pt
         if p.exists() and not force:
             raise InputError(f"{p} already exists; pass --force to overwrite it")
     return out, meta, png
@@ -112,6 +112,7 @@ def run(args) -> int:
                                        "in_wind_ade_reduction": improvement(r)}
             print(report(r, f"real flights (Neural-Swarm, {real.num_sequences} windows)"))
     export_model(model, out, metadata)
-    print(f"wrote {out} ({out.stat().st_size / 1e6:.2f} MB), {meta_path.name}, {png.name}; "
+    archive = f", {out.with_suffix('.pt2').name}" if out.with_suffix(".pt2").exists() else ""
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.2f} MB){archive}, {meta_path.name}, {png.name}; "
           f"trained {cfg.epochs} epochs in {history['seconds']:.0f} s (best epoch {history['best_epoch']})")
     return 0

@@ -15,7 +15,9 @@ else the constant-velocity extrapolation of its observation (so the untrained ne
 the nominal-line or the constant-velocity baseline, and training learns the deviation).
 
 The module is written for torch.jit.script: forward(observed, intended, mask) with
-observed (B, T_obs, N, 3), intended (B, H, N, 3) or None, mask (B, N) bool or None.
+observed (B, T_obs, N, 3), intended (B, H, N, 3) or None, mask (B, N) bool or None. forward is
+encode() then one step() per future sample, so that torch.export can export those two as small
+programs, with the loop over the horizon outside them (windres.predict.export).
 """
 from __future__ import annotations
 
@@ -92,71 +94,81 @@ class SocialAttentionLSTM(nn.Module):
         return constant_velocity(observed, self.horizon_steps, self.dt, self.cv_window)
 
     def forward(self, observed: Tensor, intended: Optional[Tensor] = None, mask: Optional[Tensor] = None) -> Tensor:
-        B, To, N, _ = observed.shape
         ref = self.reference(observed, intended)
         H = ref.shape[1]
         if mask is None:
-            mask = torch.ones(B, N, dtype=torch.bool, device=observed.device)
-        dt = self.dt
-        # ---- encode each drone's observation (shared LSTM)
-        vel = (observed[:, 1:] - observed[:, :-1]) / dt                       # (B, To-1, N, 3)
-        z = (observed[:, 1:, :, 2:3] - self.z_centre) / self.z_scale
-        x = self.enc_in(torch.cat([vel, z], dim=-1))                          # (B, To-1, N, E)
-        x = x.permute(0, 2, 1, 3).reshape(B * N, To - 1, -1)
-        _, (h0, c0) = self.encoder(x)
-        h = h0[0]
-        c = c0[0]                                                             # (B*N, Hd)
-        # ---- decode
+            mask = torch.ones(observed.shape[0], observed.shape[2], dtype=torch.bool, device=observed.device)
+        h, c = self.encode(observed)
         ref_prev = 2.0 * ref[:, 0] - ref[:, 1] if H > 1 else ref[:, 0]
-        pos = observed[:, To - 1]                                             # (B, N, 3)
+        pos = observed[:, observed.shape[1] - 1]                              # (B, N, 3)
         dev = pos - ref_prev
-        pair_mask = mask.unsqueeze(1) & mask.unsqueeze(2)                     # (B, i, j)
-        eye = torch.eye(N, dtype=torch.bool, device=observed.device).unsqueeze(0)
-        pair_mask = pair_mask & ~eye
-        neg = torch.full((B, N, N), -1e9, dtype=observed.dtype, device=observed.device)
         outs = []
-        scale = 1.0 / math.sqrt(self.attn)
         for t in range(H):
             ref_t = ref[:, t]
-            uvel = (ref_t - ref_prev) / dt                                    # (B, N, 3)
-            # pair geometry at the current predicted positions
-            d_m = pos.unsqueeze(1) - pos.unsqueeze(2)                         # (B, i, j, 3): j - i (m)
-            r_m = torch.sqrt(d_m[..., 0] * d_m[..., 0] + d_m[..., 1] * d_m[..., 1] + 1e-12).unsqueeze(-1)
-            # downwash acts within a narrow column: far pairs are gated out (features, pooling
-            # and attention), so that nine drones far away do not drown the one overhead
-            # (exponents clamped at 30: no denormal floats, which make CPU arithmetic crawl)
-            gate = torch.exp(-torch.clamp((r_m / self.gate_radius) ** 2, max=30.0))  # (B, i, j, 1)
-            rel = torch.tanh(d_m / self.pos_scale)
-            bump1 = torch.exp(-torch.clamp((r_m / 0.1) ** 2, max=30.0))
-            bump2 = torch.exp(-torch.clamp((r_m / 0.25) ** 2, max=30.0))
-            below = torch.clamp(d_m[..., 2:3], 0.0, 2.0)                      # j above i by this (m)
-            inv_below = (below > 0).to(below.dtype) * 0.2 / (below + 0.2)
-            uj = uvel.unsqueeze(1).expand(B, N, N, 3)
-            ui = uvel.unsqueeze(2).expand(B, N, N, 3)
-            feats = torch.cat([rel, torch.tanh(r_m / self.pos_scale), bump1, bump2, below, inv_below, uj, ui], dim=-1)
-            g = gate * pair_mask.unsqueeze(-1).to(gate.dtype)
-            e = self.pair(feats) * g                                          # (B, i, j, P)
-            hb = h.view(B, N, -1)
-            kv = self.kv_h(hb).unsqueeze(1) + self.kv_e(e)                    # (B, i, j, 2A)
-            k = kv[..., : self.attn]
-            v = kv[..., self.attn:]
-            q = self.query(hb)                                                # (B, i, A)
-            s = (k * q.unsqueeze(2)).sum(-1) * scale                          # (B, i, j)
-            s = s + torch.log(gate.squeeze(-1) + 1e-6)
-            s = torch.where(pair_mask, s, neg)
-            s0 = self.null_score.view(1, 1, 1).expand(B, N, 1)
-            a = torch.softmax(torch.cat([s0, s], dim=-1), dim=-1)[..., 1:]    # (B, i, j)
-            ctx = (a.unsqueeze(-1) * v).sum(2)                                # (B, i, A)
-            zin = (pos[..., 2:3] - self.z_centre) / self.z_scale
-            din = self.dec_in(torch.cat([uvel, dev / self.dev_scale, zin], dim=-1))
-            pooled = e.sum(2)                                                 # (B, i, P)
-            inp = torch.cat([din, ctx, pooled], dim=-1).view(B * N, -1)
-            h, c = self.decoder(inp, (h, c))
-            dev = dev + self.out(h).view(B, N, 3) * self.out_scale
+            h, c, dev = self.step(h, c, pos, dev, ref_t, ref_prev, mask)
             pos = ref_t + dev
             outs.append(pos)
             ref_prev = ref_t
         return torch.stack(outs, dim=1)                                       # (B, H, N, 3)
+
+    def encode(self, observed: Tensor) -> tuple[Tensor, Tensor]:
+        """Each drone's observation through the shared encoder LSTM: (h, c), each (B, N, hidden)."""
+        B, To, N, _ = observed.shape
+        vel = (observed[:, 1:] - observed[:, :-1]) / self.dt                  # (B, To-1, N, 3)
+        z = (observed[:, 1:, :, 2:3] - self.z_centre) / self.z_scale
+        x = self.enc_in(torch.cat([vel, z], dim=-1))                          # (B, To-1, N, E)
+        x = x.permute(0, 2, 1, 3).reshape(B * N, To - 1, x.shape[3])
+        _, (h0, c0) = self.encoder(x)
+        return h0[0].view(B, N, self.hidden), c0[0].view(B, N, self.hidden)
+
+    def step(self, h: Tensor, c: Tensor, pos: Tensor, dev: Tensor, ref_t: Tensor, ref_prev: Tensor,
+             mask: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """One decoder step: the drones at pos (B, N, 3), deviating by dev from the reference, move
+        to the reference sample ref_t; h, c (B, N, hidden); returns the new (h, c) and the deviation at
+        ref_t."""
+        B, N, _ = pos.shape
+        dt = self.dt
+        pair_mask = mask.unsqueeze(1) & mask.unsqueeze(2)                     # (B, i, j)
+        eye = torch.eye(N, dtype=torch.bool, device=pos.device).unsqueeze(0)
+        pair_mask = pair_mask & ~eye
+        neg = torch.full((B, N, N), -1e9, dtype=pos.dtype, device=pos.device)
+        scale = 1.0 / math.sqrt(self.attn)
+        uvel = (ref_t - ref_prev) / dt                                        # (B, N, 3)
+        # pair geometry at the current predicted positions
+        d_m = pos.unsqueeze(1) - pos.unsqueeze(2)                             # (B, i, j, 3): j - i (m)
+        r_m = torch.sqrt(d_m[..., 0] * d_m[..., 0] + d_m[..., 1] * d_m[..., 1] + 1e-12).unsqueeze(-1)
+        # downwash acts within a narrow column: far pairs are gated out (features, pooling
+        # and attention), so that nine drones far away do not drown the one overhead
+        # (exponents clamped at 30: no denormal floats, which make CPU arithmetic crawl)
+        gate = torch.exp(-torch.clamp((r_m / self.gate_radius) ** 2, max=30.0))  # (B, i, j, 1)
+        rel = torch.tanh(d_m / self.pos_scale)
+        bump1 = torch.exp(-torch.clamp((r_m / 0.1) ** 2, max=30.0))
+        bump2 = torch.exp(-torch.clamp((r_m / 0.25) ** 2, max=30.0))
+        below = torch.clamp(d_m[..., 2:3], 0.0, 2.0)                          # j above i by this (m)
+        inv_below = (below > 0).to(below.dtype) * 0.2 / (below + 0.2)
+        uj = uvel.unsqueeze(1).expand(B, N, N, 3)
+        ui = uvel.unsqueeze(2).expand(B, N, N, 3)
+        feats = torch.cat([rel, torch.tanh(r_m / self.pos_scale), bump1, bump2, below, inv_below, uj, ui], dim=-1)
+        g = gate * pair_mask.unsqueeze(-1).to(gate.dtype)
+        e = self.pair(feats) * g                                              # (B, i, j, P)
+        hb = h
+        kv = self.kv_h(hb).unsqueeze(1) + self.kv_e(e)                        # (B, i, j, 2A)
+        k = kv[..., : self.attn]
+        v = kv[..., self.attn:]
+        q = self.query(hb)                                                    # (B, i, A)
+        s = (k * q.unsqueeze(2)).sum(-1) * scale                              # (B, i, j)
+        s = s + torch.log(gate.squeeze(-1) + 1e-6)
+        s = torch.where(pair_mask, s, neg)
+        s0 = self.null_score.view(1, 1, 1).expand(B, N, 1)
+        a = torch.softmax(torch.cat([s0, s], dim=-1), dim=-1)[..., 1:]        # (B, i, j)
+        ctx = (a.unsqueeze(-1) * v).sum(2)                                    # (B, i, A)
+        zin = (pos[..., 2:3] - self.z_centre) / self.z_scale
+        din = self.dec_in(torch.cat([uvel, dev / self.dev_scale, zin], dim=-1))
+        pooled = e.sum(2)                                                     # (B, i, P)
+        inp = torch.cat([din, ctx, pooled], dim=-1).reshape(B * N, din.shape[2] + ctx.shape[2] + pooled.shape[2])
+        h2, c2 = self.decoder(inp, (h.reshape(B * N, self.hidden), c.reshape(B * N, self.hidden)))
+        dev = dev + self.out(h2).view(B, N, 3) * self.out_scale
+        return h2.view(B, N, self.hidden), c2.view(B, N, self.hidden), dev
 
     def config(self) -> dict:
         return {

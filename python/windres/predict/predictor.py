@@ -1,5 +1,5 @@
-"""DeviationPredictor: the planner-facing interface of a trained (TorchScript) model, numpy in and
-out. The contract is documented in docs/predictor.md."""
+"""DeviationPredictor: the planner-facing interface of a trained model (torch.export archive or
+TorchScript), numpy in and out. The contract is documented in docs/predictor.md."""
 from __future__ import annotations
 
 from importlib import resources
@@ -8,11 +8,14 @@ from pathlib import Path
 import numpy as np
 
 from windres.errors import InputError, require
-from windres.predict.export import load_scripted
+from windres.predict.export import load_model, torchscript_available
 
 DEFAULT_MODEL = "deviation-intended.pt"
 OBSERVED_ONLY_MODEL = "deviation-observed.pt"
 MIXED_MODEL = "deviation-mixed.pt"
+# auto: TorchScript while the installed torch still loads it (0.1 s to load against 6 s for the
+# archive, and 8x faster on small scenes: bench/bench_predict_formats.py), else the .pt2 archive
+FORMATS = ("auto", "export", "torchscript")
 
 
 def models_dir() -> Path:
@@ -43,23 +46,31 @@ class DeviationPredictor:
 
     @classmethod
     def load(cls, path) -> "DeviationPredictor":
-        module, meta = load_scripted(path)
+        """A model file: a torch.export archive (.pt2) or a TorchScript file (.pt)."""
+        module, meta = load_model(path)
         return cls(module, meta)
 
     @classmethod
-    def load_default(cls, uses_intended: bool = True, motion: str = "constant") -> "DeviationPredictor":
+    def load_default(cls, uses_intended: bool = True, motion: str = "constant",
+                     format: str = "auto") -> "DeviationPredictor":
         """The shipped model: trained on the default simulated dataset (constant-velocity flights);
         uses_intended=False loads the paper's variant that reads only the observation;
         motion="mixed" the intended-path model trained on constant-velocity and goTo-like
-        rest-to-rest flights (better for rest-to-rest plans, docs/predictor.md)."""
+        rest-to-rest flights (better for rest-to-rest plans, docs/predictor.md). format: "export"
+        reads the torch.export archive (.pt2), "torchscript" the .pt file, "auto" the .pt file while
+        the installed torch has TorchScript, else the archive."""
+        if format not in FORMATS:
+            raise InputError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
         if motion not in ("constant", "mixed"):
             raise InputError(f"motion must be 'constant' or 'mixed', got {motion!r}")
         if motion == "mixed" and not uses_intended:
             raise InputError("the mixed-motion model reads the intended path (uses_intended=True)")
         name = MIXED_MODEL if motion == "mixed" else (DEFAULT_MODEL if uses_intended else OBSERVED_ONLY_MODEL)
         path = models_dir() / name
+        if format == "export" or (format == "auto" and not torchscript_available()):
+            path = path.with_suffix(".pt2")
         if not path.exists():
-            raise InputError(f"the shipped model {name} is missing from {models_dir()}")
+            raise InputError(f"the shipped model {path.name} is missing from {models_dir()}")
         return cls.load(path)
 
     def _check(self, observed, intended):
