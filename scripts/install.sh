@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debian_packages="g++ make libeigen3-dev libfcl-dev liboctomap-dev libgtest-dev"
+# chromium: the viewer test renders the page headless (tests/py/test_viewer.py)
+debian_packages="g++ make libeigen3-dev libfcl-dev liboctomap-dev libgtest-dev chromium"
 missing=""
 for p in $debian_packages; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
 # Debian's python3 creates virtual environments only with python3-venv (it provides ensurepip).

@@ -22,6 +22,7 @@ VERB_MODULES = [
     "emulate_cmd",
     "experiment_cmd",
     "plot_cmd",
+    "view_cmd",
 ]
 
 
