@@ -10,6 +10,7 @@ import sys
 
 # (module under windres.cli, in the order shown by --help)
 VERB_MODULES = [
+    "formation_cmd",
     "plan_cmd",
     "validate_cmd",
     "demo_cmd",
