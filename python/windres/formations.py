@@ -70,7 +70,8 @@ def ground_grid(n: int, spacing: float = 0.5, z: float = 0.5, origin=(0.0, 0.0))
     corner = _point((*tuple(origin)[:2], z), "the origin and height")
     cols = int(np.ceil(np.sqrt(n)))
     idx = np.arange(n)
-    return np.c_[corner[0] + spacing * (idx % cols), corner[1] + spacing * (idx // cols), np.full(n, corner[2])]
+    points = np.c_[corner[0] + spacing * (idx % cols), corner[1] + spacing * (idx // cols), np.full(n, corner[2])]
+    return verify_spacing(points, spacing, f"a ground grid {spacing:g} m apart")
 
 
 def ring_capacity(radius: float, spacing: float) -> int:
@@ -105,7 +106,8 @@ def ring(n: int | None, radius: float | None = None, centre=(0.0, 0.0, 1.5),
         raise InputError(f"a ring of radius {radius:g} m holds at most {ring_capacity(radius, spacing)} drones "
                          f"{spacing:g} m apart, not {n}: give a larger radius or fewer drones")
     ang = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
-    return np.c_[centre[0] + radius * np.cos(ang), centre[1] + radius * np.sin(ang), np.full(n, centre[2])]
+    points = np.c_[centre[0] + radius * np.cos(ang), centre[1] + radius * np.sin(ang), np.full(n, centre[2])]
+    return points if spacing is None else verify_spacing(points, spacing, f"a ring of radius {radius:g} m")
 
 
 def cylinder(n: int, spacing: float = 1.0, radius: float | None = None, centre=(0.0, 0.0, 0.0)) -> np.ndarray:
