@@ -1,5 +1,7 @@
-"""Formation generators: built-in scenarios (demo, experiments) and random formations for tests and
-benchmarks, all with a minimum spacing so no two hovering safety buffers overlap."""
+"""Formation generators: show shapes (ground grid, ring, cylinder, sphere, text, image silhouette;
+docs/formations.md), built-in scenarios (demo, experiments) and random formations for tests and
+benchmarks, all with a minimum spacing so no two hovering safety buffers overlap. Each show shape
+is checked on its finished points and refused with an InputError when it cannot keep the spacing."""
 from __future__ import annotations
 
 import math
@@ -148,7 +150,9 @@ def _fibonacci_unit_sphere(n: int) -> np.ndarray:
 def _sphere_capacity(radius: float, spacing: float) -> int:
     """The most lattice points a sphere of `radius` holds `spacing` apart: a bracket round the
     estimate from the lattice's density, then bisection (keeping fits(lo) and not fits(hi))."""
-    fits = lambda k: k == 1 or radius * closest_distance(_fibonacci_unit_sphere(k)) >= spacing  # noqa: E731
+    def fits(k: int) -> bool:
+        return k == 1 or radius * closest_distance(_fibonacci_unit_sphere(k)) >= spacing
+
     ratio = radius / spacing
     if 10.0 * ratio ** 2 > 2 * MAX_DRONES:  # the lattice holds about 11 (r/s)^2 drones
         raise InputError(f"a sphere of radius {radius:g} m with drones {spacing:g} m apart would hold more than "
