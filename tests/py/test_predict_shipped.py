@@ -13,7 +13,8 @@ from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
 from windres.predict.export import supports_export  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
-from windres.predict.predictor import DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, models_dir  # noqa: E402
+from windres.predict.predictor import (DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, REAL_MODEL,  # noqa: E402
+                                       SIM_MODEL, models_dir)
 
 torch.set_num_threads(2)
 
@@ -24,7 +25,7 @@ def fixed_set():
     return generate_dataset(GeneratorConfig(sequences=12, seed=777), workers=1, progress=False)
 
 
-@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
+@pytest.mark.parametrize("name", [SIM_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
 def test_shipped_files_are_small_and_documented(name):
     path = models_dir() / name
     assert path.exists() and path.stat().st_size < 3e6
@@ -39,8 +40,8 @@ def test_shipped_files_are_small_and_documented(name):
     assert pred.dt == pytest.approx(0.1) and pred.observe_steps == 6 and pred.horizon_steps == 45
 
 
-def test_shipped_model_beats_both_baselines_on_drones_in_the_wind(fixed_set):
-    pred = DeviationPredictor.load_default()
+def test_simulation_only_model_beats_both_baselines_on_drones_in_the_wind(fixed_set):
+    pred = DeviationPredictor.load_default(trained_on="sim")
     r = evaluate(pred.module, pred.metadata["model"], fixed_set)
     assert r["nominal line"]["in_wind"]["drones"] >= 20
     assert r["model"]["in_wind"]["ade"] < 0.7 * r["nominal line"]["in_wind"]["ade"]
@@ -64,7 +65,7 @@ def test_observed_only_model_beats_constant_velocity(fixed_set):
 
 
 def test_predict_matches_the_batched_evaluation_and_averages_large_scenes(fixed_set):
-    pred = DeviationPredictor.load_default()
+    pred = DeviationPredictor.load_default(trained_on="sim")
     To, H = pred.observe_steps, pred.horizon_steps
     from windres.predict.windows import make_windows
 
@@ -88,7 +89,7 @@ def test_shipped_model_equals_the_eager_model_rebuilt_from_its_weights(fixed_set
     from windres.predict.model import SocialAttentionLSTM
     from windres.predict.windows import make_windows
 
-    pred = DeviationPredictor.load_default()
+    pred = DeviationPredictor.load_default(trained_on="sim")
     eager = SocialAttentionLSTM(**pred.metadata["model"])
     eager.load_state_dict(pred.module.state_dict())
     eager.eval()
@@ -109,7 +110,7 @@ def test_mixed_model_beats_the_nominal_line_on_rest_to_rest_flights():
     assert r["model"]["all"]["ade"] < r["nominal line"]["all"]["ade"]
 
 
-@pytest.mark.parametrize("name", [DEFAULT_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
+@pytest.mark.parametrize("name", [REAL_MODEL, SIM_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
 def test_every_shipped_model_has_its_torch_export_archive(name):
     archive = (models_dir() / name).with_suffix(".pt2")
     assert archive.exists() and archive.stat().st_size < 3e6
@@ -129,3 +130,37 @@ def test_shipped_archive_predicts_like_the_torchscript_file(fixed_set):
         assert np.allclose(a, scripted.predict(w.observed[k], w.intended[k]), atol=1e-5)
     with pytest.raises(InputError, match="format must be one of"):
         DeviationPredictor.load_default(format="onnx")
+
+
+def test_the_default_model_is_fine_tuned_on_real_flights_split_by_flight():
+    pred = DeviationPredictor.load_default()
+    assert DEFAULT_MODEL == REAL_MODEL and pred.uses_intended and pred.horizon_steps == 45
+    meta = pred.metadata
+    flights = meta["dataset"]["flights"]
+    assert len(flights) == 12 and meta["split"]["by"] == "flight" and meta["split"]["validation_flight"] in flights
+    folds = meta["split"]["cross_validation"]
+    tested = [f for fold in folds for f in fold["test_flights"]]
+    assert sorted(tested) == sorted(flights)  # every flight is a test flight of exactly one fold
+    cv = meta["metrics"]["real_flights_cross_validation"]
+    # on flights none of whose windows it was trained on, every fold's model beats both baselines and
+    # the simulation-only model it started from (the numbers of docs/predictor.md)
+    for fold in cv["folds"]:
+        r = fold["results"]
+        assert fold["in_wind_ade_reduction"] > 0.1
+        assert r["fine-tuned"]["in_wind"]["ade"] < r["simulation-only model"]["in_wind"]["ade"]
+    assert cv["in_wind_ade_reduction"] > 0.15
+    assert DeviationPredictor.load_default(trained_on="sim").metadata["dataset"]["source"] == "sim"
+    with pytest.raises(InputError, match="trained_on='sim'"):
+        DeviationPredictor.load_default(trained_on="real", motion="mixed")
+
+
+def test_the_default_model_helps_on_the_real_flights_it_was_tuned_on():
+    from windres.predict.real_flights import load_real_flights
+
+    real = load_real_flights()
+    pred = DeviationPredictor.load_default()
+    tuned = evaluate(pred.module, pred.metadata["model"], real)
+    sim = DeviationPredictor.load_default(motion="mixed")  # the simulation-only model it started from
+    base = evaluate(sim.module, sim.metadata["model"], real)
+    assert tuned["model"]["in_wind"]["ade"] < base["model"]["in_wind"]["ade"]
+    assert tuned["model"]["in_wind"]["ade"] < 0.9 * tuned["nominal line"]["in_wind"]["ade"]

@@ -92,3 +92,21 @@ def test_bad_inputs_are_one_line_errors(tmp_path, capsys):
     assert "the model needs" in capsys.readouterr().err
     assert cli(["evaluate-predictor", "--model", str(tmp_path / "none.pt"), "--no-real"]) == 2
     assert "model file not found" in capsys.readouterr().err
+
+
+def test_evaluate_predictor_reads_any_folder_of_neural_swarm_logs(tmp_path, capsys):
+    import gzip
+
+    from windres.data import neural_swarm_dir
+
+    logs = tmp_path / "logs"  # one flight, as the data set lays it out: plain .csv files in one folder
+    logs.mkdir()
+    for f in sorted((neural_swarm_dir() / "uncompensated_swap_sss").glob("cf*_00.csv.gz")):
+        (logs / f.name[:-3]).write_bytes(gzip.decompress(f.read_bytes()))
+    data = synthetic(sequences=4, seconds=5.0).save(tmp_path / "d.npz")
+    out = tmp_path / "r.json"
+    assert cli(["evaluate-predictor", "--test-data", str(data), "--real-data", str(logs), "--json", str(out)]) == 0
+    real = json.loads(out.read_text())["real_flights"]["results"]
+    assert real["nominal line"]["all"]["drones"] % 3 == 0 and real["nominal line"]["in_wind"]["drones"] > 0
+    assert "real flights (Neural-Swarm" in capsys.readouterr().out
+    assert cli(["evaluate-predictor", "--test-data", str(data), "--real-data", str(tmp_path / "none")]) == 2

@@ -15,9 +15,11 @@ def register(subparsers) -> None:
         description="Evaluate a deviation predictor (default: the shipped one) on a held-out simulated set "
                     "and on real Neural-Swarm flights (default: the trimmed copy shipped with windres).",
     )
-    p.add_argument("--model", default=None, help="model file (.pt); default: the shipped model")
+    p.add_argument("--model", default=None, help="model file (.pt or .pt2); default: the shipped model")
     p.add_argument("--observed-only", action="store_true",
                    help="with the shipped models: the paper's variant that reads only the observation")
+    p.add_argument("--sim-only", action="store_true",
+                   help="with the shipped models: the simulation-only model instead of the one fine-tuned on real flights")
     p.add_argument("--test-data", default=None, help="held-out simulated dataset (.npz); default: generate one")
     p.add_argument("--sequences", type=int, default=100, help="held-out sequences to generate (default 100)")
     p.add_argument("--seed", type=int, default=1_000_003, help="seed of the generated held-out set (default 1000003)")
@@ -42,7 +44,9 @@ def run(args) -> int:
     from windres.predict.evaluation import evaluate, held_out_sim, improvement, report
     from windres.predict.predictor import DeviationPredictor
 
-    pred = DeviationPredictor.load(args.model) if args.model else DeviationPredictor.load_default(not args.observed_only)
+    trained_on = "sim" if args.sim_only or args.observed_only else "real"
+    pred = (DeviationPredictor.load(args.model) if args.model
+            else DeviationPredictor.load_default(not args.observed_only, trained_on=trained_on))
     meta = pred.metadata["model"]
     label = "model (intended path)" if pred.uses_intended else "model (observed only)"
     out = {"model": str(args.model or "shipped"), "uses_intended": pred.uses_intended}

@@ -95,13 +95,19 @@ def export_program(model, path, metadata_text: str) -> Path:
     return Path(path)
 
 
-def archive_from_scripted(path) -> Path:
-    """Write `<path>.pt2` for the TorchScript model file `path` (same weights, same metadata)."""
+def eager_model(path):
+    """(SocialAttentionLSTM, metadata) rebuilt from a TorchScript model file: to train it further."""
     from windres.predict.model import SocialAttentionLSTM
 
     scripted, meta = load_scripted(path)
     model = SocialAttentionLSTM(**meta["model"])
     model.load_state_dict(scripted.state_dict())
+    return model.eval(), meta
+
+
+def archive_from_scripted(path) -> Path:
+    """Write `<path>.pt2` for the TorchScript model file `path` (same weights, same metadata)."""
+    model, meta = eager_model(path)
     return export_program(model, Path(path).with_suffix(".pt2"), json.dumps(meta, indent=2, sort_keys=True))
 
 

@@ -86,9 +86,12 @@ def predict_windows(model, w: Windows, batch_size: int = 64) -> np.ndarray:
     return np.concatenate(outs) if outs else np.zeros_like(w.future)
 
 
-def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool = True, log=None):
+def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool = True, log=None,
+          init_model=None, val_ds: DeviationDataset | None = None):
     """Train a SocialAttentionLSTM; returns (model, history) where history has per-epoch
-    'train_loss' and 'val_ade' (metres), 'best_epoch', 'seconds'."""
+    'train_loss' and 'val_ade' (metres), 'best_epoch', 'seconds'. init_model: continue from a copy
+    of this model (fine-tuning; its architecture wins over cfg's). val_ds: validate on it and train
+    on all of ds (a split chosen by the caller, e.g. by flight), instead of a random val_fraction."""
     torch = require("torch", "predict")
     from windres.predict.model import SocialAttentionLSTM
 
@@ -102,10 +105,14 @@ def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool =
     w = make_windows(ds, cfg.dt, cfg.observe_steps, cfg.horizon_steps)
     S = len(w)
     perm = rng.permutation(S)
-    n_val = int(round(cfg.val_fraction * S)) if S > 1 else 0
-    n_val = min(max(n_val, 1 if S > 1 else 0), S - 1) if S > 1 else 0
-    val, tr = w.subset(np.sort(perm[:n_val])), w.subset(np.sort(perm[n_val:]))
-    model = SocialAttentionLSTM(**cfg.model_kwargs())
+    if val_ds is not None:
+        tr, val = w, make_windows(val_ds, cfg.dt, cfg.observe_steps, cfg.horizon_steps)
+        n_val = len(val)
+    else:
+        n_val = int(round(cfg.val_fraction * S)) if S > 1 else 0
+        n_val = min(max(n_val, 1 if S > 1 else 0), S - 1) if S > 1 else 0
+        val, tr = w.subset(np.sort(perm[:n_val])), w.subset(np.sort(perm[n_val:]))
+    model = copy.deepcopy(init_model) if init_model is not None else SocialAttentionLSTM(**cfg.model_kwargs())
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     steps_per_epoch = max(1, int(np.ceil(len(tr) / cfg.batch_size)))
     total = cfg.epochs * steps_per_epoch
