@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "windres/grid/formation_footprints.hpp"
+#include "windres/schedule/shift_clashes.hpp"
 
 namespace windres {
 
@@ -30,6 +31,18 @@ bool boxes_meet(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, double ra,
   if (std::min(a0.z(), a1.z()) + za_lo > std::max(b0.z(), b1.z()) + zb_hi) return false;
   if (std::min(b0.z(), b1.z()) + zb_lo > std::max(a0.z(), a1.z()) + za_hi) return false;
   return true;
+}
+
+// The box boxes_meet tests for a segment swept by a vertical solid of radius r spanning [z_lo, z_hi].
+Box segment_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double z_lo, double z_hi) {
+  Box box{a.cwiseMin(b), a.cwiseMax(b)};
+  box.low.x() -= r;
+  box.low.y() -= r;
+  box.high.x() += r;
+  box.high.y() += r;
+  box.low.z() += z_lo;
+  box.high.z() += z_hi;
+  return box;
 }
 
 }  // namespace
@@ -123,6 +136,16 @@ bool ExactPairCheck::clash(const IntervalTrack::Piece& x, const IntervalTrack::P
   return mode == Compatibility::Full && (wind_touches(x, y) || wind_touches(y, x));
 }
 
+Box ExactPairCheck::safety_box(const IntervalTrack::Piece& p) const {
+  return segment_box(p.a, p.b, safety_.r_top, safety_.z_bottom, safety_.z_top);
+}
+
+Box ExactPairCheck::wind_box(const IntervalTrack::Piece& p) const {
+  const VerticalSolid& hover = profile_.hover_wind_shape();
+  const double k = p.wind_scale;
+  return segment_box(p.a, p.b, hover.max_radius() * k * kRadialMargin, hover.z_min() * k, hover.z_max() * k);
+}
+
 bool ExactPairCheck::clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const {
   return first_clash(a, 0, b, static_cast<long>(shift) * per_step_, mode) >= 0.0;
 }
@@ -151,18 +174,17 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
   return -1.0;
 }
 
-std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const IntervalTrack& tj,
-                               std::int64_t grid_delay, double step, Compatibility mode) {
+std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const TrackBoxes& bi,
+                               const IntervalTrack& tj, const TrackBoxes& bj, std::int64_t grid_delay, double step,
+                               Compatibility mode) {
+  // Once i has parked, a later start of j changes nothing: that shift decides existence.
+  const ShiftClashes clashes(check, ti, bi, tj, bj, mode);
   std::int64_t top = grid_delay;
   if (top == DelayMatrix::kNone) {
-    // Once i has parked, a later start of j changes nothing: this shift decides existence.
-    const std::int64_t parked = static_cast<std::int64_t>(std::ceil(ti.count() * check.interval() / step)) + 1;
-    if (check.clash_at_shift(ti, tj, parked, mode)) return DelayMatrix::kNone;
-    top = parked;
+    top = static_cast<std::int64_t>(std::ceil(ti.count() * check.interval() / step)) + 1;
+    if (clashes.at(top)) return DelayMatrix::kNone;
   }
-  for (std::int64_t m = top - 1; m >= 0; --m)
-    if (check.clash_at_shift(ti, tj, m, mode)) return m + 1;
-  return 0;
+  return clashes.largest_below(top) + 1;
 }
 
 DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
@@ -190,17 +212,24 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
             involved.push_back(d);
           }
       }
+  // Broad-phase boxes per mode: safety only for partial pairs, safety and wind for full ones.
   std::vector<std::unique_ptr<IntervalTrack>> tracks(involved.size());
+  std::vector<std::unique_ptr<TrackBoxes>> safety_boxes(involved.size()), wind_boxes(involved.size());
+  std::vector<char> needs_wind(involved.size(), 0);
+  for (const auto& [i, j] : pairs)
+    if (modes.of(i, j) == Compatibility::Full) needs_wind[track_of[i]] = needs_wind[track_of[j]] = 1;
   parallel_for(involved.size(), threads, [&](std::size_t k) {
     tracks[k] = std::make_unique<IntervalTrack>(flights[involved[k]].track(profile, check.interval()));
+    safety_boxes[k] = std::make_unique<TrackBoxes>(check, *tracks[k], Compatibility::Partial);
+    if (needs_wind[k]) wind_boxes[k] = std::make_unique<TrackBoxes>(check, *tracks[k], Compatibility::Full);
   });
   std::vector<std::int64_t> refined(pairs.size());
   parallel_for(pairs.size(), threads, [&](std::size_t k) {
     const auto [i, j] = pairs[k];
     const Compatibility mode = modes.of(i, j);
-    const IntervalTrack& ti = *tracks[track_of[i]];
-    const IntervalTrack& tj = *tracks[track_of[j]];
-    refined[k] = refine_pair_delay(check, ti, tj, grid.at(i, j), step, mode);
+    const auto& boxes = mode == Compatibility::Full ? wind_boxes : safety_boxes;
+    const int a = track_of[i], b = track_of[j];
+    refined[k] = refine_pair_delay(check, *tracks[a], *boxes[a], *tracks[b], *boxes[b], grid.at(i, j), step, mode);
   });
   for (std::size_t k = 0; k < pairs.size(); ++k) out.set(pairs[k].first, pairs[k].second, refined[k]);
   out.finalize();

@@ -9,6 +9,7 @@
 // stays the broad phase: only pairs it constrains are refined.
 #include <vector>
 
+#include "windres/geometry/box.hpp"
 #include "windres/geometry/buffer_geometry.hpp"
 #include "windres/grid/compatibility.hpp"
 #include "windres/motion/straight_line_motion.hpp"
@@ -50,6 +51,10 @@ class ExactPairCheck {
 
   // Do the buffers of two pieces clash (safety vs safety, and safety vs wind in full mode)?
   bool clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const;
+  // Boxes of a piece's buffers as `clash` bounds them: where the boxes of two pieces do not meet,
+  // the pieces do not clash.
+  Box safety_box(const IntervalTrack::Piece& p) const;
+  Box wind_box(const IntervalTrack::Piece& p) const;
   // Does drone b starting `shift` grid steps after drone a ever clash with it?
   bool clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const;
   // Tracks started `offset_a` and `offset_b` intervals after show time 0: first clash time or < 0.
@@ -81,9 +86,13 @@ struct FlightShape {
   IntervalTrack track(const DroneProfile& profile, double interval) const;
 };
 
-// One pair's refined delay (drone j after drone i, in grid steps) from its grid delay.
-std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const IntervalTrack& tj,
-                               std::int64_t grid_delay, double step, Compatibility mode);
+class TrackBoxes;
+
+// One pair's refined delay (drone j after drone i, in grid steps) from its grid delay; the boxes
+// are the tracks' broad phase for the pair's mode (shift_clashes.hpp).
+std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack& ti, const TrackBoxes& bi,
+                               const IntervalTrack& tj, const TrackBoxes& bj, std::int64_t grid_delay, double step,
+                               Compatibility mode);
 
 // `reuse`: an earlier refinement of the same drones with the same modes and interval; pairs whose
 // drones have not changed since (`changed`) and whose grid delay is the same keep its value.

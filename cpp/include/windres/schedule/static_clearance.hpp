@@ -10,13 +10,6 @@
 
 namespace windres {
 
-struct Box {
-  Eigen::Vector3d low, high;
-  bool contains(const Eigen::Vector3d& p) const {
-    return (p.array() >= low.array() - 1e-9).all() && (p.array() <= high.array() + 1e-9).all();
-  }
-};
-
 // A drone hovering at a point, seen by the drone being moved under the pair's mode.
 struct Hover {
   Eigen::Vector3d at;
