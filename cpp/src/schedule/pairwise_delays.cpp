@@ -1,19 +1,61 @@
 #include "windres/schedule/pairwise_delays.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "windres/grid/reservation_grid.hpp"
 
 namespace windres {
 
+std::int64_t DelayMatrix::at(int i, int j) const {
+  if (!pending_[i].empty()) throw std::logic_error("DelayMatrix: read before finalize()");
+  const auto& row = rows_[i];
+  const auto it = std::lower_bound(row.begin(), row.end(), j, [](const Entry& e, int key) { return e.j < key; });
+  return it != row.end() && it->j == j ? it->v : 0;
+}
+
+void DelayMatrix::compact(int i) {
+  auto& row = rows_[i];
+  auto& add = pending_[i];
+  if (add.empty()) return;
+  row.insert(row.end(), add.begin(), add.end());
+  add.clear();
+  add.shrink_to_fit();
+  std::sort(row.begin(), row.end(), [](const Entry& a, const Entry& b) { return a.j != b.j ? a.j < b.j : a.v > b.v; });
+  // Largest first within a column: keeping the first of each run keeps the maximum.
+  row.erase(std::unique(row.begin(), row.end(), [](const Entry& a, const Entry& b) { return a.j == b.j; }), row.end());
+}
+
+void DelayMatrix::set(int i, int j, std::int64_t v) {
+  compact(i);
+  auto& row = rows_[i];
+  const auto it = std::lower_bound(row.begin(), row.end(), j, [](const Entry& e, int key) { return e.j < key; });
+  if (it != row.end() && it->j == j)
+    it->v = v;
+  else
+    row.insert(it, Entry{j, v});
+}
+
 void DelayMatrix::finalize() {
+  for (int i = 0; i < n_; ++i) {
+    compact(i);
+    auto& row = rows_[i];
+    row.erase(std::remove_if(row.begin(), row.end(), [](const Entry& e) { return e.v == 0; }), row.end());
+  }
   for (auto& v : neighbours_) v.clear();
   for (int i = 0; i < n_; ++i)
-    for (int j = i + 1; j < n_; ++j)
-      if (constrained(i, j)) {
-        neighbours_[i].push_back(j);
-        neighbours_[j].push_back(i);
-      }
+    for (const Entry& e : rows_[i]) {
+      neighbours_[i].push_back(e.j);
+      neighbours_[e.j].push_back(i);
+    }
+  for (int i = 0; i < n_; ++i) {
+    auto& nb = neighbours_[i];
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    incoming_[i].clear();
+    incoming_[i].reserve(nb.size());
+    for (int j : nb) incoming_[i].push_back(Partner{j, at(j, i)});
+  }
 }
 
 std::size_t DelayMatrix::constrained_pairs() const {

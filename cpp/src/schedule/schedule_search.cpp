@@ -18,9 +18,8 @@ void propagate(const DelayMatrix& d, const std::vector<int>& order, const std::v
     const int kb = order[b];
     // Paper formula: delta >= 0 for every pair makes start times non-decreasing along the order.
     std::int64_t t = (!independent_pairs && b > 0) ? start[order[b - 1]] : 0;
-    for (int ka : d.neighbours(kb)) {
-      if (pos[ka] < static_cast<int>(b)) t = std::max(t, start[ka] + d.at(ka, kb));
-    }
+    for (const DelayMatrix::Partner& a : d.incoming(kb))
+      if (pos[a.drone] < static_cast<int>(b)) t = std::max(t, start[a.drone] + a.delay);
     start[kb] = t;
   }
 }

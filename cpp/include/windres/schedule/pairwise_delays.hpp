@@ -19,31 +19,46 @@
 
 namespace windres {
 
+// delta_ij for every pair, stored sparsely: a row per drone holds its nonzero delays (a show of
+// 16,000 drones has about 10^2 constrained partners per drone, not 16,000). Fill with raise() /
+// set(), then finalize() before reading.
 class DelayMatrix {
  public:
   static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();  // delta does not exist
+  // A constrained partner of drone i and delta(partner, i), the least delay of i after it.
+  struct Partner {
+    int drone;
+    std::int64_t delay;
+  };
 
   DelayMatrix() = default;
-  explicit DelayMatrix(int n) : n_(n), d_(static_cast<std::size_t>(n) * n, 0), neighbours_(n) {}
+  explicit DelayMatrix(int n) : n_(n), rows_(n), pending_(n), neighbours_(n), incoming_(n) {}
 
   int size() const { return n_; }
-  std::int64_t at(int i, int j) const { return d_[static_cast<std::size_t>(i) * n_ + j]; }
+  std::int64_t at(int i, int j) const;  // 0 where no delay was raised or set
   bool exists(int i, int j) const { return at(i, j) != kNone; }
-  void raise(int i, int j, std::int64_t v) {
-    auto& x = d_[static_cast<std::size_t>(i) * n_ + j];
-    if (v > x) x = v;
+  void raise(int i, int j, std::int64_t v) {  // delta_ij = max(delta_ij, v)
+    if (v > 0) pending_[i].push_back(Entry{j, v});
   }
-  void set(int i, int j, std::int64_t v) { d_[static_cast<std::size_t>(i) * n_ + j] = v; }
+  void set(int i, int j, std::int64_t v);
   // A pair is constrained unless both delays are 0 (then any relative start offset is compatible).
   bool constrained(int i, int j) const { return at(i, j) != 0 || at(j, i) != 0; }
-  const std::vector<int>& neighbours(int i) const { return neighbours_[i]; }  // constrained partners
-  void finalize();  // builds the neighbour lists
+  const std::vector<int>& neighbours(int i) const { return neighbours_[i]; }  // constrained partners, ascending
+  const std::vector<Partner>& incoming(int i) const { return incoming_[i]; }  // the same, with delta(partner, i)
+  void finalize();  // merges what was raised and builds the partner lists
   std::size_t constrained_pairs() const;
 
  private:
+  struct Entry {
+    int j;
+    std::int64_t v;
+  };
+  void compact(int i);
   int n_ = 0;
-  std::vector<std::int64_t> d_;
+  std::vector<std::vector<Entry>> rows_;     // sorted by j, no duplicates
+  std::vector<std::vector<Entry>> pending_;  // raised since the last compaction
   std::vector<std::vector<int>> neighbours_;
+  std::vector<std::vector<Partner>> incoming_;
 };
 
 // Each pair clashes under its own mode (relaxed pairs of `modes` under partial compatibility).
