@@ -10,6 +10,8 @@ from windres.errors import InputError
 ASSIGNMENTS = ("bottleneck", "hungarian", "identity")
 # Candidate goals per drone first tried by the bottleneck search (sparse; widened when needed).
 NEAREST_GOALS = 32
+# Edges within the candidates' bottleneck taken in full for the exact optimum (about 100 MB).
+EXACT_EDGE_BUDGET = 4_000_000
 
 
 def assign_goals(starts: np.ndarray, goals: np.ndarray, assign: str, limits=None) -> np.ndarray:
@@ -36,37 +38,55 @@ def flight_times(starts: np.ndarray, goals: np.ndarray, rows: np.ndarray, cols: 
     return np.asarray(_core.straight_line_durations(starts[rows], goals[cols], limits), dtype=float)
 
 
-def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits) -> np.ndarray:
+def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
+                          exact_edge_budget: int = EXACT_EDGE_BUDGET) -> np.ndarray:
     """Least makespan of straight flights (the slowest flight), ties broken by the least sum of
-    squared flight times. Edges are sparse: the nearest goals of each drone, widened until a
-    perfect matching exists, then every edge no slower than that matching's bottleneck (found by a
-    radius query, since a flight of time T spans at most T times the top speed), so the result is
-    exactly the dense problem's."""
+    squared flight times. Edges are sparse: each drone's nearest goals and each goal's nearest
+    drones, widened until a perfect matching exists. Its bottleneck bounds the optimum; where the
+    edges no slower than that bound number at most `exact_edge_budget` (found by a radius query,
+    since a flight of time T spans at most T times the top speed), the matching is taken over all of
+    them, so the result is exactly the dense problem's. Beyond (a show whose every flight is shorter
+    than the slowest one, e.g. 16,000 drones from a ground grid to a sphere), it is the optimum over
+    the nearest candidates (docs/planner.md, "Assignment")."""
+    n = len(starts)
+    rows, cols, times, bound = _nearest_candidates(starts, goals, limits)
+    top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(goals)
+    radius = bound * top_speed + 1e-9
+    if int(tree.count_neighbors(cKDTree(starts), radius)) <= exact_edge_budget:
+        pairs = tree.query_ball_point(starts, r=radius)
+        rows = np.repeat(np.arange(n), [len(p) for p in pairs])
+        cols = np.concatenate([np.asarray(p, dtype=int) for p in pairs])
+        times = flight_times(starts, goals, rows, cols, limits)
+        keep = times <= bound + 1e-12
+        rows, cols, times = rows[keep], cols[keep], times[keep]
+        bound = _threshold(rows, cols, times, n)
+    keep = times <= bound + 1e-12
+    return _least_squares_matching(rows[keep], cols[keep], times[keep], n)
+
+
+def _nearest_candidates(starts, goals, limits):
+    """Edges drone -> goal among each side's k nearest of the other, k doubled until they hold a
+    perfect matching; with their flight times and that matching's least bottleneck."""
     from scipy.spatial import cKDTree
 
     n = len(starts)
-    tree = cKDTree(goals)
+    goal_tree, start_tree = cKDTree(goals), cKDTree(starts)
     k = min(n, NEAREST_GOALS)
     while True:
-        _, cols = tree.query(starts, k=k)
-        cols = np.asarray(cols).reshape(n, k)
-        rows = np.repeat(np.arange(n), k)
-        cols = cols.ravel()
+        _, near_goals = goal_tree.query(starts, k=k)
+        _, near_starts = start_tree.query(goals, k=k)
+        rows = np.concatenate([np.repeat(np.arange(n), k), np.asarray(near_starts).reshape(-1)])
+        cols = np.concatenate([np.asarray(near_goals).reshape(-1), np.repeat(np.arange(n), k)])
+        edges = np.unique(rows.astype(np.int64) * n + cols)
+        rows, cols = edges // n, edges % n
         times = flight_times(starts, goals, rows, cols, limits)
         bound = _threshold(rows, cols, times, n)
         if bound is not None or k == n:
-            break
+            return rows, cols, times, bound
         k = min(n, 2 * k)
-    top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
-    pairs = tree.query_ball_point(starts, r=bound * top_speed + 1e-9)
-    rows = np.repeat(np.arange(n), [len(p) for p in pairs])
-    cols = np.concatenate([np.asarray(p, dtype=int) for p in pairs])
-    times = flight_times(starts, goals, rows, cols, limits)
-    keep = times <= bound + 1e-12
-    rows, cols, times = rows[keep], cols[keep], times[keep]
-    bound = _threshold(rows, cols, times, n)
-    keep = times <= bound + 1e-12
-    return _least_squares_matching(rows[keep], cols[keep], times[keep], n)
 
 
 def _has_perfect_matching(rows, cols, n) -> bool:
@@ -78,10 +98,20 @@ def _has_perfect_matching(rows, cols, n) -> bool:
 
 
 def _threshold(rows, cols, times, n):
-    """The least time T such that the edges no slower than T hold a perfect matching, or None."""
+    """The least time T such that the edges no slower than T hold a perfect matching, or None.
+    Every drone and every goal needs one edge, so the slowest of their fastest edges bounds T from
+    below; on show formations it is T itself, and one matching proves it."""
+    fastest_of_row, fastest_of_col = np.full(n, np.inf), np.full(n, np.inf)
+    np.minimum.at(fastest_of_row, rows, times)
+    np.minimum.at(fastest_of_col, cols, times)
+    floor = max(fastest_of_row.max(), fastest_of_col.max())
+    if not np.isfinite(floor):
+        return None
+    if _has_perfect_matching(rows[times <= floor], cols[times <= floor], n):
+        return float(floor)
     if not _has_perfect_matching(rows, cols, n):
         return None
-    values = np.unique(times)
+    values = np.unique(times[times > floor])
     lo, hi = 0, len(values) - 1
     while lo < hi:
         mid = (lo + hi) // 2

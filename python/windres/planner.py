@@ -10,6 +10,7 @@ from windres import _core
 from windres.assignment import ASSIGNMENTS, assign_goals
 from windres.detours import plan_detoured
 from windres.errors import InputError
+from windres.grid_resolution import resolve
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
 from windres.timed_plan import Piece, TimedPlan
@@ -45,8 +46,8 @@ def plan(
     *,
     mode: str = "auto",
     assign: str = "bottleneck",
-    cell: float = 0.1,
-    dt: float = 0.1,
+    cell: float | None = None,
+    dt: float | None = None,
     k_max: int = 200,
     restarts: int = 8,
     swap_k_max: int = 40,
@@ -67,6 +68,8 @@ def plan(
         (no safety buffer ever enters another drone's wind buffer) or 'partial' (safety buffers only).
     assign: 'bottleneck' (least makespan of straight flights; drones are interchangeable),
         'hungarian' (least sum of squared distances, CAPT's) or 'identity' (drone i to goal i).
+    cell, dt: the reservation grid's cell (m) and step (s); None adapts them to the formations'
+        spacing (windres.grid_resolution: 0.1 m / 0.1 s for drones 0.5 m apart or closer).
     exact_interval: refine the reservation grid's pairwise delays with exact geometry over time
         intervals of this length (s); 0 keeps the paper's tile-only delays (and allows no detours).
     predict: partial mode only: reserve drones that enter another's wind buffer along their
@@ -78,8 +81,9 @@ def plan(
     mode with wind-bound poses, or no room for detours).
     """
     _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict)
-    grid = grid_spec(cell, dt)
-    clearance = _core.StaticClearance(problem.profile, float(exact_interval) or dt, float(dt))
+    resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
+    grid = grid_spec(resolution.cell, resolution.dt)
+    clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
     bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
@@ -112,6 +116,7 @@ def plan(
         "detoured_drones": [] if detoured is None else detoured.detoured,
         "parked_drones": [] if detoured is None else detoured.parked,
         "assignment_used": attempt.assign,
+        "grid": resolution.describe(),
         "seconds_planning": t2 - t0,
         "seconds_prediction": t3 - t2,
     }

@@ -11,8 +11,10 @@ from windres.planner import MODES
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--profile", default="crazyflie21", help="built-in profile name or a .yaml/.json profile file (default: crazyflie21)")
-    p.add_argument("--cell", type=float, default=0.1, help="reservation grid cell size in metres (default 0.1)")
-    p.add_argument("--dt", type=float, default=0.1, help="reservation grid time step in seconds (default 0.1)")
+    p.add_argument("--cell", type=float, default=None,
+                   help="reservation grid cell size in metres (default: a fifth of the formations' least spacing, 0.1-1 m)")
+    p.add_argument("--dt", type=float, default=None,
+                   help="reservation grid time step in seconds (default: one cell at the profile's top speed, 0.1-1 s)")
     p.add_argument("--mode", choices=MODES, default="auto",
                    help="auto: full compatibility except for the pairs whose own poses put one drone in the other's wind "
                         "(default); full: no safety buffer ever enters another's wind buffer; partial: safety buffers only")

@@ -29,6 +29,7 @@ def run(args) -> int:
     print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
           f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "
           f"{len(info['detoured_drones'])} detoured, {len(info['parked_drones'])} parked on the way; wrote {out}")
+    print(f"grid: {info['grid']}")
     print_relaxed(plan.relaxed)
     return 0
 

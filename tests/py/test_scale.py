@@ -1,0 +1,62 @@
+"""Scale: the sparse bottleneck assignment against the dense optimum, and the adapted grid."""
+import numpy as np
+import pytest
+
+import windres
+from windres.assignment import bottleneck_assignment, flight_times
+from windres.formations import ground_grid, random_formation
+from windres.grid_resolution import resolve
+
+
+def dense_bottleneck(s, g, limits) -> float:
+    from scipy.optimize import linear_sum_assignment
+
+    n = len(s)
+    rows, cols = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    t = flight_times(s, g, rows.ravel(), cols.ravel(), limits).reshape(n, n)
+    values = np.unique(t)
+    lo, hi = 0, len(values) - 1
+    while lo < hi:  # least threshold admitting a full matching
+        mid = (lo + hi) // 2
+        cost = np.where(t <= values[mid], 0.0, 1.0)
+        r, c = linear_sum_assignment(cost)
+        lo, hi = (lo, mid) if cost[r, c].sum() == 0 else (mid + 1, hi)
+    return float(values[lo])
+
+
+@pytest.mark.parametrize("n,seed", [(150, 0), (150, 1), (300, 2), (300, 3)])
+def test_nearest_candidates_alone_reach_the_dense_bottleneck(n, seed):
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(seed)
+    side = 5.0 * np.sqrt(n / 100)
+    s = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
+    g = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
+    # A budget of 0 edges skips the exact widening: the optimum over each side's nearest 32 only.
+    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    assert sorted(got) == list(range(n))
+    slowest = flight_times(s, g, np.arange(n), got, limits).max()
+    assert slowest == pytest.approx(dense_bottleneck(s, g, limits))
+
+
+def test_grid_adapts_to_the_spacing_and_keeps_what_the_user_gives():
+    limits = windres.load_profile("crazyflie21").limits
+    close = ground_grid(16, spacing=0.35)
+    assert (resolve(close, close + 1.0, limits, None, None).cell, resolve(close, close, limits, None, None).dt) == (0.1, 0.1)
+    show = ground_grid(16, spacing=1.0)
+    r = resolve(show, show + [0, 0, 2], limits, None, None)
+    assert (r.cell, r.dt, r.adapted) == (0.2, 0.2, True)
+    assert "adapted: drones 1.00 m apart" in r.describe()
+    wide = ground_grid(16, spacing=20.0)
+    assert resolve(wide, wide + [0, 0, 2], limits, None, None).cell == 1.0  # capped
+    given = resolve(show, show, limits, 0.1, 0.05)
+    assert (given.cell, given.dt, given.adapted) == (0.1, 0.05, False)
+    assert resolve(show, show, limits, 0.3, None).dt == 0.3  # a step follows the user's cell
+
+
+def test_plan_on_the_adapted_grid_is_valid_exactly():
+    s = ground_grid(36, spacing=1.0, z=0.5)
+    g = s[::-1] + [0.3, 0.2, 1.5]
+    plan = windres.plan(windres.Problem(s, g))
+    assert plan.grid["cell"] == 0.2 and plan.grid["dt"] == 0.2
+    assert "adapted" in plan.extra["planner"]["grid"]
+    assert windres.validate(plan, sample_dt=0.005).valid
