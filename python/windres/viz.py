@@ -10,6 +10,23 @@ from windres.timed_plan import TimedPlan
 def plot_plan(plan: TimedPlan, path, title: str | None = None) -> None:
     """Write a PNG: left, the flights seen from above (colour = start time); right, each drone's
     height over time (solid while flying, dotted while hovering)."""
+    import matplotlib.pyplot as plt
+
+    fig = plan_figure(plan, title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def start_time_scale(start_times: np.ndarray) -> tuple[float, str]:
+    """Top of the colour scale and its label: when every drone starts at once, a 1 s scale with
+    that said, rather than a scale of nothing."""
+    latest = float(np.max(start_times)) if len(start_times) else 0.0
+    if latest > 0.0:
+        return latest, "start time [s]"
+    return 1.0, f"start time [s] (every drone starts at {latest:g} s)"
+
+
+def plan_figure(plan: TimedPlan, title: str | None = None):
     matplotlib = require("matplotlib", "viz")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -17,7 +34,7 @@ def plot_plan(plan: TimedPlan, path, title: str | None = None) -> None:
     times = np.linspace(0.0, max(plan.makespan, 1e-3), 400)
     pos = plan.positions(times)
     cmap = plt.get_cmap("viridis")
-    t_max = max(float(plan.start_times.max()), 1e-9)
+    t_max, scale_label = start_time_scale(plan.start_times)
     fig, (ax, az) = plt.subplots(1, 2, figsize=(12, 5.2))
     for i in range(plan.n):
         colour = cmap(plan.start_times[i] / t_max)
@@ -35,9 +52,8 @@ def plot_plan(plan: TimedPlan, path, title: str | None = None) -> None:
     az.set_ylabel("height z [m]")
     az.set_title(f"heights; makespan {plan.makespan:.2f} s")
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0.0, t_max))
-    fig.colorbar(sm, ax=az, label="start time [s]")
+    fig.colorbar(sm, ax=az, label=scale_label)
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return fig
