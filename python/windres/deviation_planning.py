@@ -38,7 +38,7 @@ def predicted_positions(plan: TimedPlan, predictor, seed: int = 0) -> tuple[np.n
 def deviated_flight(plan: TimedPlan, i: int, times: np.ndarray, predicted: np.ndarray, sample_dt: float = SAMPLE_DT) -> np.ndarray:
     """Drone i's flight (from its start time to arrival) with the predicted deviation from its
     nominal path added, resampled every sample_dt and brought back to the goal by arrival."""
-    t_i, T_i = float(plan.start_times[i]), float(plan.durations[i])
+    t_i, T_i = float(plan.start_times[i]), float(sum(p.duration for p in plan.pieces[i]))
     local = np.arange(0.0, T_i + 1e-9, sample_dt)
     if local[-1] < T_i:
         local = np.append(local, T_i)

@@ -86,7 +86,9 @@ def plan(
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
     bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
+    t_assign = time.perf_counter()
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
+    seconds_assignment = time.perf_counter() - t_assign
     options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
     t0 = time.perf_counter()
@@ -117,6 +119,7 @@ def plan(
         "parked_drones": [] if detoured is None else detoured.parked,
         "assignment_used": attempt.assign,
         "grid": resolution.describe(),
+        "seconds_assignment": seconds_assignment,
         "seconds_planning": t2 - t0,
         "seconds_prediction": t3 - t2,
     }

@@ -92,27 +92,36 @@ class TimedPlan:
     def _evaluate(self, times, derivative: int) -> np.ndarray:
         times = np.atleast_1d(np.asarray(times, dtype=float))
         out = np.zeros((len(times), self.n, 3))
-        powers = np.arange(DEGREE + 1)
+        durations = self.durations  # once: each drone's sum over its pieces
         for i in range(self.n):
-            local = times - self.start_times[i]
-            if derivative == 0:
-                out[:, i, :] = self.starts[i]
-                out[local >= self.durations[i], i, :] = self.goals[i]
-            t0 = 0.0
-            for piece in self.pieces[i]:
-                mask = (local >= t0) & (local < t0 + piece.duration)
-                if np.any(mask):
-                    tau = local[mask] - t0
-                    c = piece.coeffs[:3]  # (3, 8)
-                    if derivative == 0:
-                        basis = tau[:, None] ** powers[None, :]
-                        out[mask, i, :] = basis @ c.T
-                    else:
-                        dc = c[:, 1:] * powers[1:][None, :]
-                        basis = tau[:, None] ** powers[:-1][None, :]
-                        out[mask, i, :] = basis @ dc.T
-                t0 += piece.duration
+            out[:, i, :] = self._evaluate_drone(i, times, derivative, durations[i])
         return out
+
+    def _evaluate_drone(self, i: int, times: np.ndarray, derivative: int, duration: float) -> np.ndarray:
+        out = np.zeros((len(times), 3))
+        powers = np.arange(DEGREE + 1)
+        local = times - self.start_times[i]
+        if derivative == 0:
+            out[:] = self.starts[i]
+            out[local >= duration] = self.goals[i]
+        t0 = 0.0
+        for piece in self.pieces[i]:
+            mask = (local >= t0) & (local < t0 + piece.duration)
+            if np.any(mask):
+                tau = local[mask] - t0
+                c = piece.coeffs[:3]  # (3, 8)
+                if derivative == 0:
+                    out[mask] = (tau[:, None] ** powers[None, :]) @ c.T
+                else:
+                    dc = c[:, 1:] * powers[1:][None, :]
+                    out[mask] = (tau[:, None] ** powers[:-1][None, :]) @ dc.T
+            t0 += piece.duration
+        return out
+
+    def drone_positions(self, i: int, times) -> np.ndarray:
+        """Positions of drone i at the given times: array (len(times), 3)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        return self._evaluate_drone(i, times, 0, sum(p.duration for p in self.pieces[i]))
 
     def positions(self, times) -> np.ndarray:
         """Positions of every drone at the given times: array (len(times), n, 3)."""
@@ -125,13 +134,14 @@ class TimedPlan:
     # ---- file format ----------------------------------------------------------------------
     def to_json(self) -> dict:
         drones = []
+        durations = self.durations
         for i in range(self.n):
             d = {
                 "id": i,
                 "start": self.starts[i].tolist(),
                 "goal": self.goals[i].tolist(),
                 "start_time": float(self.start_times[i]),
-                "duration": float(self.durations[i]),
+                "duration": float(durations[i]),
                 "pieces": [p.to_json() for p in self.pieces[i]],
             }
             if self.goal_index is not None:

@@ -98,12 +98,13 @@ def path_of(plan: TimedPlan, i: int, profile):
 
 def is_planned_flight_plan(plan: TimedPlan, profile) -> bool:
     """True when every drone's pieces fly its straight line or its detour path (as windres plans do)."""
+    durations = plan.durations
     for i in range(plan.n):
         motion = path_of(plan, i, profile)
-        if abs(motion.duration - plan.durations[i]) > 1e-6:
+        if abs(motion.duration - durations[i]) > 1e-6:
             return False
         times = np.linspace(0.0, motion.duration, 9)
-        flown = plan.positions(plan.start_times[i] + times)[:, i, :]
+        flown = plan.drone_positions(i, plan.start_times[i] + times)
         nominal = np.array([motion.position(t) for t in times])
         if np.max(np.abs(flown - nominal)) > 1e-4:
             return False

@@ -81,8 +81,9 @@ def _tracks(plan: TimedPlan) -> np.ndarray:
     """(n, K, 3): each drone from its start time to its arrival (one drone at a time: O(n), not O(n^2))."""
     s = np.linspace(0.0, 1.0, TRACK_POINTS)
     out = np.repeat(np.asarray(plan.starts, dtype=float)[:, None, :], TRACK_POINTS, axis=1)
+    durations = plan.durations
     for i in range(plan.n):
-        tau, t0 = s * plan.durations[i], 0.0
+        tau, t0 = s * durations[i], 0.0
         for piece in plan.pieces[i]:
             inside = (tau >= t0) & (tau <= t0 + piece.duration)
             out[i, inside] = np.polynomial.polynomial.polyval(tau[inside] - t0, piece.coeffs[:3].T).T
