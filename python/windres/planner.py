@@ -18,6 +18,7 @@ from windres.timed_plan import Piece, TimedPlan
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
 
 METHODS = ("schedule", "swap")
+PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
 MODES = ("auto", "full", "partial")
 
 
@@ -57,6 +58,7 @@ def plan(
     predictor=None,
     threads: int = 0,
     detours: bool = True,
+    progress=None,
 ) -> TimedPlan:
     """A valid timed formation plan: straight-line flights with adjusted start times, and detours
     for the drones that start times alone cannot separate.
@@ -77,6 +79,7 @@ def plan(
         model trained on rest-to-rest flights), rescheduling until no new drone enters a wind buffer.
     detours: when no ordering of straight lines exists, detour and park the drones that need it
         (docs/planner.md, "Detours"); False refuses such problems as the paper's planner does.
+    progress: called with the name of each stage as it begins (PLAN_STAGES), e.g. for a progress bar.
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
     """
@@ -86,11 +89,14 @@ def plan(
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
     bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
+    report = progress or (lambda stage: None)
+    report(PLAN_STAGES[0])
     t_assign = time.perf_counter()
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
     seconds_assignment = time.perf_counter() - t_assign
     options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
+    report(PLAN_STAGES[1])
     t0 = time.perf_counter()
     attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
                                 exact_interval, threads, assign)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from windres.cli.common import add_planning_options, output_path, planning_kwargs
+from windres.cli.progress import StageProgress
 
 
 def register(sub) -> None:
@@ -11,20 +12,28 @@ def register(sub) -> None:
     p.add_argument("goal_csv", metavar="GOAL.csv", help="goal positions: header x,y,z, one row per drone (m)")
     p.add_argument("-o", "--output", required=True, metavar="plan.json", help="plan file to write (docs/plan-format.md)")
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
     add_planning_options(p)
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     import windres
+    from windres.planner import PLAN_STAGES
 
     out = output_path(args.output, args.force)
     problem = windres.Problem.from_csv(args.start_csv, args.goal_csv, profile=args.profile, arena=args.arena)
-    plan = windres.plan(problem, seed=args.seed, **planning_kwargs(args))
-    report = windres.validate(plan)
-    if not report.valid:  # Theorem 1 guarantees this never happens; refuse to write a bad plan
-        raise RuntimeError(f"internal error: planned schedule fails validation ({report.first_violation})")
-    plan.save(out)
+    progress = StageProgress([*PLAN_STAGES, "validating", "writing the plan"], enabled=False if args.quiet else None)
+    try:
+        plan = windres.plan(problem, seed=args.seed, progress=progress, **planning_kwargs(args))
+        progress("validating")
+        report = windres.validate(plan)
+        if not report.valid:  # Theorem 1 guarantees this never happens; refuse to write a bad plan
+            raise RuntimeError(f"internal error: planned schedule fails validation ({report.first_violation})")
+        progress("writing the plan")
+        plan.save(out)
+    finally:
+        progress.close()
     info = plan.extra["planner"]
     print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
           f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "

@@ -1,0 +1,33 @@
+"""Stages of a long command shown on a terminal: one tqdm bar over the stages, with the stage
+being worked on and the time elapsed; nothing when stderr is not a terminal or with --quiet."""
+from __future__ import annotations
+
+import sys
+
+
+class StageProgress:
+    def __init__(self, stages: list[str], enabled: bool | None = None):
+        self._stages = stages
+        self._bar = None
+        if enabled is None:
+            enabled = sys.stderr.isatty()
+        if enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=len(stages), desc=stages[0], unit="stage", file=sys.stderr, leave=True,
+                             bar_format="{desc:<32} {bar} {n_fmt}/{total_fmt} stages, {elapsed}")
+
+    def __call__(self, stage: str) -> None:
+        """Stage `stage` begins: the stages before it are done."""
+        if self._bar is None:
+            return
+        done = self._stages.index(stage) if stage in self._stages else self._bar.n
+        self._bar.update(done - self._bar.n)
+        self._bar.set_description_str(stage)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            if self._bar.n < len(self._stages):
+                self._bar.update(len(self._stages) - self._bar.n)
+                self._bar.set_description_str("done")
+            self._bar.close()
