@@ -93,6 +93,7 @@ def main() -> None:
     ap.add_argument("--modes", default="auto,partial")
     ap.add_argument("--limit", type=float, default=900.0, help="seconds per size before it is stopped")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--no-baseline", action="store_true", help="skip the fixed-grid run")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     print(f"{'n':>6} {'mode':>8} {'grid':>8} {'assign s':>8} {'plan s':>8} {'valid s':>8} {'write s':>7} {'total s':>8} "
@@ -102,7 +103,7 @@ def main() -> None:
         for mode in args.modes.split(","):
             results.append(run(n, mode, False, args.limit))
             print(row(results[-1]), flush=True)
-            if n == min(sizes) and mode == "partial":
+            if n == min(sizes) and mode == "partial" and not args.no_baseline:
                 results.append(run(n, mode, True, args.limit))
                 print(row(results[-1]), flush=True)
     base = next((r for r in results if r["fixed_grid"] and r["finished"]), None)
