@@ -89,14 +89,14 @@ def plan(
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
     bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
-    report = progress or (lambda stage: None)
-    report(PLAN_STAGES[0])
+    stage_begins = progress or (lambda stage: None)
+    stage_begins(PLAN_STAGES[0])
     t_assign = time.perf_counter()
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
     seconds_assignment = time.perf_counter() - t_assign
     options = _core.ScheduleOptions(k_max, restarts, int(seed), independent_pairs, float(exact_interval))
 
-    report(PLAN_STAGES[1])
+    stage_begins(PLAN_STAGES[1])
     t0 = time.perf_counter()
     attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
                                 exact_interval, threads, assign)

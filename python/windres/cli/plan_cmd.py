@@ -32,8 +32,10 @@ def run(args) -> int:
             raise RuntimeError(f"internal error: planned schedule fails validation ({report.first_violation})")
         progress("writing the plan")
         plan.save(out)
-    finally:
-        progress.close()
+    except BaseException:
+        progress.close(completed=False)
+        raise
+    progress.close()
     info = plan.extra["planner"]
     print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
           f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "

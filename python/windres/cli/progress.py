@@ -25,9 +25,10 @@ class StageProgress:
         self._bar.update(done - self._bar.n)
         self._bar.set_description_str(stage)
 
-    def close(self) -> None:
+    def close(self, completed: bool = True) -> None:
+        """Fill the bar when the command completed; otherwise leave it where it stopped."""
         if self._bar is not None:
-            if self._bar.n < len(self._stages):
+            if completed and self._bar.n < len(self._stages):
                 self._bar.update(len(self._stages) - self._bar.n)
                 self._bar.set_description_str("done")
             self._bar.close()
