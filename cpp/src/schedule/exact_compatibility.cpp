@@ -22,18 +22,7 @@ IntervalTrack::Piece piece_over(const DroneProfile& profile, const StraightLineM
                               profile.wind_scale(v_max)};
 }
 
-bool boxes_meet(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, double ra, double za_lo, double za_hi,
-                const Eigen::Vector3d& b0, const Eigen::Vector3d& b1, double rb, double zb_lo, double zb_hi) {
-  for (int ax = 0; ax < 2; ++ax) {
-    if (std::min(a0[ax], a1[ax]) - ra > std::max(b0[ax], b1[ax]) + rb) return false;
-    if (std::min(b0[ax], b1[ax]) - rb > std::max(a0[ax], a1[ax]) + ra) return false;
-  }
-  if (std::min(a0.z(), a1.z()) + za_lo > std::max(b0.z(), b1.z()) + zb_hi) return false;
-  if (std::min(b0.z(), b1.z()) + zb_lo > std::max(a0.z(), a1.z()) + za_hi) return false;
-  return true;
-}
-
-// The box boxes_meet tests for a segment swept by a vertical solid of radius r spanning [z_lo, z_hi].
+// The box of a segment swept by a vertical solid of radius r spanning [z_lo, z_hi] (relative heights).
 Box segment_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double z_lo, double z_hi) {
   Box box{a.cwiseMin(b), a.cwiseMax(b)};
   box.low.x() -= r;
@@ -114,13 +103,9 @@ ExactPairCheck::ExactPairCheck(const DroneProfile& profile, double interval, dou
 }
 
 bool ExactPairCheck::wind_touches(const IntervalTrack::Piece& w, const IntervalTrack::Piece& s) const {
-  const Frustum& safety = safety_;
+  if (!wind_box(w).meets(safety_box(s))) return false;
   const double k = w.wind_scale;
-  const VerticalSolid& hover = profile_.hover_wind_shape();
-  if (!boxes_meet(w.a, w.b, hover.max_radius() * k * kRadialMargin, hover.z_min() * k, hover.z_max() * k, s.a, s.b, safety.r_top,
-                  safety.z_bottom, safety.z_top))
-    return false;
-  const SweptFrustum sf{safety, s.a, s.b};
+  const SweptFrustum sf{safety_, s.a, s.b};
   for (const Frustum& slab : wind_slabs_) {
     const Frustum scaled{slab.z_bottom * k, slab.z_top * k, slab.r_bottom * k, slab.r_top * k};
     if (swept_cylinders_overlap(SweptFrustum{scaled, w.a, w.b}, sf)) return true;
@@ -129,9 +114,8 @@ bool ExactPairCheck::wind_touches(const IntervalTrack::Piece& w, const IntervalT
 }
 
 bool ExactPairCheck::clash(const IntervalTrack::Piece& x, const IntervalTrack::Piece& y, Compatibility mode) const {
-  const Frustum& safety = safety_;
-  if (boxes_meet(x.a, x.b, safety.r_top, safety.z_bottom, safety.z_top, y.a, y.b, safety.r_top, safety.z_bottom, safety.z_top) &&
-      swept_cylinders_overlap(SweptFrustum{safety, x.a, x.b}, SweptFrustum{safety, y.a, y.b}))
+  if (safety_box(x).meets(safety_box(y)) &&
+      swept_cylinders_overlap(SweptFrustum{safety_, x.a, x.b}, SweptFrustum{safety_, y.a, y.b}))
     return true;
   return mode == Compatibility::Full && (wind_touches(x, y) || wind_touches(y, x));
 }
