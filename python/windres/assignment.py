@@ -48,15 +48,15 @@ def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
     them, so the result is exactly the dense problem's. Beyond (a show whose every flight is shorter
     than the slowest one, e.g. 16,000 drones from a ground grid to a sphere), it is the optimum over
     the nearest candidates (docs/planner.md, "Assignment")."""
-    n = len(starts)
-    rows, cols, times, bound = _nearest_candidates(starts, goals, limits)
-    top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
     from scipy.spatial import cKDTree
 
-    tree = cKDTree(goals)
+    n = len(starts)
+    start_tree, goal_tree = cKDTree(starts), cKDTree(goals)
+    rows, cols, times, bound = _nearest_candidates(starts, goals, start_tree, goal_tree, limits)
+    top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
     radius = bound * top_speed + 1e-9
-    if int(tree.count_neighbors(cKDTree(starts), radius)) <= exact_edge_budget:
-        pairs = tree.query_ball_point(starts, r=radius)
+    if int(goal_tree.count_neighbors(start_tree, radius)) <= exact_edge_budget:
+        pairs = goal_tree.query_ball_point(starts, r=radius)
         rows = np.repeat(np.arange(n), [len(p) for p in pairs])
         cols = np.concatenate([np.asarray(p, dtype=int) for p in pairs])
         times = flight_times(starts, goals, rows, cols, limits)
@@ -67,13 +67,10 @@ def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
     return _least_squares_matching(rows[keep], cols[keep], times[keep], n)
 
 
-def _nearest_candidates(starts, goals, limits):
+def _nearest_candidates(starts, goals, start_tree, goal_tree, limits):
     """Edges drone -> goal among each side's k nearest of the other, k doubled until they hold a
     perfect matching; with their flight times and that matching's least bottleneck."""
-    from scipy.spatial import cKDTree
-
     n = len(starts)
-    goal_tree, start_tree = cKDTree(goals), cKDTree(starts)
     k = min(n, NEAREST_GOALS)
     while True:
         _, near_goals = goal_tree.query(starts, k=k)
@@ -107,7 +104,8 @@ def _threshold(rows, cols, times, n):
     floor = max(fastest_of_row.max(), fastest_of_col.max())
     if not np.isfinite(floor):
         return None
-    if _has_perfect_matching(rows[times <= floor], cols[times <= floor], n):
+    at_floor = times <= floor
+    if _has_perfect_matching(rows[at_floor], cols[at_floor], n):
         return float(floor)
     if not _has_perfect_matching(rows, cols, n):
         return None

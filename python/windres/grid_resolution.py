@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from windres.formations import closest_distance
+
 CELL_RANGE = (0.1, 1.0)
 STEP_RANGE = (0.1, 1.0)
 SPACING_PER_CELL = 5.0
@@ -36,15 +38,6 @@ class Resolution:
         return f"{grid} (adapted: drones {self.spacing:.2f} m apart at the closest)"
 
 
-def least_spacing(points: np.ndarray) -> float:
-    if len(points) < 2:
-        return math.inf
-    from scipy.spatial import cKDTree
-
-    dist, _ = cKDTree(points).query(points, k=2)
-    return float(dist[:, 1].min())
-
-
 def _round_down(value: float, quantum: float, bounds: tuple[float, float]) -> float:
     stepped = math.floor(value / quantum + 1e-9) * quantum
     return round(min(max(stepped, bounds[0]), bounds[1]), 10)
@@ -52,7 +45,7 @@ def _round_down(value: float, quantum: float, bounds: tuple[float, float]) -> fl
 
 def resolve(starts: np.ndarray, goals: np.ndarray, limits, cell: float | None, dt: float | None) -> Resolution:
     """The grid to plan on: the user's cell and dt where given, the adapted ones otherwise."""
-    spacing = min(least_spacing(starts), least_spacing(goals))
+    spacing = min(closest_distance(starts), closest_distance(goals))
     auto_cell = _round_down(spacing / SPACING_PER_CELL, 0.05, CELL_RANGE) if math.isfinite(spacing) else CELL_RANGE[0]
     chosen_cell = auto_cell if cell is None else cell
     top_speed = max(limits.v_horizontal, limits.v_vertical)
