@@ -56,6 +56,7 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
     return {"n": len(starts), "planned": True, "valid": bool(exact.valid) if exact else None, "seconds": seconds,
             "makespan": plan.makespan, "bound": info["lower_bound"], "ratio": plan.makespan / info["lower_bound"],
             "detoured": len(info["detoured_drones"]), "parked": len(info["parked_drones"]), "relaxed": len(plan.relaxed),
+            "smooth": info.get("smooth") is not None,
             "assignment_used": info.get("assignment_used")}
 
 
@@ -129,9 +130,11 @@ def planar_job(name) -> dict:
 
 def summarise_random(rows: list) -> list[str]:
     out = [f"{'roles':16s}{'mode':8s}{'scenes':>7s}{'planned':>9s}{'valid':>8s}{'ratio mean':>11s}{'ratio max':>10s}"
-           f"{'plan s mean':>12s}{'plan s max':>11s}{'detoured':>9s}{'relaxed':>8s}"]
+           f"{'plan s mean':>12s}{'plan s max':>11s}{'detoured':>9s}{'relaxed':>8s}{'smooth':>7s}"]
     for roles in ROLES:
         for mode in ("before",) + MODES:
+            if not any(r["roles"] == roles and r["mode"] == mode for r in rows):
+                continue
             sel = [r for r in rows if r["roles"] == roles and r["mode"] == mode]
             ok = [r for r in sel if r["planned"]]
             if not ok:
@@ -142,7 +145,7 @@ def summarise_random(rows: list) -> list[str]:
             secs = [r["seconds"] for r in ok]
             out.append(f"{roles:16s}{mode:8s}{len(sel):7d}{len(ok):9d}{valid:>8s}{np.mean(ratio):11.2f}{np.max(ratio):10.2f}"
                        f"{np.mean(secs):12.3f}{np.max(secs):11.3f}{np.mean([r['detoured'] for r in ok]):9.2f}"
-                       f"{np.mean([r['relaxed'] for r in ok]):8.2f}")
+                       f"{np.mean([r['relaxed'] for r in ok]):8.2f}{sum(r.get('smooth', False) for r in ok):7d}")
     return out
 
 
@@ -182,16 +185,20 @@ def main() -> int:
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
     ap.add_argument("--large", type=int, default=5, help="random 100-drone scenes (default 5)")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--modes", default=",".join(("before",) + MODES),
+                    help="modes of part 1, comma-separated (default: before,auto,full,partial)")
+    ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     args = ap.parse_args()
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
+    parts, modes = args.parts.split(","), args.modes.split(",")
     with ProcessPoolExecutor(args.workers) as pool:
-        planar = list(pool.map(planar_job, list(planar_scenes())))
+        planar = list(pool.map(planar_job, list(planar_scenes()))) if "3" in parts else []
         large = list(pool.map(large_job, [(s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian")
-                                          for m in ("auto", "partial")]))
-        jobs = [(seed, roles, mode) for roles in ROLES for mode in ("before",) + MODES for seed in range(args.scenes)]
-        rows = list(pool.map(random_job, jobs, chunksize=4))
+                                          for m in ("auto", "partial")])) if "2" in parts else []
+        jobs = [(seed, roles, mode) for roles in ROLES for mode in modes for seed in range(args.scenes)]
+        rows = list(pool.map(random_job, jobs, chunksize=2)) if "1" in parts else []
     lines = [f"bench_complete_planner.py: {args.scenes} random scenes per kind of roles, {args.large} 100-drone scenes, "
              f"{time.perf_counter() - t0:.0f} s with {args.workers} workers", "",
              "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)"]

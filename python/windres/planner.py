@@ -8,11 +8,12 @@ import numpy as np
 
 from windres import _core
 from windres.assignment import ASSIGNMENTS, assign_goals
-from windres.detours import plan_detoured
+from windres.detours import plan_detoured, room_of
 from windres.errors import InputError
 from windres.grid_resolution import resolve
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
+from windres.smooth_detours import plan_smooth
 from windres.timed_plan import Piece, TimedPlan
 
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
@@ -20,6 +21,7 @@ __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "
 METHODS = ("schedule", "swap")
 PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
 MODES = ("auto", "full", "partial")
+CHECK_DT_SMOOTH = 0.01  # s: smooth trajectories are checked with exact geometry this often before they are kept
 
 
 def compatibility(mode: str):
@@ -58,6 +60,7 @@ def plan(
     predictor=None,
     threads: int = 0,
     detours: bool = True,
+    smooth: bool = True,
     progress=None,
 ) -> TimedPlan:
     """A valid timed formation plan: straight-line flights with adjusted start times, and detours
@@ -77,8 +80,12 @@ def plan(
     predict: partial mode only: reserve drones that enter another's wind buffer along their
         predicted deviated trajectories (windres.predict; `predictor` defaults to the shipped
         model trained on rest-to-rest flights), rescheduling until no new drone enters a wind buffer.
-    detours: when no ordering of straight lines exists, detour and park the drones that need it
-        (docs/planner.md, "Detours"); False refuses such problems as the paper's planner does.
+    detours: when no ordering of straight lines exists, fly smooth trajectories or detour and park
+        the drones that need it (docs/planner.md, "Detours"); False refuses such problems as the
+        paper's planner does.
+    smooth: try smooth trajectories for every drone over one horizon (docs/planner.md, "Smooth
+        trajectories") before the sequential construction's rest-to-rest detours; False: the
+        construction only.
     progress: called with the name of each stage as it begins (PLAN_STAGES), e.g. for a progress bar.
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
@@ -98,31 +105,47 @@ def plan(
 
     stage_begins(PLAN_STAGES[1])
     t0 = time.perf_counter()
+
+    def smooth_plan_valid(index, pieces) -> bool:
+        from windres.validation import validate
+
+        trial = _timed_plan(problem, problem.goals[index], grid, exact_interval, mode, method, assign, seed, index)
+        trial.pieces = pieces
+        trial.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, index)]
+        return validate(trial, sample_dt=CHECK_DT_SMOOTH).valid
+
     attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
-                                exact_interval, threads, assign)
+                                exact_interval, threads, assign, smooth_plan_valid if smooth else None)
     formation, schedule, goal_index, swaps, detoured = (attempt.formation, attempt.schedule, attempt.goal_index,
                                                         attempt.swaps, attempt.detoured)
     t2 = time.perf_counter()
 
     goals = problem.goals[goal_index]
     result = _timed_plan(problem, goals, grid, exact_interval, mode, method, assign, seed, goal_index)
-    if detoured is None:
+    if attempt.smooth is not None:
+        result.pieces = attempt.smooth.pieces
+    elif detoured is None:
         result.pieces = [pieces_of(formation.motion(i)) for i in range(problem.n)]
         result.start_times = np.asarray(schedule.start_steps, dtype=float) * grid.dt
     else:
         _apply_detours(result, problem, detoured, grid)
     result.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, goal_index)]
-    if predict:
+    if predict and attempt.smooth is not None:
+        result.extra["prediction"] = {"deviated_drones": [], "kept_nominal": "smooth trajectories share one horizon: "
+                                      "there are no start times to reschedule around predicted deviations"}
+    elif predict:
         schedule = _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured)
     t3 = time.perf_counter()
     result.extra["planner"] = {
         "lower_bound": float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits))),
-        "evaluations": schedule.evaluations,
+        "evaluations": schedule.evaluations if schedule is not None else 0,
         "k_max": k_max,
         "restarts": restarts,
         "independent_pairs": independent_pairs,
-        "detoured_drones": [] if detoured is None else detoured.detoured,
+        "detoured_drones": _detoured_drones(attempt),
         "parked_drones": [] if detoured is None else detoured.parked,
+        "smooth": None if attempt.smooth is None else {"horizon": attempt.smooth.horizon,
+                                                        "tried": [list(t) for t in attempt.smooth.tried]},
         "assignment_used": attempt.assign,
         "grid": resolution.describe(),
         "seconds_assignment": seconds_assignment,
@@ -138,7 +161,8 @@ def plan(
 
 @dataclass
 class _Attempt:
-    """One assignment planned: straight flights with start times, or detours where those fail."""
+    """One assignment planned: straight flights with start times, or where those fail smooth
+    trajectories, or the sequential construction's detours."""
 
     formation: object
     schedule: object
@@ -146,10 +170,21 @@ class _Attempt:
     assign: str
     swaps: object = None
     detoured: object = None
+    smooth: object = None
+
+    @property
+    def makespan(self) -> float:
+        return self.smooth.makespan if self.smooth is not None else self.schedule.makespan
+
+
+def _detoured_drones(attempt: _Attempt) -> list:
+    if attempt.smooth is not None:
+        return attempt.smooth.detoured
+    return [] if attempt.detoured is None else attempt.detoured.detoured
 
 
 def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval,
-                      threads, assign) -> _Attempt:
+                      threads, assign, smooth_valid) -> _Attempt:
     """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
     also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
@@ -159,7 +194,7 @@ def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_
     for name, index in candidates:
         try:
             attempts.append(_attempt(problem, index, grid, bound, options, method, swap_k_max, seed, detours,
-                                     exact_interval, threads, name))
+                                     exact_interval, threads, name, smooth_valid))
         except RuntimeError as exc:
             if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
                 raise
@@ -170,11 +205,11 @@ def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_
                 candidates.append(("hungarian", other))
     if not attempts:
         raise errors[0]
-    return min(attempts, key=lambda a: a.schedule.makespan)
+    return min(attempts, key=lambda a: a.makespan)
 
 
 def _attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval, threads,
-             assign) -> _Attempt:
+             assign, smooth_valid) -> _Attempt:
     formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
     try:
         if method == "swap":
@@ -191,8 +226,12 @@ def _attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed
         if exact_interval <= 0:
             raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
                                "detour can still look blocked") from None
-    detoured = plan_detoured(problem, problem.goals[goal_index], grid, bound.modes_for([int(g) for g in goal_index]),
-                             options, float(exact_interval), threads)
+    modes = bound.modes_for([int(g) for g in goal_index])
+    smooth = None if smooth_valid is None else plan_smooth(problem, problem.goals[goal_index], modes, room_of(problem),
+                                                           seed, lambda pieces: smooth_valid(goal_index, pieces))
+    if smooth is not None:
+        return _Attempt(formation, None, goal_index, assign, smooth=smooth)
+    detoured = plan_detoured(problem, problem.goals[goal_index], grid, modes, options, float(exact_interval), threads)
     return _Attempt(formation, detoured.schedule, goal_index, assign, detoured=detoured)
 
 

@@ -46,13 +46,28 @@ def assert_flyable(plan, sample_dt=0.002):
     np.testing.assert_allclose(plan.positions([0.0])[0], plan.starts, atol=1e-9)
 
 
-@pytest.mark.parametrize("scene, needs", [(line_swap, "parked"), (cycle, "parked"), (parked_on_path, "detoured")])
-def test_transitions_start_times_cannot_solve_get_detours(scene, needs):
+@pytest.mark.parametrize("scene", [line_swap, cycle, parked_on_path])
+def test_transitions_start_times_cannot_solve_fly_smooth_trajectories(scene):
     s, g = scene()
     problem = windres.Problem(s, g, arena=ROOM)
     with pytest.raises(RuntimeError, match="no valid ordering exists: .*drones .*allow detours"):
         windres.plan(problem, assign="identity", detours=False)
     plan = windres.plan(problem, assign="identity")
+    info = plan.extra["planner"]
+    assert info["smooth"] is not None, "the scene must need what it tests"
+    assert plan.makespan == pytest.approx(info["smooth"]["horizon"])
+    assert plan.makespan <= 1.3 * info["lower_bound"] + 1e-9  # the horizons tried go no further for these
+    assert_flyable(plan)
+    assert all(len(pieces) <= 31 for pieces in plan.pieces)  # the Crazyflie's trajectory memory
+    speeds = np.linalg.norm(plan.velocities(np.arange(0, plan.makespan, 0.01))[:, :, :2], axis=2)
+    assert speeds.max() <= 1.0 + 1e-6
+
+
+@pytest.mark.parametrize("scene, needs", [(line_swap, "parked"), (cycle, "parked"), (parked_on_path, "detoured")])
+def test_the_sequential_construction_detours_and_parks(scene, needs):
+    s, g = scene()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=False)
+    assert plan.extra["planner"]["smooth"] is None
     assert plan.extra["planner"][f"{needs}_drones"], "the scene must need what it tests"
     assert_flyable(plan)
     for i in plan.paths:  # detoured drones rest at every waypoint and fly within the profile's limits
@@ -61,9 +76,10 @@ def test_transitions_start_times_cannot_solve_get_detours(scene, needs):
     assert speeds.max() <= 1.0 + 1e-6
 
 
-def test_detoured_plan_flies_in_the_simulator_without_collision():
+@pytest.mark.parametrize("smooth", [True, False])
+def test_detoured_plan_flies_in_the_simulator_without_collision(smooth):
     s, g = line_swap()
-    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=smooth)
     run = windres.simulate(plan)
     assert run.collision_count == 0
     assert run.min_separation > 2 * windres.load_profile("crazyflie21").safety_radius
@@ -126,9 +142,20 @@ def test_goal_swapping_and_detours_in_auto_mode():
     assert sorted(plan.goal_index.tolist()) == list(range(6))
 
 
-def test_detoured_plan_survives_save_and_load(tmp_path):
+def test_smooth_plan_survives_save_and_load(tmp_path):
     s, g = cycle()
     plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    plan.save(tmp_path / "plan.json")
+    again = windres.TimedPlan.load(tmp_path / "plan.json")
+    times = np.arange(0, plan.makespan + 0.5, 0.05)
+    np.testing.assert_allclose(again.positions(times), plan.positions(times), atol=1e-12)
+    report = windres.validate(again)
+    assert report.valid and report.method == "continuous"  # not straight lines: sampled exact geometry
+
+
+def test_detoured_plan_survives_save_and_load(tmp_path):
+    s, g = cycle()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=False)
     plan.save(tmp_path / "plan.json")
     again = windres.TimedPlan.load(tmp_path / "plan.json")
     assert set(again.paths) == set(plan.paths)
@@ -193,15 +220,18 @@ def test_cli_reports_detours_and_relaxed_pairs(tmp_path, run_cli):
     code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity", "--no-detours")
     assert code == 2 and "allow detours" in err and not (tmp_path / "swap.json").exists()
     code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity")
-    assert code == 0 and " detoured" in out and " parked on the way" in out
+    assert code == 0 and "smooth trajectories over one" in out and " detoured" in out, out
+    code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "rest.json", "--assign", "identity", "--no-smooth")
+    assert code == 0 and " detoured" in out and " parked on the way" in out and "smooth" not in out
 
 
-def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path):
+@pytest.mark.parametrize("smooth", [True, False])
+def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path, smooth):
     from windres.crazyflie import poly4d
     from windres.crazyflie.export import plan_trajectories
 
     s, g = line_swap()
-    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=smooth)
     trajectories, reports = plan_trajectories(plan)  # refuses any drone over the 4096-byte memory
     assert all(r.n_pieces_out == r.n_pieces_in for r in reports)  # no refit needed
     for i, traj in enumerate(trajectories):

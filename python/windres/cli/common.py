@@ -23,6 +23,9 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
                         "distances (CAPT); identity: drone i to goal row i")
     p.add_argument("--no-detours", action="store_true",
                    help="refuse a transition that start times alone cannot solve instead of detouring drones")
+    p.add_argument("--no-smooth", action="store_true",
+                   help="where start times cannot help, use only rest-to-rest detours (the sequential construction), "
+                        "not smooth trajectories")
     p.add_argument("--method", choices=("schedule", "swap"), default="schedule",
                    help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it")
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
@@ -37,7 +40,8 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
 
 def planning_kwargs(args) -> dict:
     return dict(method=args.method, mode=args.mode, assign=args.assign, cell=args.cell, dt=args.dt, k_max=args.k_max, restarts=args.restarts,
-                exact_interval=args.exact_interval, predict=args.predict, detours=not args.no_detours)
+                exact_interval=args.exact_interval, predict=args.predict, detours=not args.no_detours,
+                smooth=not args.no_smooth)
 
 
 def output_path(path: str, force: bool) -> Path:

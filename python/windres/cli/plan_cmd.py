@@ -37,9 +37,14 @@ def run(args) -> int:
         raise
     progress.close()
     info = plan.extra["planner"]
-    print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
-          f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "
-          f"{len(info['detoured_drones'])} detoured, {len(info['parked_drones'])} parked on the way; wrote {out}")
+    head = (f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
+            f"lower bound {info['lower_bound']:.2f} s, ")
+    if info.get("smooth"):
+        print(head + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon (start times could not "
+              f"order straight flights), {len(info['detoured_drones'])} detoured from their lines; wrote {out}")
+    else:
+        print(head + f"{int((plan.start_times > 0).sum())} drones delayed, {len(info['detoured_drones'])} detoured, "
+              f"{len(info['parked_drones'])} parked on the way; wrote {out}")
     print(f"grid: {info['grid']}")
     print_relaxed(plan.relaxed)
     return 0

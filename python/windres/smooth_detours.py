@@ -1,0 +1,65 @@
+"""Smooth detours (docs/planner.md, "Smooth trajectories"): when no ordering of straight flights
+exists, every drone flies a smooth trajectory over one common horizon (windres.smooth_trajectories),
+the shortest horizon of a few tried that gives trajectories the exact check passes."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from windres import _core
+from windres.timed_plan import Piece
+
+# Horizons tried, as multiples of the slowest straight flight: most transitions that start times
+# cannot order are flown within 1.15 x (bench/results/complete_planner.txt).
+HORIZONS = (1.15, 1.3, 1.6, 2.0)
+# A drone that strays further than this from its straight line counts as detoured.
+DETOUR_TOLERANCE = 0.05
+# Sampling period of the exact check a smooth plan must pass (windres.validate's for such plans).
+CHECK_DT = 0.01
+
+
+@dataclass
+class SmoothFlights:
+    pieces: list  # per drone: [Piece]
+    horizon: float
+    detoured: list  # drones straying more than DETOUR_TOLERANCE from their straight lines
+    tried: list  # (horizon factor, outcome) per horizon tried
+
+    @property
+    def makespan(self) -> float:
+        return self.horizon
+
+
+def plan_smooth(problem, goals, modes, room, seed: int, check) -> SmoothFlights | None:
+    """Smooth trajectories for every drone, or None when no horizon tried gives one the exact
+    check passes. `check(pieces)` returns True when the plan with these pieces is valid."""
+    from windres.smooth_trajectories import SmoothTrajectories  # imports the solver only when needed
+
+    full = modes.base == _core.Compatibility.FULL
+    slowest = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
+    tried = []
+    for factor in HORIZONS:
+        programme = SmoothTrajectories(problem.profile, problem.starts, goals, slowest * factor, full,
+                                       relaxed=list(modes.relaxed), room=room, seed=seed)
+        solution = programme.solve()
+        if solution is None:
+            tried.append((factor, "no convergence"))
+            continue
+        pieces = [[Piece(d, c) for d, c in solution.piece_coefficients(i)] for i in range(problem.n)]
+        if not check(pieces):
+            tried.append((factor, "exact check failed"))
+            continue
+        tried.append((factor, "valid"))
+        return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
+    return None
+
+
+def _strayed(solution, starts, goals) -> list[int]:
+    """Drones whose knots leave their straight segment by more than DETOUR_TOLERANCE."""
+    d = goals - starts
+    rel = solution.positions - starts[:, None, :]
+    length2 = np.maximum(np.einsum("na,na->n", d, d), 1e-12)
+    along = np.clip(np.einsum("nka,na->nk", rel, d) / length2[:, None], 0.0, 1.0)
+    off = np.linalg.norm(rel - along[..., None] * d[:, None, :], axis=2)
+    return [int(i) for i in np.nonzero(off.max(axis=1) > DETOUR_TOLERANCE)[0]]

@@ -1,0 +1,415 @@
+"""Smooth trajectories for every drone at once by sequential convex programming (docs/planner.md,
+"Smooth trajectories"): where start times alone cannot separate the drones, all of them fly
+piecewise-quadratic trajectories over one common horizon. Each drone in turn solves a small convex
+quadratic programme (Clarabel, an interior-point solver) against the others' latest trajectories,
+every pair kept apart by a separating plane taken from the previous iterate (incremental
+sequential convex programming), until a sweep over all drones leaves every pair clear. The
+profile's speed and acceleration limits hold by construction; the result is checked with exact
+geometry before it is used."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import clarabel
+import numpy as np
+import scipy.sparse as sp
+
+# The Crazyflie holds 31 polynomial pieces per trajectory (docs/plan-format.md).
+MAX_PIECES = 30
+# Pair constraints are imposed at samples this far apart; `margin` covers the buffers' relative
+# motion between two samples (two drones at 1 m/s close 0.05 m in half a sample).
+SAMPLE_DT = 0.05
+# Limits used at this share, so that the solver's tolerance stays inside the validator's 1 %.
+LIMIT_SHARE = 0.98
+NEAR = 0.15  # m beyond the separation: pair samples closer than this get a constraint
+TRUST = 1e-2  # weight of the step from the previous iterate (keeps the linearisation meaningful)
+SLACK_COST = 1e4
+ROOM_MARGIN = 0.01
+SWEEPS = 30
+ACCEPT = 0.5  # share of the margin every pair must clear at every sample (the exact check then decides)
+STALL_SWEEPS = 4  # a horizon is given up when its worst shortfall has not shrunk 10 % in this many sweeps
+POSE_HOLD = 0.5
+BOW = 0.0  # the initial guess bows to the right of each flight by this share of its length
+
+
+@dataclass
+class Separation:
+    """What keeps two drones apart: one drone's centre stays out of a vertical cylinder of this
+    radius and half height (m) around the other's (each along its stopping segment), both growing
+    linearly with the faster drone's speed (the wind buffer grows so)."""
+
+    radius: float
+    half_height: float
+    radius_per_speed: float = 0.0
+    half_height_per_speed: float = 0.0
+
+    def at(self, speed):
+        return self.radius + self.radius_per_speed * speed, self.half_height + self.half_height_per_speed * speed
+
+
+def separations(profile) -> tuple[Separation, Separation]:
+    """(partial, full): safety vs safety; safety vs the wind buffer (at rest and at the top speed)."""
+    lim = profile.limits
+    top = float(np.hypot(lim.v_horizontal, lim.v_vertical))
+    safety = profile.safety_shape
+    partial = Separation(2 * safety.max_radius, safety.z_max - safety.z_min)
+
+    def full_at(speed):
+        wind = profile.wind_shape(speed)
+        return safety.max_radius + wind.max_radius, max(-wind.z_min, wind.z_max) + safety.z_max
+
+    (r0, h0), (r1, h1) = full_at(0.0), full_at(top)
+    return partial, Separation(r0, h0, (r1 - r0) / top, (h1 - h0) / top)
+
+
+@dataclass
+class SmoothPlan:
+    horizon: float
+    accelerations: np.ndarray  # (n, K, 3), constant over each piece
+    positions: np.ndarray  # (n, K+1, 3) at the knots
+    velocities: np.ndarray  # (n, K+1, 3)
+    sweeps: int
+
+    @property
+    def pieces(self) -> int:
+        return self.accelerations.shape[1]
+
+    def piece_coefficients(self, i: int) -> list[tuple[float, np.ndarray]]:
+        """Drone i's pieces as (duration, coefficients (4, 8) in ascending powers, yaw 0)."""
+        h = self.horizon / self.pieces
+        out = []
+        for k in range(self.pieces):
+            c = np.zeros((4, 8))
+            c[:3, 0] = self.positions[i, k]
+            c[:3, 1] = self.velocities[i, k]
+            c[:3, 2] = 0.5 * self.accelerations[i, k]
+            out.append((h, c))
+        return out
+
+
+class _Kinematics:
+    """The samples of one horizon (each in a piece k at local time tau) and the maps from one
+    drone's piece accelerations to its sampled positions (from rest at its start) and velocities:
+    position = start + pos @ a, velocity = vel @ a (per axis)."""
+
+    def __init__(self, horizon: float, pieces: int):
+        self.K, self.h = pieces, horizon / pieces
+        h = self.h
+        per_piece = max(1, int(np.ceil(h / SAMPLE_DT - 1e-9)))
+        self.ks = np.append(np.repeat(np.arange(pieces), per_piece), pieces - 1)
+        self.taus = np.append(np.tile(np.arange(per_piece) * h / per_piece, pieces), h)
+        self.times = self.ks * h + self.taus
+        m = np.arange(pieces)[None, :]
+        k, tau = self.ks[:, None], self.taus[:, None]
+        self.pos = np.where(m < k, h * h * (k - m - 0.5) + h * tau, np.where(m == k, 0.5 * tau * tau, 0.0))
+        self.vel = np.where(m < k, h, np.where(m == k, tau, 0.0))
+        knots = np.arange(pieces + 1)[:, None]
+        self.knot_vel = np.where(m < knots, h, 0.0)
+        self.knot_pos = np.where(m < knots, h * h * (knots - m - 0.5), 0.0)
+
+    def states(self, start, a):
+        """Samples' positions and velocities (S, 3) for accelerations a (K, 3)."""
+        return start + self.pos @ a, self.vel @ a
+
+
+class _DroneProgramme:
+    """One drone's quadratic programme. Variables: knot positions p (K+1, 3), knot velocities
+    v (K+1, 3), piece accelerations a (K, 3), then one slack per pair row; every constraint
+    touches a few of them (sparse and banded, so each solve is quick)."""
+
+    def __init__(self, kin: _Kinematics, limits, start, goal, room):
+        self.kin = kin
+        K, h = kin.K, kin.h
+        self.P_at, self.V_at, self.A_at = 0, 3 * (K + 1), 6 * (K + 1)
+        self.n_var = 9 * K + 6
+        self.eq = _Triplets()
+        for k in range(K):
+            for ax in range(3):
+                self.eq.row({self.p(k + 1, ax): 1, self.p(k, ax): -1, self.v(k, ax): -h, self.a(k, ax): -0.5 * h * h}, 0)
+                self.eq.row({self.v(k + 1, ax): 1, self.v(k, ax): -1, self.a(k, ax): -h}, 0)
+        for ax in range(3):
+            self.eq.row({self.p(0, ax): 1}, start[ax])
+            self.eq.row({self.p(K, ax): 1}, goal[ax])
+            self.eq.row({self.v(0, ax): 1}, 0)
+            self.eq.row({self.v(K, ax): 1}, 0)
+        self.ge = _Triplets()  # rows @ x >= value
+        # Horizontal limits as second-order cones ||(x, y)|| <= top (rows: top - 0, -x, -y), vertical as bounds.
+        self.cones = _Triplets()
+        for var, count, top_h, top_v in ((self.v, K + 1, limits.v_horizontal, limits.v_vertical),
+                                         (self.a, K, limits.a_horizontal, limits.a_vertical)):
+            for k in range(count):
+                self.cones.row({}, top_h * LIMIT_SHARE)
+                self.cones.row({var(k, 0): 1}, 0.0)
+                self.cones.row({var(k, 1): 1}, 0.0)
+                self.ge.row({var(k, 2): 1}, -top_v * LIMIT_SHARE)
+                self.ge.row({var(k, 2): -1}, -top_v * LIMIT_SHARE)
+        self.n_cones = (2 * K + 1)
+        if room is not None:
+            # A pose on the room's wall keeps its own side of the margin.
+            low = np.minimum(np.asarray(room[0]) + ROOM_MARGIN, np.minimum(start, goal))
+            high = np.maximum(np.asarray(room[1]) - ROOM_MARGIN, np.maximum(start, goal))
+            for k in range(K + 1):
+                for ax in range(3):
+                    self.ge.row({self.p(k, ax): 1}, low[ax])
+                    self.ge.row({self.p(k, ax): -1}, -high[ax])
+        diag = np.zeros(self.n_var)
+        diag[self.A_at:] = h
+        self.energy = diag
+        self._fixed = None  # the equality and limit rows as matrices, built on first solve
+
+    def p(self, k, ax):
+        return self.P_at + 3 * k + ax
+
+    def v(self, k, ax):
+        return self.V_at + 3 * k + ax
+
+    def a(self, k, ax):
+        return self.A_at + 3 * k + ax
+
+    def pack(self, start, acc):
+        """The variables of accelerations acc (K, 3) flown from rest at start."""
+        kin = self.kin
+        x = np.zeros(self.n_var)
+        x[self.P_at: self.V_at] = (start + kin.knot_pos @ acc).ravel()
+        x[self.V_at: self.A_at] = (kin.knot_vel @ acc).ravel()
+        x[self.A_at:] = acc.ravel()
+        return x
+
+    def pair_rows(self, samples, weights, kappas, lows):
+        """`weights . (position + kappa velocity) >= low` at each sample (piece k, tau), as COO
+        triplets (rows, columns, values) over the variables and the right-hand sides."""
+        samples = np.asarray(samples, dtype=int)
+        m = len(samples)
+        w, kap = np.asarray(weights, float).reshape(m, 3), np.asarray(kappas, float)
+        k, tau = self.kin.ks[samples], self.kin.taus[samples]
+        axes = np.arange(3)
+        cols = np.concatenate([self.P_at + 3 * k[:, None] + axes, self.V_at + 3 * k[:, None] + axes,
+                               self.A_at + 3 * k[:, None] + axes], axis=1)
+        vals = np.concatenate([w, w * (tau + kap)[:, None], w * (0.5 * tau * tau + kap * tau)[:, None]], axis=1)
+        rows = np.repeat(np.arange(m), cols.shape[1])
+        return (rows, cols.ravel(), vals.ravel()), np.asarray(lows, float)
+
+    def _fixed_parts(self):
+        """The equality and limit rows (as G rows of `G x + s = h`) and the cone rows, as COO."""
+        if self._fixed is None:
+            eq_A, eq_b = self.eq.matrix(self.n_var)
+            ge_A, ge_b = self.ge.matrix(self.n_var)
+            top = sp.vstack([eq_A, -ge_A]).tocoo()
+            cone = self.cones.matrix(self.n_var)[0].tocoo()
+            self._fixed = ((top.row, top.col, top.data), np.concatenate([eq_b, -ge_b]), len(eq_b),
+                           (cone.row, cone.col, cone.data), self.cones.matrix(self.n_var)[1])
+        return self._fixed
+
+    def solve(self, x_prev, pairs):
+        """Least squared acceleration near x_prev, each pair row softened by its own slack at a
+        high cost (an exact penalty: no slack is used when the rows can all hold; one slack per
+        row, not per pair or drone, measured to converge in far fewer sweeps). Returns
+        (accelerations (K, 3), the largest slack) or (None, inf)."""
+        (p_rows, p_cols, p_vals), p_low = pairs
+        m = g = len(p_low)
+        slack_of_row = np.arange(m)
+        n = self.n_var + g
+        (t_rows, t_cols, t_vals), t_h, n_eq, (c_rows, c_cols, c_vals), c_h = self._fixed_parts()
+        top = len(t_h)
+        rows = np.concatenate([t_rows, top + p_rows, top + np.arange(m), top + m + np.arange(g), top + m + g + c_rows])
+        cols = np.concatenate([t_cols, p_cols, self.n_var + slack_of_row, self.n_var + np.arange(g), c_cols])
+        vals = np.concatenate([t_vals, -p_vals, -np.ones(m), -np.ones(g), c_vals])
+        G = sp.csc_matrix((vals, (rows, cols)), shape=(top + m + g + len(c_h), n))
+        h = np.concatenate([t_h, -p_low, np.zeros(g), c_h])
+        P = sp.diags(np.concatenate([self.energy + TRUST, np.zeros(g)]), format="csc")
+        q = np.concatenate([-TRUST * x_prev, np.full(g, SLACK_COST)])
+        cones = [clarabel.ZeroConeT(n_eq), clarabel.NonnegativeConeT(top - n_eq + m + g)]
+        cones += [clarabel.SecondOrderConeT(3)] * self.n_cones
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        solution = clarabel.DefaultSolver(P, q, G, h, cones, settings).solve()
+        if str(solution.status) not in ("Solved", "AlmostSolved"):
+            return None, np.inf
+        x = np.asarray(solution.x)
+        if not np.all(np.isfinite(x)):
+            return None, np.inf
+        return x[self.A_at: self.n_var].reshape(-1, 3), float(np.max(x[self.n_var:])) if g else 0.0
+
+
+class _Triplets:
+    """Sparse rows built one at a time (dict column -> value) with one right-hand side each."""
+
+    def __init__(self):
+        self.r, self.c, self.v, self.b = [], [], [], []
+
+    def row(self, entries: dict, value: float) -> None:
+        n = len(self.b)
+        for col, val in entries.items():
+            self.r.append(n)
+            self.c.append(col)
+            self.v.append(float(val))
+        self.b.append(float(value))
+
+    def matrix(self, cols: int):
+        return sp.csr_matrix((self.v, (self.r, self.c)), shape=(len(self.b), cols)), np.array(self.b)
+
+
+
+class SmoothTrajectories:
+    """One horizon's incremental sequential convex programme for n drones (starts, goals (n, 3)),
+    a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full)."""
+
+    def __init__(self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=0.04):
+        self.profile = profile
+        self.starts, self.goals = np.asarray(starts, float), np.asarray(goals, float)
+        self.n = len(self.starts)
+        self.horizon = float(horizon)
+        self.kin = _Kinematics(self.horizon, int(min(MAX_PIECES, max(4, np.ceil(horizon / 0.2)))))
+        self.partial, self.full = separations(profile)
+        self.relaxed = np.full((self.n, self.n), not full)
+        for i, j in relaxed:
+            self.relaxed[i, j] = self.relaxed[j, i] = True
+        self.margin = margin
+        self.cap_r, self.cap_h = self._pose_caps()
+        self.seed = seed
+        self.programmes = [_DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room)
+                           for i in range(self.n)]
+        self.verbose = False
+
+    # ---- iterate ----------------------------------------------------------------------------
+    def initial(self) -> np.ndarray:
+        """Accelerations of straight lines at a smooth pace over the horizon (limits ignored: the
+        first sweep enforces them), bowed to the right of each flight (drones meeting head-on then
+        start on opposite sides), with a seeded few centimetres more so that no two coincide."""
+        rng = np.random.default_rng(self.seed)
+        K = self.kin.K
+        mid = (np.arange(K) + 0.5) / K
+        accel_shape = (60 * mid - 180 * mid**2 + 120 * mid**3) / self.horizon**2  # minimum-jerk pace
+        bump = -np.pi**2 * np.sin(np.pi * mid) / self.horizon**2
+        a = np.zeros((self.n, K, 3))
+        for i in range(self.n):
+            d = self.goals[i] - self.starts[i]
+            right = np.array([d[1], -d[0], 0.0])
+            length = np.linalg.norm(right)
+            side = BOW * right if length > 1e-9 else np.zeros(3)
+            side += 0.05 * rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
+            a[i] = accel_shape[:, None] * d + bump[:, None] * side
+        return a
+
+    def states(self, a):
+        """Sampled positions and velocities, (S, n, 3) each."""
+        pos = self.starts[None] + np.einsum("sk,ika->sia", self.kin.pos, a)
+        vel = np.einsum("sk,ika->sia", self.kin.vel, a)
+        return pos, vel
+
+    def _stopping_scale(self, vel):
+        """Stopping distance per unit of velocity (s): the stopping point is p + kappa v."""
+        speed = np.linalg.norm(vel, axis=-1)
+        kappa = np.zeros(speed.shape)
+        for idx in zip(*np.nonzero(speed > 1e-6)):
+            kappa[idx] = self.profile.stopping_distance(vel[idx]) / speed[idx]
+        return kappa * 1.1
+
+    def _pose_caps(self):
+        """(n, n, S) caps on the radius and half height each pair must keep: near the ends no
+        more than its own start and goal poses allow at rest (for POSE_HOLD s, then growing at a
+        walking pace). A pair whose poses are closer than the cylinder yet clear at rest is judged
+        by the exact check; the margin is taken off, as the poses cannot keep more."""
+        n, t = self.n, self.kin.times
+        cap_r = np.full((n, n, len(t)), np.inf)
+        cap_h = np.full((n, n, len(t)), np.inf)
+        rest_r = np.where(self.relaxed, *[sep.at(0.0)[0] for sep in (self.partial, self.full)])
+        rest_h = np.where(self.relaxed, *[sep.at(0.0)[1] for sep in (self.partial, self.full)])
+        for poses, since in ((self.starts, t), (self.goals, self.horizon - t)):
+            d = poses[:, None, :] - poses[None, :, :]
+            across, up = np.hypot(d[..., 0], d[..., 1]), np.abs(d[..., 2])
+            inside = (across < rest_r) & (up < rest_h)
+            np.fill_diagonal(inside, False)
+            grow = np.maximum(since - POSE_HOLD, 0.0)
+            by_radius = inside & (across / rest_r >= up / rest_h)
+            by_half = inside & ~by_radius
+            cap_r = np.where(by_radius[..., None], np.minimum(cap_r, (across - self.margin)[..., None] + 0.5 * grow), cap_r)
+            cap_h = np.where(by_half[..., None], np.minimum(cap_h, (up - self.margin)[..., None] + 0.25 * grow), cap_h)
+        return cap_r, cap_h
+
+    def _needed(self, i, speed_i, speed):
+        """(S, n): the radius and half height drone i and each other drone must keep, at the
+        faster one's speed (a pair's wind buffer grows with it), within the pose caps."""
+        relaxed = self.relaxed[i][None, :]
+        fast = np.maximum(speed_i[:, None], speed)
+        radius = np.where(relaxed, self.partial.at(fast)[0], self.full.at(fast)[0])
+        half = np.where(relaxed, self.partial.at(fast)[1], self.full.at(fast)[1])
+        return np.minimum(radius, self.cap_r[i].T), np.minimum(half, self.cap_h[i].T)
+
+    def _pair_terms(self, i, pos, vel, kappa, margin):
+        """Drone i's pair constraints against every other drone's current trajectory (sample,
+        axis weights, kappa of i's end, right-hand side), and the largest shortfall (m) of any
+        pair of i with the current trajectories (<= 0: clear)."""
+        speed = np.linalg.norm(vel, axis=-1)
+        radius, half = self._needed(i, speed[:, i], speed)  # (S, n)
+        stop = pos + kappa[..., None] * vel
+        ends_i = (pos[:, i, None, :], stop[:, i, None, :])
+        centre = 0.5 * (ends_i[0] + ends_i[1]) - 0.5 * (pos + stop)
+        dxy = np.linalg.norm(centre[..., :2], axis=-1)
+        normal = np.where(dxy[..., None] > 1e-9, centre[..., :2] / np.maximum(dxy, 1e-9)[..., None], [1.0, 0.0])
+        sign = np.where(centre[..., 2] >= 0, 1.0, -1.0)
+        # Projections of j's two ends on the separating directions: i's ends must clear the larger.
+        project = lambda e: np.einsum("sja,sja->sj", normal, np.broadcast_to(e, pos.shape)[..., :2])  # noqa: E731
+        far_h = np.maximum(project(pos), project(stop))
+        far_v = np.maximum(sign * pos[..., 2], sign * stop[..., 2])
+        near_h = np.minimum(project(ends_i[0]), project(ends_i[1]))
+        near_v = np.minimum(sign * ends_i[0][..., 2], sign * ends_i[1][..., 2])
+        gap_h, gap_v = near_h - far_h - radius, near_v - far_v - half
+        gap = np.maximum(gap_h, gap_v)
+        gap[:, i] = np.inf
+        worst = float(np.max(-gap))
+        s_idx, j_idx = np.nonzero(gap < NEAR + margin)
+        vertical = gap_v[s_idx, j_idx] > gap_h[s_idx, j_idx]
+        w = np.zeros((len(s_idx), 3))
+        w[:, :2] = np.where(vertical[:, None], 0.0, normal[s_idx, j_idx])
+        w[:, 2] = np.where(vertical, sign[s_idx, j_idx], 0.0)
+        low = np.where(vertical, half[s_idx, j_idx] + far_v[s_idx, j_idx], radius[s_idx, j_idx] + far_h[s_idx, j_idx])
+        low = low + margin
+        # Both ends of i's stopping segment (one when it is nearly at rest).
+        kap = kappa[s_idx, i]
+        moving = kap * speed[s_idx, i] > 0.005
+        samples = np.concatenate([s_idx, s_idx[moving]])
+        weights = np.concatenate([w, w[moving]])
+        kappas = np.concatenate([np.zeros(len(s_idx)), kap[moving]])
+        lows = np.concatenate([low, low[moving]])
+        return (samples, weights, kappas, lows), worst
+
+    def solve(self, sweeps=SWEEPS):
+        """Sweep the drones (longest flights first) until every pair is clear at every sample;
+        after the first sweep only the drones of pairs not yet clear by the margin are solved
+        again. None when this horizon allows none: a sweep that fails, no progress over
+        STALL_SWEEPS sweeps, or `sweeps` sweeps spent."""
+        a = self.initial()
+        order = np.argsort(-np.linalg.norm(self.goals - self.starts, axis=1), kind="stable")
+        active = np.ones(self.n, bool)
+        history = []
+        for sweep in range(1, sweeps + 1):
+            pos, vel = self.states(a)
+            kappa = self._stopping_scale(vel)
+            for i in order[active[order]]:
+                terms, _ = self._pair_terms(i, pos, vel, kappa, self.margin)
+                programme = self.programmes[i]
+                a_i, _ = programme.solve(programme.pack(self.starts[i], a[i]), programme.pair_rows(*terms))
+                if a_i is None:
+                    return None
+                a[i] = a_i
+                pos[:, i], vel[:, i] = self.kin.states(self.starts[i], a_i)
+                kappa[:, i] = self._stopping_scale(vel[:, i])
+            shortfall = np.array([self._pair_terms(i, pos, vel, kappa, 0.0)[1] for i in range(self.n)])
+            worst = float(shortfall.max())
+            history.append(worst)
+            if self.verbose:
+                print(f"sweep {sweep}: {int(active.sum())} drones solved, worst shortfall {worst:.4f}", flush=True)
+            if worst <= -ACCEPT * self.margin:  # clear at every sample, with some margin to spare
+                return self._plan(a, sweep)
+            if len(history) > STALL_SWEEPS and worst > 0.9 * history[-1 - STALL_SWEEPS]:
+                return None
+            active = shortfall > -self.margin
+        return None
+
+    def _plan(self, a, sweeps) -> SmoothPlan:
+        kin = self.kin
+        positions = self.starts[:, None, :] + np.einsum("nk,ika->ina", kin.knot_pos, a)
+        velocities = np.einsum("nk,ika->ina", kin.knot_vel, a)
+        positions[:, -1], velocities[:, -1] = self.goals, 0.0  # the solver's residual, ~1e-8 m
+        return SmoothPlan(self.horizon, a, positions, velocities, sweeps)
