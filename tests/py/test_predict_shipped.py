@@ -13,8 +13,8 @@ from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
 from windres.predict.export import supports_export  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
-from windres.predict.predictor import (DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, REAL_MODEL,  # noqa: E402
-                                       SIM_MODEL, models_dir)
+from windres.predict.predictor import (DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL,  # noqa: E402
+                                       REAL_LSTM_MODEL, REAL_MODEL, SIM_MODEL, models_dir)
 
 torch.set_num_threads(2)
 
@@ -110,7 +110,7 @@ def test_mixed_model_beats_the_nominal_line_on_rest_to_rest_flights():
     assert r["model"]["all"]["ade"] < r["nominal line"]["all"]["ade"]
 
 
-@pytest.mark.parametrize("name", [REAL_MODEL, SIM_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
+@pytest.mark.parametrize("name", [REAL_MODEL, REAL_LSTM_MODEL, SIM_MODEL, OBSERVED_ONLY_MODEL, MIXED_MODEL])
 def test_every_shipped_model_has_its_torch_export_archive(name):
     archive = (models_dir() / name).with_suffix(".pt2")
     assert archive.exists() and archive.stat().st_size < 3e6
@@ -128,13 +128,51 @@ def test_shipped_archive_predicts_like_the_torchscript_file(fixed_set):
         a = archived.predict(w.observed[k], w.intended[k])
         assert np.abs(a - w.intended[k]).max() > 1e-3  # it predicts deviations
         assert np.allclose(a, scripted.predict(w.observed[k], w.intended[k]), atol=1e-5)
+    one = archived.predict(w.observed[0][:, :1], w.intended[0][:5, :1])  # one drone, a short horizon
+    assert np.allclose(one, scripted.predict(w.observed[0][:, :1], w.intended[0][:5, :1]), atol=1e-5)
     with pytest.raises(InputError, match="format must be one of"):
         DeviationPredictor.load_default(format="onnx")
 
 
-def test_the_default_model_is_fine_tuned_on_real_flights_split_by_flight():
+def test_the_default_model_is_the_downwash_response_fitted_on_real_flights_split_by_flight():
     pred = DeviationPredictor.load_default()
     assert DEFAULT_MODEL == REAL_MODEL and pred.uses_intended and pred.horizon_steps == 45
+    meta = pred.metadata
+    assert meta["model"]["kind"] == "downwash-response" and meta["split"]["by"] == "flight"
+    flights = meta["dataset"]["flights"]
+    assert len(flights) == 12 and meta["dataset"]["source"] == "neural-swarm"
+    tested = [f for fold in meta["split"]["cross_validation"] for f in fold["test_flights"]]
+    assert sorted(tested) == sorted(flights)  # every flight is a test flight of exactly one fold
+    cv = meta["metrics"]["real_flights_cross_validation"]
+    for fold in cv["folds"]:  # every fold's model beats both baselines on flights it was not fitted on
+        assert fold["in_wind_ade_reduction"] > 0.15
+    lstm = DeviationPredictor.load_default(trained_on="real-lstm").metadata["metrics"]
+    assert cv["in_wind_ade_reduction"] > lstm["real_flights_cross_validation"]["in_wind_ade_reduction"] + 0.05
+
+
+def test_the_default_model_beats_the_nominal_line_on_held_out_real_flights():
+    # the cross-validation rerun (a second): fitted on the other folds' flights, tested on each fold's;
+    # the figures of docs/predictor.md and of the shipped metadata
+    from windres.predict.evaluation import improvement
+    from windres.predict.real_flights import load_real_flights
+    from windres.predict.real_training import RESPONSE_LABEL, cross_validate_response, pooled
+
+    meta = DeviationPredictor.load_default().metadata
+    real = load_real_flights()
+    assert real.hash == meta["dataset"]["hash"]
+    cfg = meta["train_config"]
+    folds = cross_validate_response(real, cfg["folds"], cfg["seed"], cfg["lam"], log=None)
+    total = pooled(folds)
+    assert total[RESPONSE_LABEL]["in_wind"]["drones"] == 51
+    assert improvement(total, RESPONSE_LABEL) > 0.28
+    assert total[RESPONSE_LABEL]["all"]["ade"] < 0.8 * total["nominal line"]["all"]["ade"]
+    assert improvement(total, RESPONSE_LABEL) == pytest.approx(meta["metrics"]["real_flights_cross_validation"]
+                                                               ["in_wind_ade_reduction"], abs=1e-4)
+
+
+def test_the_lstm_fine_tuned_on_real_flights_split_by_flight():
+    pred = DeviationPredictor.load_default(trained_on="real-lstm")
+    assert pred.uses_intended and pred.horizon_steps == 45
     meta = pred.metadata
     flights = meta["dataset"]["flights"]
     assert len(flights) == 12 and meta["split"]["by"] == "flight" and meta["split"]["validation_flight"] in flights
@@ -152,13 +190,15 @@ def test_the_default_model_is_fine_tuned_on_real_flights_split_by_flight():
     assert DeviationPredictor.load_default(trained_on="sim").metadata["dataset"]["source"] == "sim"
     with pytest.raises(InputError, match="trained_on='sim'"):
         DeviationPredictor.load_default(trained_on="real", motion="mixed")
+    with pytest.raises(InputError, match="trained_on must be one of real, real-lstm, sim"):
+        DeviationPredictor.load_default(trained_on="lab")
 
 
-def test_the_default_model_helps_on_the_real_flights_it_was_tuned_on():
+def test_the_fine_tuned_lstm_helps_on_the_real_flights_it_was_tuned_on():
     from windres.predict.real_flights import load_real_flights
 
     real = load_real_flights()
-    pred = DeviationPredictor.load_default()
+    pred = DeviationPredictor.load_default(trained_on="real-lstm")
     tuned = evaluate(pred.module, pred.metadata["model"], real)
     sim = DeviationPredictor.load_default(motion="mixed")  # the simulation-only model it started from
     base = evaluate(sim.module, sim.metadata["model"], real)

@@ -69,11 +69,14 @@ def export_model(model, path, metadata: dict) -> Path:
 
 
 def export_program(model, path, metadata_text: str) -> Path:
-    """The model's encode and step as exported programs in one PT2 archive, any batch and drone count."""
+    """The model's encode and step as exported programs in one PT2 archive, any batch and drone count
+    (a model without a recurrent step, the downwash response model: its forward as one program)."""
     torch = require("torch", "predict")
     from torch.export.pt2_archive._package import package_pt2
 
     model = model.eval()
+    if not hasattr(model, "step"):
+        return _export_forward(model, path, metadata_text)
     batch, drones = torch.export.Dim("batch", min=1), torch.export.Dim("drones", min=1)
     per_drone = {0: batch, 1: drones}
     # example sizes above 1 (torch.export specialises sizes 0 and 1), contiguous like the real inputs
@@ -95,12 +98,31 @@ def export_program(model, path, metadata_text: str) -> Path:
     return Path(path)
 
 
-def eager_model(path):
-    """(SocialAttentionLSTM, metadata) rebuilt from a TorchScript model file: to train it further."""
-    from windres.predict.model import SocialAttentionLSTM
+def _export_forward(model, path, metadata_text: str) -> Path:
+    """The whole forward(observed, intended, mask) as one program: any batch, drone count and horizon."""
+    torch = require("torch", "predict")
+    from torch.export.pt2_archive._package import package_pt2
 
+    batch, drones = torch.export.Dim("batch", min=1), torch.export.Dim("drones", min=2)
+    horizon = torch.export.Dim("horizon", min=2)
+    observed = torch.zeros(2, model.observe_steps, 3, 3)
+    intended = torch.zeros(2, 4, 3, 3)
+    mask = torch.ones(2, 3, dtype=torch.bool)
+    shapes = ({0: batch, 2: drones}, {0: batch, 1: horizon, 2: drones}, {0: batch, 1: drones})
+    program = torch.export.export(model, (observed, intended, mask), dynamic_shapes=shapes)
+    package_pt2(str(path), exported_programs={"forward": program}, extra_files={"metadata.json": metadata_text})
+    return Path(path)
+
+
+def eager_model(path):
+    """(model, metadata) rebuilt from a TorchScript model file: to train it further. The model is a
+    SocialAttentionLSTM, or a DownwashResponseModel where the metadata says so."""
     scripted, meta = load_scripted(path)
-    model = SocialAttentionLSTM(**meta["model"])
+    if meta["model"].get("kind") == "downwash-response":
+        from windres.predict.downwash_response import DownwashResponseModel as model_class
+    else:
+        from windres.predict.model import SocialAttentionLSTM as model_class
+    model = model_class(**meta["model"])
     model.load_state_dict(scripted.state_dict())
     return model.eval(), meta
 
@@ -147,11 +169,15 @@ def load_program(path):
     try:
         archive = load_pt2(str(path))
         programs = archive.exported_programs
-        encode, step = programs["encode"], programs["step"]
+        forward = programs.get("forward")
+        if forward is None:
+            encode, step = programs["encode"], programs["step"]
     except Exception as exc:  # a foreign or damaged archive: torch raises many kinds
         raise InputError(f"{path}: not a windres torch.export archive ({str(exc).splitlines()[0]})") from None
     extra = archive.extra_files.get("metadata.json", "")
     meta = _checked_metadata(path, extra.decode() if isinstance(extra, bytes) else extra)
+    if forward is not None:
+        return ExportedForwardModule(forward, meta["model"]), meta
     return ExportedDeviationModule(encode, step, meta["model"]), meta
 
 
@@ -211,6 +237,38 @@ class ExportedDeviationModule:
             outs.append(pos)
             ref_prev = ref_t
         return torch.stack(outs, dim=1)
+
+
+class ExportedForwardModule:
+    """Called like the TorchScript module; runs a model exported as one forward program (the
+    downwash response model), filling in what the program needs: the reference path when intended
+    is None, the mask, and a second drone (masked out, far away) for a single drone. Horizons of
+    two samples or more (DeviationPredictor asks no less)."""
+
+    def __init__(self, forward, config: dict):
+        self.forward = forward.module(check_guards=False)
+        self.config = config
+
+    def eval(self):
+        return self
+
+    def __call__(self, observed, intended=None, mask=None):
+        torch = require("torch", "predict")
+        from windres.predict.model import constant_velocity
+
+        cfg = self.config
+        if not (cfg.get("uses_intended", True) and intended is not None):
+            intended = constant_velocity(observed, int(cfg["horizon_steps"]), float(cfg["dt"]),
+                                         int(cfg.get("cv_window", 1)))
+        B, _, N, _ = observed.shape
+        if mask is None:
+            mask = torch.ones(B, N, dtype=torch.bool)
+        if N == 1:
+            observed = torch.cat([observed, observed + 100.0], dim=2)
+            intended = torch.cat([intended, intended + 100.0], dim=2)
+            mask = torch.cat([mask, torch.zeros(B, 1, dtype=torch.bool)], dim=1)
+        with torch.no_grad():
+            return self.forward(observed.contiguous(), intended.contiguous(), mask.contiguous())[:, :, :N]
 
 
 def _adapters(model):

@@ -10,12 +10,13 @@ import numpy as np
 from windres.errors import InputError, require
 from windres.predict.export import load_model, torchscript_available
 
-REAL_MODEL = "deviation-real.pt"  # the mixed model fine-tuned on real flights, jointly with simulated ones
+REAL_MODEL = "deviation-response.pt"  # the downwash response model fitted on real flights (the default)
+REAL_LSTM_MODEL = "deviation-real.pt"  # the mixed model fine-tuned on real flights, jointly with simulated ones
 DEFAULT_MODEL = REAL_MODEL
 SIM_MODEL = "deviation-intended.pt"  # simulation only, constant-velocity flights
 OBSERVED_ONLY_MODEL = "deviation-observed.pt"
 MIXED_MODEL = "deviation-mixed.pt"
-TRAINED_ON = ("real", "sim")
+TRAINED_ON = ("real", "real-lstm", "sim")
 # auto: TorchScript while the installed torch still loads it (0.1 s to load against 6 s for the
 # archive, and 8x faster on small scenes: bench/bench_predict_formats.py), else the .pt2 archive
 FORMATS = ("auto", "export", "torchscript")
@@ -56,9 +57,9 @@ class DeviationPredictor:
     @classmethod
     def load_default(cls, uses_intended: bool = True, motion: str | None = None, format: str = "auto",
                      trained_on: str | None = None) -> "DeviationPredictor":
-        """A shipped model. By default (trained_on="real") the intended-path model fine-tuned on the
-        real Neural-Swarm flights jointly with simulated ones (docs/predictor.md, section 6).
-        trained_on="sim", or any `motion` or uses_intended=False, picks a simulation-only model:
+        """A shipped model. By default (trained_on="real") the downwash response model fitted on the
+        real Neural-Swarm flights (docs/predictor.md, section 6); trained_on="real-lstm" the
+        intended-path LSTM fine-tuned on them jointly with simulated flights. trained_on="sim", or any `motion` or uses_intended=False, picks a simulation-only model:
         motion "constant" (default) trained on constant-velocity flights, "mixed" on those and
         goTo-like rest-to-rest flights; uses_intended=False the paper's variant that reads only the
         observation. format: "export"
@@ -69,17 +70,17 @@ class DeviationPredictor:
         if trained_on is None:
             trained_on = "real" if uses_intended and motion is None else "sim"
         if trained_on not in TRAINED_ON:
-            raise InputError(f"trained_on must be 'real' or 'sim', got {trained_on!r}")
-        if trained_on == "real" and (not uses_intended or motion is not None):
-            raise InputError("the model trained on real flights reads the intended path and has no motion "
+            raise InputError(f"trained_on must be one of {', '.join(TRAINED_ON)}, got {trained_on!r}")
+        if trained_on != "sim" and (not uses_intended or motion is not None):
+            raise InputError("the models trained on real flights read the intended path and have no motion "
                              "variants; pass trained_on='sim' for the simulation-only models")
         motion = motion or "constant"
         if motion not in ("constant", "mixed"):
             raise InputError(f"motion must be 'constant' or 'mixed', got {motion!r}")
         if motion == "mixed" and not uses_intended:
             raise InputError("the mixed-motion model reads the intended path (uses_intended=True)")
-        if trained_on == "real":
-            name = REAL_MODEL
+        if trained_on != "sim":
+            name = REAL_MODEL if trained_on == "real" else REAL_LSTM_MODEL
         else:
             name = MIXED_MODEL if motion == "mixed" else (SIM_MODEL if uses_intended else OBSERVED_ONLY_MODEL)
         path = models_dir() / name

@@ -5,6 +5,8 @@ the same air), so folds are made of whole flights. `cross_validate` fine-tunes a
 model once per fold on the other folds' flights (one of them held out for choosing the epoch) and
 evaluates it on the fold's flights, next to the nominal-line and constant-velocity baselines and
 the base model itself. `fine_tune_all` trains the model to ship on every flight the same way.
+`cross_validate_response` and `fit_response_all` do the same for the downwash response model
+(fitted, not trained: ridge regression on the physics features).
 """
 from __future__ import annotations
 
@@ -119,3 +121,44 @@ def fine_tune_all(base_model, base_meta: dict, ds: DeviationDataset, epochs: int
     flights = flight_of_windows(ds)
     cfg = fine_tune_config(base_meta, epochs, seed)
     return fine_tune(base_model, ds, flights, sorted(set(flights.tolist())), cfg, sim)
+
+
+RESPONSE_LABEL = "downwash response"
+
+
+def cross_validate_response(ds: DeviationDataset, k: int = 4, seed: int = 0, lam: float = 10.0,
+                            constants: dict | None = None, log=print) -> list[dict]:
+    """The downwash response model (windres.predict.downwash_response) fitted per fold on the
+    other folds' flights and evaluated on the fold's flights, next to both baselines; the same
+    folds as `cross_validate`. No epochs to choose, so no validation flight."""
+    from windres.predict.downwash_response import DownwashResponseModel, fit, jet_constants
+
+    flights = flight_of_windows(ds)
+    folds = flight_folds(flights, k, seed)
+    constants = constants or jet_constants()
+    out = []
+    for f, test_flights in enumerate(folds):
+        train_flights = [x for g, fold in enumerate(folds) if g != f for x in fold]
+        model = DownwashResponseModel(**constants)
+        train_ds = ds.subset(np.flatnonzero(np.isin(flights, train_flights)))
+        fit(model, make_windows(train_ds, model.dt, model.observe_steps, model.horizon_steps), lam)
+        test = ds.subset(np.flatnonzero(np.isin(flights, test_flights)))
+        r = evaluate_on({RESPONSE_LABEL: model}, test, model.config())
+        entry = {"fold": f + 1, "test_flights": test_flights, "train_flights": train_flights,
+                 "test_windows": int(test.num_sequences), "results": r,
+                 "in_wind_ade_reduction": improvement(r, RESPONSE_LABEL)}
+        out.append(entry)
+        if log:
+            log(f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE "
+                f"{1000 * r[RESPONSE_LABEL]['in_wind']['ade']:.1f} mm, nominal "
+                f"{1000 * r['nominal line']['in_wind']['ade']:.1f} ({100 * entry['in_wind_ade_reduction']:.0f} % below "
+                f"the better baseline)")
+    return out
+
+
+def fit_response_all(ds: DeviationDataset, lam: float = 10.0, constants: dict | None = None):
+    """The downwash response model fitted on every flight of ds."""
+    from windres.predict.downwash_response import DownwashResponseModel, fit, jet_constants
+
+    model = DownwashResponseModel(**(constants or jet_constants()))
+    return fit(model, make_windows(ds, model.dt, model.observe_steps, model.horizon_steps), lam)
