@@ -19,7 +19,7 @@ def register(subparsers) -> None:
     p.add_argument("--observed-only", action="store_true",
                    help="with the shipped models: the paper's variant that reads only the observation")
     p.add_argument("--sim-only", action="store_true",
-                   help="with the shipped models: the simulation-only model instead of the one fine-tuned on real flights")
+                   help="with the shipped models: the simulation-only model instead of the one fitted on real flights")
     p.add_argument("--test-data", default=None, help="held-out simulated dataset (.npz); default: generate one")
     p.add_argument("--sequences", type=int, default=100, help="held-out sequences to generate (default 100)")
     p.add_argument("--seed", type=int, default=1_000_003, help="seed of the generated held-out set (default 1000003)")
