@@ -87,7 +87,8 @@ def write_model(real, cfg: dict, folds: list, total: dict, out: Path, sim_sequen
     r_sim = evaluate(model, model.config(), sim, RESPONSE_LABEL)
     metadata = {
         "train_config": {"fit": "ridge regression", **cfg},
-        "dataset": {"hash": real.hash, "source": "neural-swarm", "flights": sorted(set(flight_of_windows(real).tolist())),
+        "dataset": {"hash": real.hash, "source": "neural-swarm",
+                    "flights": sorted(set(flight_of_windows(real).tolist())),
                     "windows": real.num_sequences, "config": {k: v for k, v in real.config.items() if k != "root"}},
         "split": {"by": "flight", "fitted_on": "every flight",
                   "cross_validation": [{k: f[k] for k in ("fold", "test_flights")} for f in folds]},

@@ -59,7 +59,8 @@ class DeviationPredictor:
                      trained_on: str | None = None) -> "DeviationPredictor":
         """A shipped model. By default (trained_on="real") the downwash response model fitted on the
         real Neural-Swarm flights (docs/predictor.md, section 6); trained_on="real-lstm" the
-        intended-path LSTM fine-tuned on them jointly with simulated flights. trained_on="sim", or any `motion` or uses_intended=False, picks a simulation-only model:
+        intended-path LSTM fine-tuned on them jointly with simulated flights. trained_on="sim", or
+        any `motion` or uses_intended=False, picks a simulation-only model:
         motion "constant" (default) trained on constant-velocity flights, "mixed" on those and
         goTo-like rest-to-rest flights; uses_intended=False the paper's variant that reads only the
         observation. format: "export"

@@ -160,7 +160,12 @@ def evaluate_tracking(ds, drones: Drones, fitted_gains: tuple, fitted_second_ord
              "simulator, its gains": simulate(ds, drones),
              "simulator, fitted gains": simulate(ds, drones, simulator_gains(*fitted_gains[:2])),
              "second order, fitted": second_order(ref, log[0], ds.dt, *fitted_second_order)}
-    return {name: {"error": float(mean_error(f, log, ds.dt).mean()), "drones": len(drones)} for name, f in flown.items()}
+    return errors(flown, log, ds.dt)
+
+
+def errors(flown: dict, log: np.ndarray, dt: float) -> dict:
+    """{model: {"error": mean error (m), "drones": count}} of each flown (T, M, 3) against the logs."""
+    return {name: {"error": float(mean_error(f, log, dt).mean()), "drones": log.shape[1]} for name, f in flown.items()}
 
 
 def cross_validate(ds, k: int = 4, seed: int = 0, log=print) -> list[dict]:
@@ -179,11 +184,13 @@ def cross_validate(ds, k: int = 4, seed: int = 0, log=print) -> list[dict]:
         train = calm.take(~in_test[calm.windows])
         gains = fit_simulator_gains(ds, train)
         second, _ = fit_second_order(ds, train)
-        entry = {"fold": f + 1, "test_flights": test_flights, "simulator_gains": {"omega_h": gains[0], "zeta_h": gains[1]},
+        windy_of = {folder: windy.take(in_test[windy.windows] & (folders[windy.windows] == folder))
+                    for folder in sorted(set(folders.tolist()))}
+        entry = {"fold": f + 1, "test_flights": test_flights,
+                 "simulator_gains": {"omega_h": gains[0], "zeta_h": gains[1]},
                  "second_order": dict(zip(("omega", "zeta", "ff_velocity", "ff_acceleration"), second)),
                  "tracking": evaluate_tracking(ds, calm.take(in_test[calm.windows]), gains, second),
-                 "downwash": {folder: downwash_errors(ds, windy.take(in_test[windy.windows] & (folders[windy.windows] == folder)),
-                                                      gains) for folder in sorted(set(folders.tolist()))}}
+                 "downwash": {folder: downwash_errors(ds, d, gains) for folder, d in windy_of.items()}}
         out.append(entry)
         if log:
             t = entry["tracking"]
@@ -200,7 +207,7 @@ def downwash_errors(ds, drones: Drones, gains: tuple) -> dict:
     log = logged(ds, drones)
     flown = {"reference (no downwash)": reference(ds, drones), "simulator, its gains": simulate(ds, drones),
              "simulator, fitted gains": simulate(ds, drones, simulator_gains(*gains[:2]))}
-    return {name: {"error": float(mean_error(f, log, ds.dt).mean()), "drones": len(drones)} for name, f in flown.items()}
+    return errors(flown, log, ds.dt)
 
 
 def pooled_errors(folds: list[dict], part: str, folder: str | None = None) -> dict:
