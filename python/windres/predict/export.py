@@ -5,7 +5,8 @@
 - torch.export (`<name>.pt2`): a PT2 archive of two exported programs, "encode" (the observation
   through the encoder) and "step" (one decoder step), with the same extra file; the loop over the
   future samples runs in `ExportedDeviationModule`. Exporting the whole forward would unroll that
-  loop for one horizon (45 steps: a 6 MB archive that takes 45 s to load).
+  loop for one horizon (45 steps: a 6 MB archive that takes 45 s to load). A model with no
+  recurrent loop (the downwash response model) is one program, "forward" (`ExportedForwardModule`).
 
 A copy of the metadata is written next to them as `<name>.json` for people and tools that do not
 load torch. Loading needs no training code.
@@ -206,21 +207,11 @@ class ExportedDeviationModule:
 
     def __call__(self, observed, intended=None, mask=None):
         torch = require("torch", "predict")
-        from windres.predict.model import constant_velocity
 
-        cfg = self.config
-        if not (cfg.get("uses_intended", True) and intended is not None):
-            intended = constant_velocity(observed, int(cfg["horizon_steps"]), float(cfg["dt"]),
-                                         int(cfg.get("cv_window", 1)))
-        B, _, N, _ = observed.shape
-        if mask is None:
-            mask = torch.ones(B, N, dtype=torch.bool)
-        if N == 1:  # the exported step assumes two drones or more: add one, masked out, far away
-            observed = torch.cat([observed, observed + 100.0], dim=2)
-            intended = torch.cat([intended, intended + 100.0], dim=2)
-            mask = torch.cat([mask, torch.zeros(B, 1, dtype=torch.bool)], dim=1)
+        N = observed.shape[2]
+        observed, intended, mask = _complete_inputs(self.config, observed, intended, mask)
         with torch.no_grad():  # inference only: the exported parameters would otherwise track gradients
-            return self._decode(observed.contiguous(), intended.contiguous(), mask.contiguous())[:, :, :N]
+            return self._decode(observed, intended, mask)[:, :, :N]
 
     def _decode(self, observed, intended, mask):
         torch = require("torch", "predict")
@@ -241,9 +232,7 @@ class ExportedDeviationModule:
 
 class ExportedForwardModule:
     """Called like the TorchScript module; runs a model exported as one forward program (the
-    downwash response model), filling in what the program needs: the reference path when intended
-    is None, the mask, and a second drone (masked out, far away) for a single drone. Horizons of
-    two samples or more (DeviationPredictor asks no less)."""
+    downwash response model). Horizons of two samples or more (DeviationPredictor asks no less)."""
 
     def __init__(self, forward, config: dict):
         self.forward = forward.module(check_guards=False)
@@ -254,21 +243,32 @@ class ExportedForwardModule:
 
     def __call__(self, observed, intended=None, mask=None):
         torch = require("torch", "predict")
-        from windres.predict.model import constant_velocity
 
-        cfg = self.config
-        if not (cfg.get("uses_intended", True) and intended is not None):
-            intended = constant_velocity(observed, int(cfg["horizon_steps"]), float(cfg["dt"]),
-                                         int(cfg.get("cv_window", 1)))
-        B, _, N, _ = observed.shape
-        if mask is None:
-            mask = torch.ones(B, N, dtype=torch.bool)
-        if N == 1:
-            observed = torch.cat([observed, observed + 100.0], dim=2)
-            intended = torch.cat([intended, intended + 100.0], dim=2)
-            mask = torch.cat([mask, torch.zeros(B, 1, dtype=torch.bool)], dim=1)
+        N = observed.shape[2]
+        observed, intended, mask = _complete_inputs(self.config, observed, intended, mask)
         with torch.no_grad():
-            return self.forward(observed.contiguous(), intended.contiguous(), mask.contiguous())[:, :, :N]
+            return self.forward(observed, intended, mask)[:, :, :N]
+
+
+def _complete_inputs(cfg: dict, observed, intended, mask):
+    """(observed, intended, mask) as the exported programs take them, contiguous: the reference
+    path when the model does not read `intended` or gets none, a mask of all drones when none is
+    given, and for a single drone a second one, masked out and far away (the programs assume two
+    drones or more)."""
+    torch = require("torch", "predict")
+    from windres.predict.model import constant_velocity
+
+    if not (cfg.get("uses_intended", True) and intended is not None):
+        intended = constant_velocity(observed, int(cfg["horizon_steps"]), float(cfg["dt"]),
+                                     int(cfg.get("cv_window", 1)))
+    B, _, N, _ = observed.shape
+    if mask is None:
+        mask = torch.ones(B, N, dtype=torch.bool)
+    if N == 1:
+        observed = torch.cat([observed, observed + 100.0], dim=2)
+        intended = torch.cat([intended, intended + 100.0], dim=2)
+        mask = torch.cat([mask, torch.zeros(B, 1, dtype=torch.bool)], dim=1)
+    return observed.contiguous(), intended.contiguous(), mask.contiguous()
 
 
 def _adapters(model):
