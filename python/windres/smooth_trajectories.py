@@ -307,14 +307,17 @@ class SmoothTrajectories:
 
     def _pose_caps(self):
         """(n, n, S) caps on the radius and half height each pair must keep: near the ends no
-        more than its own start and goal poses allow at rest (for POSE_HOLD s, then growing at a
-        walking pace). A pair whose poses are closer than the cylinder yet clear at rest is judged
-        by the exact check; the margin is taken off, as the poses cannot keep more."""
+        more than its own start and goal poses give (for POSE_HOLD s, then growing at a walking
+        pace), the margin taken off, as the poses cannot keep more. Such pairs are judged by the
+        exact check."""
         n, t = self.n, self.kin.times
         cap_r = np.full((n, n, len(t)), np.inf)
         cap_h = np.full((n, n, len(t)), np.inf)
-        rest_r = np.where(self.relaxed, *[sep.at(0.0)[0] for sep in (self.partial, self.full)])
-        rest_h = np.where(self.relaxed, *[sep.at(0.0)[1] for sep in (self.partial, self.full)])
+        # Poses closer than the cylinders at the top speed plus the margin: the drones slow down
+        # into (and speed up out of) them, so they get no more than the poses give.
+        top = float(np.hypot(self.profile.limits.v_horizontal, self.profile.limits.v_vertical))
+        rest_r = np.where(self.relaxed, *[sep.at(top)[0] + self.margin for sep in (self.partial, self.full)])
+        rest_h = np.where(self.relaxed, *[sep.at(top)[1] + self.margin for sep in (self.partial, self.full)])
         for poses, since in ((self.starts, t), (self.goals, self.horizon - t)):
             d = poses[:, None, :] - poses[None, :, :]
             across, up = np.hypot(d[..., 0], d[..., 1]), np.abs(d[..., 2])
