@@ -1,6 +1,6 @@
 // What sharing a simulation step between threads costs on this machine: the latency of handing a
-// cache line from one core to another, the fork-join of the simulator's WorkerTeam with no work,
-// and the team's speed-up on a compute-bound job, side by side with one thread.
+// cache line from one core to another, the fork-join of the core's WorkerTeam (windres/parallel.hpp)
+// with no work, and the team's speed-up on a compute-bound job, side by side with one thread.
 //
 //   cmake -S . -B build/bench -G Ninja -DWINDRES_BENCH=ON -DWINDRES_PYTHON=OFF && cmake --build build/bench
 //   build/bench/bench_worker_team
@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
-#include "windres/sim/worker_team.hpp"
+#include "windres/parallel.hpp"
 
-using windres::sim::WorkerTeam;
+using windres::WorkerTeam;
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Threads in the simulator: the worker team, and runs that do not depend on the thread count.
+// Threads in the simulator: the core's worker team, and runs that do not depend on the thread count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,11 +10,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include "windres/parallel.hpp"
 #include "windres/sim/controllers.hpp"
 #include "windres/sim/neighbor_grid.hpp"
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
-#include "windres/sim/worker_team.hpp"
 #include "sim_fixtures.hpp"
 
 using namespace windres;
@@ -78,14 +78,53 @@ TEST(worker_team, AMembersExceptionReachesTheCaller) {
   EXPECT_EQ(calls, 1);
 }
 
-TEST(worker_team, ChoosesThreadsForTheSwarm) {
-  EXPECT_EQ(WorkerTeam::choose(0, 10), 1);  // automatic: a small swarm's step is too short to share
-  EXPECT_EQ(WorkerTeam::choose(0, WorkerTeam::kShareFrom - 1), 1);
-  EXPECT_GE(WorkerTeam::choose(0, 500), 1);
-  EXPECT_LE(WorkerTeam::choose(0, 500), 8);
-  EXPECT_EQ(WorkerTeam::choose(3, 500), 3);
-  EXPECT_EQ(WorkerTeam::choose(4, 2), 2);  // never more members than drones
-  EXPECT_THROW(WorkerTeam::choose(-1, 10), std::invalid_argument);
+// The simulator's parts go to the same member every step; every task runs once.
+TEST(worker_team, DealsEachTaskToOneMember) {
+  for (int size : {1, 2, 3}) {
+    WorkerTeam team(size);
+    std::vector<int> runs(10, 0), member(10, -1);
+    std::vector<std::thread::id> ids(size);
+    auto name_members = [&](int m) { ids[m] = std::this_thread::get_id(); };
+    team.run(name_members);
+    team.for_each_dealt(10, [&](int k) {
+      ++runs[k];
+      for (int m = 0; m < size; ++m)
+        if (ids[m] == std::this_thread::get_id()) member[k] = m;
+    });
+    for (int k = 0; k < 10; ++k) {
+      EXPECT_EQ(runs[k], 1) << "task " << k;
+      EXPECT_EQ(member[k], k % size) << "task " << k;
+    }
+  }
+}
+
+// parallel_for (the footprints, the exact check) runs every index once and reports a failure:
+// on one thread at once, on several after the other indices ran.
+TEST(worker_team, ParallelForRunsEveryIndexAndRethrows) {
+  for (int threads : {0, 1, 2, 3}) {
+    std::vector<std::atomic<int>> seen(100);
+    parallel_for(seen.size(), threads, [&](std::size_t i) { ++seen[i]; });
+    for (const auto& s : seen) EXPECT_EQ(s.load(), 1) << threads << " threads";
+    std::atomic<int> ran{0};
+    EXPECT_THROW(parallel_for(50, threads,
+                              [&](std::size_t i) {
+                                ++ran;
+                                if (i == 7) throw std::runtime_error("index 7");
+                              }),
+                 std::runtime_error);
+    const bool several = threads > 1 || (threads == 0 && hardware_threads() > 1);
+    EXPECT_EQ(ran.load(), several ? 50 : 8) << threads << " threads";
+  }
+}
+
+TEST(sim_threads, ChoosesThreadsForTheSwarm) {
+  EXPECT_EQ(threads_for(0, 10), 1);  // automatic: a small swarm's step is too short to share
+  EXPECT_EQ(threads_for(0, kShareStepsFrom - 1), 1);
+  EXPECT_GE(threads_for(0, 500), 1);
+  EXPECT_LE(threads_for(0, 500), 8);
+  EXPECT_EQ(threads_for(3, 500), 3);
+  EXPECT_EQ(threads_for(4, 2), 2);  // never more members than drones
+  EXPECT_THROW(threads_for(-1, 10), std::invalid_argument);
   SimConfig cfg;
   cfg.threads = -2;
   try {
@@ -163,7 +202,7 @@ TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
     double in_wind = 0.0;
     for (double w : one.wind_time) in_wind += w;
     ASSERT_GT(in_wind, 0.0);
-    for (int threads : {2, 3, 5}) {
+    for (int threads : {2, 3, 4, 5}) {
       cfg.threads = threads;
       ReferenceFollower f(refs);
       fixtures::expect_same_run(one, simulate(sc, f, cfg),

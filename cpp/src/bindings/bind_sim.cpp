@@ -15,7 +15,7 @@
 #include "windres/sim/plan_follower.hpp"
 #include "windres/sim/reference_follower.hpp"
 #include "windres/sim/simulator.hpp"
-#include "windres/sim/worker_team.hpp"
+#include "windres/sim/simulator.hpp"
 
 namespace py = pybind11;
 
@@ -109,7 +109,7 @@ void bind_sim(py::module_& m) {
       .def("check", &sim::DroneParams::check)
       .def("copy", [](const sim::DroneParams& d) { return d; }, "An independent copy");
   m.def("sim_drone_from_profile", &sim::params_from_profile, py::arg("profile"));
-  m.def("sim_threads_for", &sim::WorkerTeam::choose, py::arg("threads"), py::arg("drones"),
+  m.def("sim_threads_for", &sim::threads_for, py::arg("threads"), py::arg("drones"),
         "threads a simulation of `drones` drones uses when SimConfig.threads = `threads` (0: automatic)");
 
   py::class_<sim::DownwashParams>(m, "DownwashParams", "Jet model parameters (docs/simulator.md)")

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "windres/grid/formation_footprints.hpp"
+#include "windres/parallel.hpp"
 #include "windres/schedule/shift_clashes.hpp"
 
 namespace windres {

@@ -28,8 +28,8 @@ void PlanFollower::command(const WorldState& world, std::vector<Command>& out) {
   for (size_t i = 0; i < out.size(); ++i) command_one(world.t, static_cast<int>(i), out[i]);
 }
 
-void PlanFollower::command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const {
-  for (int i : drones) command_one(t, i, out[i]);
+void PlanFollower::command_range(double t, int begin, int end, std::vector<Command>& out) const {
+  for (int i = begin; i < end; ++i) command_one(t, i, out[i]);
 }
 
 void PlanFollower::command_one(double t, int i, Command& c) const {

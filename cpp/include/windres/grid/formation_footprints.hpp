@@ -1,6 +1,5 @@
 #pragma once
-// Footprints of every drone of a formation plan, computed in parallel.
-#include <functional>
+// Footprints of every drone of a formation plan, computed in parallel (windres/parallel.hpp).
 #include <vector>
 
 #include "windres/grid/footprint.hpp"
@@ -9,8 +8,5 @@ namespace windres {
 
 std::vector<Footprint> compute_footprints(const DroneProfile& profile, const std::vector<StraightLineMotion>& motions,
                                           const GridSpec& grid, bool with_wind, int threads = 0);
-
-// Run `body(i)` for i in [0, n) on `threads` workers (0: hardware concurrency).
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
 }  // namespace windres

@@ -17,7 +17,7 @@ class PlanFollower final : public Controller {
   void command(const WorldState& world, std::vector<Command>& out) override;
   bool independent() const override { return true; }
   void command_one(double t, int drone, Command& out) const override;
-  void command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const override;
+  void command_range(double t, int begin, int end, std::vector<Command>& out) const override;
   bool done(double t) const override { return t >= end_time_; }
   double plan_makespan() const { return end_time_; }
 

@@ -19,8 +19,8 @@ class ReferenceFollower final : public Controller {
     refs_[drone].sample(t, out.position, out.velocity, out.acceleration);
     out.track_position = true;
   }
-  void command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const override {  // command_one inlined
-    for (int i : drones) command_one(t, i, out[i]);
+  void command_range(double t, int begin, int end, std::vector<Command>& out) const override {  // command_one inlined
+    for (int i = begin; i < end; ++i) command_one(t, i, out[i]);
   }
   bool done(double t) const override { return t >= end_time_; }
 

@@ -63,4 +63,10 @@ struct Scenario {
 
 RunResult simulate(const Scenario& scenario, Controller& controller, const SimConfig& config);
 
+// Threads for a simulation of n drones with `requested` threads (0: automatic, one per hardware
+// thread up to 8 from kShareStepsFrom drones on, 1 below, where sharing a step did not pay in
+// bench/bench_sim.py; explicit counts are capped at n).
+int threads_for(int requested, int drones);
+constexpr int kShareStepsFrom = 32;
+
 }  // namespace windres::sim

@@ -43,19 +43,18 @@ class Controller {
   }
   // Reactive controllers can deadlock (every drone waiting); the simulator then stops the run.
   virtual bool reactive() const { return false; }
-  // Trackers whose command for a drone depends only on the time and that drone say so and give
-  // it by command_one; the simulator then asks for it on the thread that integrates the drone.
-  // command() must still fill every entry (and check the drone count).
+  // Trackers whose command for a drone depends only on the time and that drone say so, and give
+  // it by command_one (for drones [begin, end) by command_range, one virtual call for many); the
+  // simulator then asks for parts of the swarm at a time, in any order, possibly at once from
+  // several threads (hence const). command() must still fill every entry (and check the count).
   virtual bool independent() const { return false; }
   virtual void command_one(double t, int drone, Command& out) const {
     (void)t;
     (void)drone;
     (void)out;
   }
-  // command_one at time t of the given drones into out, in one call: each member of the
-  // simulator's team asks for those of its own drones.
-  virtual void command_drones(double t, const std::vector<int>& drones, std::vector<Command>& out) const {
-    for (int i : drones) command_one(t, i, out[i]);
+  virtual void command_range(double t, int begin, int end, std::vector<Command>& out) const {
+    for (int i = begin; i < end; ++i) command_one(t, i, out[i]);
   }
 };
 

@@ -1,11 +1,9 @@
-#include "windres/sim/worker_team.hpp"
+#include "windres/parallel.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
-#include <string>
 
-namespace windres::sim {
+namespace windres {
 
 namespace {
 // How long a waiting thread spins before it yields or sleeps: longer than the serial part of a
@@ -24,13 +22,7 @@ bool spin_until(Ready&& ready) {
 }
 }  // namespace
 
-int WorkerTeam::choose(int requested, int n) {
-  if (requested < 0) throw std::invalid_argument("simulation config: threads must be >= 0, got " + std::to_string(requested));
-  if (requested > 0) return std::max(1, std::min(requested, std::max(1, n)));
-  if (n < kShareFrom) return 1;
-  const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(hw, 1, 8);
-}
+int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
 WorkerTeam::WorkerTeam(int size) : size_(std::max(1, size)) {
   threads_.reserve(size_ - 1);
@@ -96,4 +88,29 @@ void WorkerTeam::worker(int member) {
   }
 }
 
-}  // namespace windres::sim
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  if (threads <= 0) threads = hardware_threads();
+  threads = static_cast<int>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto job = [&](int) {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        body(i);
+      } catch (...) {  // the other indices still run, as with one thread up to the failure
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  WorkerTeam team(threads);
+  team.run(job);
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace windres

@@ -1,13 +1,15 @@
 #pragma once
-// A fixed team of threads that runs jobs together (the simulator runs one per simulation, whose
-// members then meet once per step by themselves). The calling thread is member 0. Between jobs the
-// other members spin for a short while and then sleep on a futex, so jobs in quick succession cost
-// no system call and an idle team costs nothing. Jobs must partition their writes by member: the
-// team only orders them (everything a member wrote before the job ended is visible to the caller
-// when run() returns).
+// The core's one way to use threads: a fixed team of threads that runs jobs together, and
+// parallel_for on top of it. The calling thread is member 0. Between jobs the other members spin
+// for a short while and then sleep on a futex, so jobs in quick succession (the simulator runs one
+// per step) cost no system call and an idle team costs nothing. Jobs must partition their writes
+// by member: the team only orders them (everything a member wrote before the job ended is visible
+// to the caller when run() returns). Measurements of the team: bench/bench_worker_team.cpp.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -16,7 +18,7 @@
 #include <immintrin.h>
 #endif
 
-namespace windres::sim {
+namespace windres {
 
 // Tells the core that this thread is spinning on a flag (the pause instruction; elsewhere a yield).
 inline void cpu_relax() {
@@ -26,6 +28,9 @@ inline void cpu_relax() {
   std::this_thread::yield();
 #endif
 }
+
+// The machine's hardware threads (at least 1).
+int hardware_threads();
 
 class WorkerTeam {
  public:
@@ -41,12 +46,15 @@ class WorkerTeam {
   void run(F& job) {
     run_erased([](void* ctx, int member) { (*static_cast<F*>(ctx))(member); }, &job);
   }
-
-  // Threads for a simulation of n drones with `requested` threads (0: automatic, one per hardware
-  // thread up to 8 from kShareFrom drones on, 1 below, where sharing a step did not pay in
-  // bench/bench_sim.py; explicit counts are capped at n).
-  static int choose(int requested, int n);
-  static constexpr int kShareFrom = 32;
+  // Calls task(k) for k in [0, count), member m taking k = m, m + size, m + 2 size, ...: the same
+  // member always gets the same tasks, so a caller can keep per-task data warm in its cache.
+  template <class F>
+  void for_each_dealt(int count, F&& task) {
+    auto job = [&](int member) {
+      for (int k = member; k < count; k += size_) task(k);
+    };
+    run(job);
+  }
 
  private:
   using Erased = void (*)(void*, int);
@@ -55,7 +63,7 @@ class WorkerTeam {
   void call(int member) noexcept;
 
   // Written by the caller, read by the members (one cache line), and written by the members, read
-  // by the caller (another): a line that crosses between cores costs 150-220 ns here.
+  // by the caller (another): a line that crosses between cores is slow (see the bench).
   alignas(64) std::atomic<std::uint32_t> generation_{0};  // bumped once per job; 32 bits: a futex word
   bool stop_ = false;  // written before the last generation bump
   Erased fn_ = nullptr;
@@ -68,4 +76,8 @@ class WorkerTeam {
   std::vector<std::thread> threads_;
 };
 
-}  // namespace windres::sim
+// Runs body(i) for i in [0, n) on `threads` threads (0: the hardware threads), each taking the
+// next index as it finishes one (for bodies of uneven cost); rethrows the first exception.
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
+
+}  // namespace windres
