@@ -9,9 +9,13 @@
 namespace windres::sim {
 
 namespace {
-// Drones per part: enough parts that every thread has several (their cost varies across the
-// formation: drones below others take more wind work), few enough that a part's overhead stays small.
-int part_size(int n, int threads) { return std::clamp((n + 4 * threads - 1) / (4 * threads), 1, 32); }
+// Drones per part: 32, fewer where that gives a thread less than four parts (their cost varies
+// across the formation: drones below others take more wind work); with one thread a part's own
+// overhead is all that the size decides.
+int part_size(int n, int threads) {
+  if (threads == 1) return 32;
+  return std::clamp((n + 4 * threads - 1) / (4 * threads), 1, 32);
+}
 }  // namespace
 
 Simulation::Simulation(const Scenario& scenario, Controller& controller, const SimConfig& config)
