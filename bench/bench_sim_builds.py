@@ -1,9 +1,13 @@
 """Two builds of windres side by side: the simulation speed of bench_sim.py's scenes (n = 100, wind
 on, grid neighbours) with each build, the builds taking turns in fresh processes so that the
 machine's slow and fast spells hit both alike. Prints each build's best and median rate and the
-ratio of the medians.
+ratio of the medians. With --clock cpu the rate is per second of the process's CPU time instead
+of wall-clock time: on a machine whose cores are busy with other work a one-thread run then loses
+only what it loses to shared caches, not the time it waits for a core (with several threads the
+CPU time counts the spinning too, so only one-thread rates compare that way).
 
-    .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6]
+    .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6] [--n 100 1000]
+                                                               [--clock wall|cpu]
 
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
@@ -19,20 +23,31 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def worker(scene: str, threads: int, repeats: int) -> None:
+def seconds_for(n: int) -> float:
+    """Length of the move (simulated s): 10 s as in bench_sim.py, shorter for large swarms."""
+    return 10.0 if n <= 100 else 1000.0 / n
+
+
+def worker(scene: str, threads: int, repeats: int, n: int, clock: str) -> None:
     """Runs in the child process: prints one rate per repeat."""
+    import time
+
     sys.path.insert(0, HERE)
     import bench_sim
 
-    refs = bench_sim.references(100, 10.0, scene=scene)
+    seconds = seconds_for(n)
+    refs = bench_sim.references(n, seconds, scene=scene)
     for _ in range(repeats):
-        res = bench_sim.run_once(refs, 10.0, "grid", threads)
-        print(f"{10.0 / res.wall_seconds:.3f}")
+        cpu = time.process_time()
+        res = bench_sim.run_once(refs, seconds, "grid", threads)
+        cpu = time.process_time() - cpu  # the run includes converting the result: a little more than the loop
+        print(f"{seconds / (res.wall_seconds if clock == 'wall' else cpu):.3f}")
 
 
-def rates(package_dir: str, scene: str, threads: int, repeats: int) -> list[float]:
+def rates(package_dir: str, scene: str, threads: int, repeats: int, n: int, clock: str) -> list[float]:
     env = dict(os.environ, PYTHONPATH=os.path.abspath(package_dir))
-    out = subprocess.run([sys.executable, os.path.abspath(__file__), "--worker", scene, str(threads), str(repeats)],
+    args = ["--worker", scene, str(threads), str(repeats), str(n), clock]
+    out = subprocess.run([sys.executable, os.path.abspath(__file__), *args],
                          env=env, capture_output=True, text=True, check=True).stdout
     return [float(x) for x in out.split()]
 
@@ -43,25 +58,31 @@ def main() -> None:
     ap.add_argument("new")
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--rounds", type=int, default=6, help="turns per build (4 runs each)")
+    ap.add_argument("--n", type=int, nargs="+", default=[100], help="drone counts")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="rates per wall-clock second of the loop, or per CPU second of the process")
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
-    print(f"n = 100, 10 s move, wind on, grid; {args.rounds} turns of 4 runs per build; simulated s per wall s")
-    print(f"{'scene':>8} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} {'new/old':>8}")
-    for scene in ("lattice", "show"):
-        for threads in args.threads:
-            got = {"old": [], "new": []}
-            for _ in range(args.rounds):
-                for name in ("old", "new"):
-                    got[name] += rates(getattr(args, name), scene, threads, 4)
-            o, n = got["old"], got["new"]
-            print(f"{scene:>8} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(n):9.0f} "
-                  f"{statistics.median(n):11.0f} {statistics.median(n) / statistics.median(o):7.2f}x")
+    print(f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} turns of 4 runs per build; "
+          f"simulated s per {args.clock} s")
+    print(f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
+          f"{'new/old':>8}")
+    for n in args.n:
+        for scene in ("lattice", "show"):
+            for threads in args.threads:
+                got = {"old": [], "new": []}
+                for _ in range(args.rounds):
+                    for name in ("old", "new"):
+                        got[name] += rates(getattr(args, name), scene, threads, 4, n, args.clock)
+                o, m = got["old"], got["new"]
+                print(f"{scene:>8} {n:>5} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(m):9.0f} "
+                      f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x", flush=True)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 5 and sys.argv[1] == "--worker":
-        worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]))
+    if len(sys.argv) == 7 and sys.argv[1] == "--worker":
+        worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), sys.argv[6])
     else:
         main()
