@@ -44,11 +44,12 @@ def _round_down(value: float, quantum: float, bounds: tuple[float, float]) -> fl
 
 
 def resolve(starts: np.ndarray, goals: np.ndarray, limits, cell: float | None, dt: float | None) -> Resolution:
-    """The grid to plan on: the user's cell and dt where given, the adapted ones otherwise."""
+    """The grid to plan on: the user's cell and dt where given (checked: windres.options), the adapted ones
+    otherwise."""
     spacing = min(closest_distance(starts), closest_distance(goals))
     auto_cell = _round_down(spacing / SPACING_PER_CELL, 0.05, CELL_RANGE) if math.isfinite(spacing) else CELL_RANGE[0]
     chosen_cell = auto_cell if cell is None else cell
     top_speed = max(limits.v_horizontal, limits.v_vertical)
-    auto_dt = _round_down(float(chosen_cell) / top_speed, 0.05, STEP_RANGE) if isinstance(chosen_cell, (int, float)) else 0.1
+    auto_dt = _round_down(float(chosen_cell) / top_speed, 0.05, STEP_RANGE)
     return Resolution(cell=chosen_cell, dt=auto_dt if dt is None else dt, spacing=spacing,
                       adapted=cell is None or dt is None)

@@ -7,33 +7,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from windres import _core
-from windres.assignment import ASSIGNMENTS, assign_goals
+from windres.assignment import assign_goals
 from windres.detours import plan_detoured
-from windres.errors import InputError
 from windres.grid_resolution import resolve
+from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
 from windres.timed_plan import Piece, TimedPlan
+from windres.validation import planned_flights, validate
 
+# The option vocabulary lives in windres.options; its names stay importable from here.
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
 
-METHODS = ("schedule", "swap")
 PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
-MODES = ("auto", "full", "partial")
-
-
-def compatibility(mode: str):
-    """The base compatibility of a mode ('auto' is full with its wind-bound pairs relaxed)."""
-    if mode not in MODES:
-        raise InputError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
-    return _core.Compatibility.PARTIAL if mode == "partial" else _core.Compatibility.FULL
-
-
-def grid_spec(cell: float, dt: float):
-    for name, v in (("cell", cell), ("dt", dt)):
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-            raise InputError(f"{name} must be a positive number of {'metres' if name == 'cell' else 'seconds'}, got {v!r}")
-    return _core.GridSpec(float(cell), float(dt))
 
 
 def pieces_of(motion) -> list[Piece]:
@@ -83,7 +69,8 @@ def plan(
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
     """
-    _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict)
+    check_plan_options(method=method, mode=mode, assign=assign, cell=cell, dt=dt, seed=seed, k_max=k_max,
+                       restarts=restarts, swap_k_max=swap_k_max, exact_interval=exact_interval, predict=predict)
     resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
     grid = grid_spec(resolution.cell, resolution.dt)
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
@@ -196,21 +183,6 @@ def _attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed
     return _Attempt(formation, detoured.schedule, goal_index, assign, detoured=detoured)
 
 
-def _check_options(method, seed, k_max, restarts, swap_k_max, exact_interval, mode, predict) -> None:
-    if method not in METHODS:
-        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"seed must be a non-negative integer, got {seed!r}")
-    for name, v in (("k_max", k_max), ("restarts", restarts), ("swap_k_max", swap_k_max)):
-        if not isinstance(v, (int, np.integer)) or v < 1:
-            raise InputError(f"{name} must be a positive integer, got {v!r}")
-    if not (isinstance(exact_interval, (int, float)) and np.isfinite(exact_interval) and exact_interval >= 0):
-        raise InputError(f"exact_interval must be a number of seconds >= 0, got {exact_interval!r}")
-    compatibility(mode)
-    if predict and mode != "partial":
-        raise InputError("predict needs mode='partial': in full mode no drone ever enters another's wind buffer")
-
-
 def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, list]:
     """The pairs auto mode relaxes: wind-bound drone pairs at the starts and goal rows at the goals
     (none in partial mode, which needs no relaxing; full mode refuses them)."""
@@ -255,11 +227,9 @@ def _predict_or_keep(formation, result, schedule, options, predictor, seed, deto
     compat = _core.Compatibility.PARTIAL
     if detoured is None:
         return _reserve_predicted_deviations(formation, result, schedule, compat, options, predictor, seed)
-    from windres.validation import formation_of
-
     nominal = (result.start_times.copy(), dict(result.reserved))
     try:
-        return _reserve_predicted_deviations(formation_of(result), result, schedule, compat, options, predictor, seed)
+        return _reserve_predicted_deviations(planned_flights(result), result, schedule, compat, options, predictor, seed)
     except RuntimeError as exc:
         result.start_times, result.reserved = nominal
         result.extra["prediction"] = {"deviated_drones": [], "kept_nominal": f"no schedule honours the predictions ({exc})"}
@@ -290,7 +260,6 @@ def _reserve_predicted_deviations(formation, plan, schedule, compat, options, pr
     """Paper Sec. VI: reserve the drones that enter a wind buffer along their predicted deviated
     trajectories and reschedule, until the set of such drones stops growing. Updates `plan`."""
     from windres import deviation_planning as dev
-    from windres.validation import validate
 
     if predictor is None:
         from windres.predict import DeviationPredictor

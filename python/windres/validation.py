@@ -8,8 +8,8 @@ import numpy as np
 
 from windres import _core
 from windres.errors import InputError
+from windres.options import check_exact_interval, check_sample_dt, compatibility, grid_spec
 from windres.plan_checks import Finding, check_plan
-from windres.planner import compatibility, grid_spec
 from windres.profiles import build_profile
 from windres.timed_plan import TimedPlan
 
@@ -66,19 +66,23 @@ def _convert(v, kind_of) -> Violation:
     return Violation((v.drone_a, v.drone_b), float(v.time), tuple(float(c) for c in v.place), kind_of(v))
 
 
-def formation_of(plan: TimedPlan, profile=None, exact_interval: float | None = None):
-    """The plan's formation: straight lines, detours along their paths, and drones reserved along
-    predicted deviations."""
+def planned_flights(plan: TimedPlan, profile=None, exact_interval: float | None = None):
+    """The plan's flights and footprints on its grid (a _core.Formation, the core's plan under
+    construction): straight lines, detours along their paths, and drones reserved along predicted
+    deviations."""
     profile = profile if profile is not None else build_profile(plan.profile, "plan profile")
     grid = grid_spec(float(plan.grid["cell"]), float(plan.grid["dt"]))
-    formation = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
+    flights = _core.Formation(profile, np.asarray(plan.starts, float), np.asarray(plan.goals, float), grid, 0)
     interval = float(plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval)
-    path_sample_dt = formation.check_interval(interval) if interval > 0 else grid.dt / 5
+    path_sample_dt = flights.check_interval(interval) if interval > 0 else grid.dt / 5
     for i in plan.paths:
-        formation.set_path(int(i), path_of(plan, i, profile), path_sample_dt)
+        flights.set_path(int(i), path_of(plan, i, profile), path_sample_dt)
     for i, (sample_dt, positions) in plan.reserved.items():
-        formation.set_sampled_trajectory(int(i), np.asarray(positions, float), float(sample_dt))
-    return formation
+        flights.set_sampled_trajectory(int(i), np.asarray(positions, float), float(sample_dt))
+    return flights
+
+
+formation_of = planned_flights  # its former name
 
 
 def trajectories_of(plan: TimedPlan) -> list:
@@ -164,16 +168,14 @@ def _safety(plan: TimedPlan, profile, compat, sample_dt, exact_interval):
     """The core's buffer check: on the reservation grid for windres's own flights, else sampled."""
     if sample_dt is None and is_planned_flight_plan(plan, profile):
         interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
-        if not (isinstance(interval, (int, float)) and np.isfinite(interval) and interval >= 0):
-            raise InputError(f"exact_interval must be a number of seconds >= 0, got {interval!r}")
-        formation = formation_of(plan, profile, interval)
-        return formation.validate(list(map(float, plan.start_times)), compat, float(interval)), "grid"
-    dt = 0.01 if sample_dt is None else float(sample_dt)
-    if not (np.isfinite(dt) and dt > 0):
-        raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
+        check_exact_interval(interval)
+        flights = planned_flights(plan, profile, interval)
+        return flights.validate(list(map(float, plan.start_times)), compat, float(interval)), "grid"
+    sample_dt = 0.01 if sample_dt is None else sample_dt
+    check_sample_dt(sample_dt)
     trajectories = trajectories_of(plan)
-    return _core.validate_continuous(profile, trajectories, list(map(float, plan.start_times)), dt, compat, True), \
-        "continuous"
+    start_times = list(map(float, plan.start_times))
+    return _core.validate_continuous(profile, trajectories, start_times, float(sample_dt), compat, True), "continuous"
 
 
 def _hold_unrelaxed_entries(report: ValidationReport, relaxed: list) -> None:

@@ -4,9 +4,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from windres.assignment import ASSIGNMENTS
 from windres.errors import InputError
-from windres.planner import MODES
+from windres.options import ASSIGNMENTS, METHODS, MODES
 
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
@@ -23,7 +22,7 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
                         "distances (CAPT); identity: drone i to goal row i")
     p.add_argument("--no-detours", action="store_true",
                    help="refuse a transition that start times alone cannot solve instead of detouring drones")
-    p.add_argument("--method", choices=("schedule", "swap"), default="schedule",
+    p.add_argument("--method", choices=METHODS, default="schedule",
                    help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it")
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
     p.add_argument("--k-max", type=int, default=200, help="swaps without improvement before a restart (default 200)")

@@ -1,6 +1,8 @@
 """windres validate plan.json"""
 from __future__ import annotations
 
+from windres.options import MODES
+
 SHOWN = 10  # lines of each section before "... and N more"
 
 
@@ -11,7 +13,7 @@ def register(sub) -> None:
                                    "footprint at its start time and report incompatible pairs. Exit code 0: valid; "
                                    "1: not valid.")
     p.add_argument("plan", metavar="plan.json")
-    p.add_argument("--mode", choices=("auto", "full", "partial"), default=None,
+    p.add_argument("--mode", choices=MODES, default=None,
                    help="compatibility to check (default: the plan's mode; auto allows wind entries only between the "
                         "plan's relaxed pairs)")
     p.add_argument("--limits", choices=("on", "off"), default="on",
