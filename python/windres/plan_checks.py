@@ -239,9 +239,9 @@ def _sample(pieces: _Pieces, arena) -> _Worst:
     counts = _sample_counts(pieces.duration)
     for count in np.unique(counts):
         rows = np.flatnonzero(counts == count)
-        step = max(1, CHUNK_SAMPLES // int(count))
-        for lo in range(0, len(rows), step):
-            _sample_batch(pieces, rows[lo:lo + step], int(count), arena, worst)
+        rows_per_batch = max(1, CHUNK_SAMPLES // int(count))
+        for lo in range(0, len(rows), rows_per_batch):
+            _sample_batch(pieces, rows[lo:lo + rows_per_batch], int(count), arena, worst)
     return worst
 
 

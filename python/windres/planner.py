@@ -288,8 +288,8 @@ def _reserve_predicted_deviations(formation, plan, schedule, compat, options, pr
         "deviated_drones": sorted(deviated),
         "rounds": rounds,
         "max_deviation": {
-            str(i): float(np.max(np.linalg.norm(pos - plan.positions(plan.start_times[i] + np.arange(len(pos)) * dt)[:, i, :], axis=1)))
-            for i, (dt, pos) in plan.reserved.items()
+            str(i): float(np.max(np.linalg.norm(pos - plan.positions(plan.start_times[i] + np.arange(len(pos)) * sample_dt)[:, i, :], axis=1)))
+            for i, (sample_dt, pos) in plan.reserved.items()
         },
     }
     return schedule

@@ -23,8 +23,8 @@ def constant_velocity_np(observed: np.ndarray, horizon: int, dt: float, window: 
     w = min(window, To - 1)
     last = obs[:, -1]
     vel = (last - obs[:, -1 - w]) / (w * dt) if w >= 1 else np.zeros_like(last)
-    steps = np.arange(1, horizon + 1) * dt
-    return last[:, None] + steps[None, :, None, None] * vel[:, None]
+    lead_times = np.arange(1, horizon + 1) * dt  # s
+    return last[:, None] + lead_times[None, :, None, None] * vel[:, None]
 
 
 def summarize(pred: np.ndarray, truth: np.ndarray, mask: np.ndarray) -> dict:

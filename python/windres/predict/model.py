@@ -42,8 +42,8 @@ def constant_velocity(observed: Tensor, horizon: int, dt: float, window: int) ->
         vel = torch.zeros_like(last)
     else:
         vel = (last - observed[:, T - 1 - w]) / (w * dt)
-    steps = torch.arange(1, horizon + 1, dtype=observed.dtype, device=observed.device) * dt
-    return last.unsqueeze(1) + steps.view(1, horizon, 1, 1) * vel.unsqueeze(1)
+    lead_times = torch.arange(1, horizon + 1, dtype=observed.dtype, device=observed.device) * dt  # s
+    return last.unsqueeze(1) + lead_times.view(1, horizon, 1, 1) * vel.unsqueeze(1)
 
 
 class SocialAttentionLSTM(nn.Module):
