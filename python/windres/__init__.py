@@ -10,7 +10,7 @@ from windres.profiles import load_profile
 from windres.timed_plan import Piece, TimedPlan
 from windres.validation import ValidationReport, Violation, validate
 
-__version__ = "0.1.0"
+__version__ = "0.1.0"  # the only place the version is written (pyproject.toml reads it from here)
 
 __all__ = [
     "Arena",

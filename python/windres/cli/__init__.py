@@ -8,6 +8,8 @@ import importlib
 import importlib.util
 import sys
 
+import windres
+
 # (module under windres.cli, in the order shown by --help)
 VERB_MODULES = [
     "formation_cmd",
@@ -39,6 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="windres",
         description="Wind-aware formation transition planning for drone swarms.",
     )
+    parser.add_argument("--version", action="version", version=f"windres {windres.__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=OneLineErrorParser)
     sub.required = True
     for name in VERB_MODULES:
