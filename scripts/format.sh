@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Format the tree in place: ruff format for the Python, clang-format for the C++ (style in
+# pyproject.toml and .clang-format; the same tools scripts/lint.sh checks with).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${WINDRES_VENV:-$(pwd)/.venv}/bin
+
+"$bin/ruff" format --no-cache .
+git ls-files -z -- '*.cpp' '*.hpp' '*.h' | xargs -0 "$bin/clang-format" -i
