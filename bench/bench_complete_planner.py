@@ -110,8 +110,9 @@ def planar_scenes():
 
 
 def planar_job(name) -> dict:
-    import windres
     from orca_baseline import fly_orca
+
+    import windres
 
     s, g = planar_scenes()[name]
     profile = windres.load_profile("crazyflie21")
@@ -147,7 +148,7 @@ def summarise_random(rows: list) -> list[str]:
 
 
 def summarise_large(rows: list) -> list[str]:
-    out = [f"{'assign':12s}{'mode':8s}{'planned':>8s}{'valid':>6s}{'ratio mean':>11s}{'ratio max':>10s}{'plan s':>8s}{'detoured':>9s}"]
+    out = [f"{'assign':12s}{'mode':8s}{'planned':>8s}{'valid':>6s}{'ratio mean':>11s}" f"{'ratio max':>10s}{'plan s':>8s}{'detoured':>9s}"]
     for assign in ("bottleneck", "hungarian"):
         for mode in ("auto", "partial"):
             sel = [r for r in rows if r["assign"] == assign and r["mode"] == mode]
@@ -173,7 +174,7 @@ def summarise_planar(rows: list) -> list[str]:
             if not x["planned"]:
                 out.append(f"{r['scene']:14s}{label:22s}{'no':>5s}{'-':>11s}")
                 continue
-            out.append(f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}")
+            out.append(f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}" f"{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}")
     return out
 
 

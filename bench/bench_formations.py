@@ -85,8 +85,8 @@ def main() -> None:
         for n in SIZES:
             for name, fn in shapes(n, png).items():
                 seconds, points = timed(fn, args.rounds)
-                tree, closest = timed(lambda: formations.closest_distance(points), args.rounds)
-                brute = (f"{timed(lambda: brute_force_check(points), 1)[0] * 1000:10.1f}"
+                tree, closest = timed(lambda: formations.closest_distance(points), args.rounds)  # noqa: B023
+                brute = (f"{timed(lambda: brute_force_check(points), 1)[0] * 1000:10.1f}"  # noqa: B023
                          if len(points) <= BRUTE_FORCE_LIMIT else f"{'-':>10}")
                 lines.append(f"{name:<16} {n:>6} {len(points):>7} {seconds * 1000:9.1f} {tree * 1000:10.1f} {brute} "
                              f"{closest:8.4f}")

@@ -140,7 +140,7 @@ def main(argv: list[str]) -> None:
             print(" ".join(f"{v:>12}" for v in (r["n"], f"{r['planned']}/{r['seeds']}", f"{r['seconds']:.3f}", f"{r['windres']:.2f}",
                                                 f"{r['paper']:.2f}", f"{r['swap']:.2f}", f"{r['bound']:.2f}")))
         print("mean makespan [s] over the seeds every method planned; fixed roles (drone i to goal i), partial mode")
-        print("paper alg. = tile-only delays + the paper's start-time formula; goal swap = Algorithm 2 from the fixed roles")
+        print("paper alg. = tile-only delays + the paper's start-time formula; " "goal swap = Algorithm 2 from the fixed roles")
         json.dump(rows, open("bench/results/planner_fixed_roles.json", "w"), indent=1)
         return
     sizes = [int(a) for a in argv] or SIZES
@@ -159,7 +159,7 @@ def main(argv: list[str]) -> None:
             f"{(r['footprints_s'] + r['brute_force_delays_s'] + r['search_s']) / r['planning_s']:.0f}x", f"{r['peak_rss_mb']:.0f}",
             f"{r['makespan']:.2f}", f"{r['makespan_paper']:.2f}", f"{r['lower_bound']:.2f}")))
     print("plan s = footprints + delays + exact refinement + schedule search (Algorithm 1), seconds")
-    print("delays x = brute-force delays (paper: raise each delay, re-reserve every tile) / windres delays incl. refinement")
+    print("delays x = brute-force delays (paper: raise each delay, re-reserve every tile) " "/ windres delays incl. refinement")
     print("plan x = planning with brute-force delays / windres planning (footprints and search shared), same run")
     print("* brute force timed on a random sample of ordered pairs and scaled to all n(n-1) pairs")
     print("paper alg. = makespan with tile-only delays and the paper's start-time formula (no refinement)")

@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
 from bench_predict import best_of, scene
 
 
@@ -32,7 +31,7 @@ def main() -> None:
         for n in (10, 100):
             obs, itd = scene(n, 0, pred.observe_steps, pred.horizon_steps, pred.dt)
             pred.predict(obs, itd)  # warm-up (TorchScript profiles its first calls)
-            times.append(best_of(lambda: pred.predict(obs, itd), args.repeats))
+            times.append(best_of(lambda: pred.predict(obs, itd), args.repeats))  # noqa: B023 - called at once
         rows.append((fmt, load_s, *times))
     print(f"threads {args.threads}, best of {args.repeats}; 10 drones: one forward; 100: model averaging")
     print(f"{'format':<12} {'load s':>8} {'10 drones s':>12} {'100 drones s':>13}")

@@ -111,7 +111,7 @@ def main() -> None:
                 and r["mode"] == base["mode"]), None)
     if base and new:
         ratio = (base["plan_total_s"] + base["validate_s"]) / (new["plan_total_s"] + new["validate_s"])
-        print(f"plan + validate at n = {new['n']}, {new['mode']} mode: fixed 0.1 m / 0.1 s grid / adapted grid = {ratio:.2f}x")
+        print(f"plan + validate at n = {new['n']}, {new['mode']} mode: fixed 0.1 m / 0.1 s grid " f"/ adapted grid = {ratio:.2f}x")
     print("total = plan (incl. assignment) + validate; ratio = makespan / bound (slowest straight flight of the "
           "bottleneck assignment); targets: 1,000 <= 5 s, 5,000 < 30 s, 16,000 < 120 s and < 8 GB")
     if args.json:

@@ -48,7 +48,7 @@ def main() -> None:
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
     print(f"n = 100, 10 s move, wind on, grid; {args.rounds} turns of 4 runs per build; simulated s per wall s")
-    print(f"{'scene':>8} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} {'new/old':>8}")
+    print(f"{'scene':>8} {'threads':>7} {'old best':>9} {'old median':>11} " f"{'new best':>9} {'new median':>11} {'new/old':>8}")
     for scene in ("lattice", "show"):
         for threads in args.threads:
             got = {"old": [], "new": []}

@@ -92,7 +92,7 @@ def main() -> None:
     report = calibration.run_calibration(flight)
     middle = calibration.run_calibration(flight, middle_simulated=True)
     print("\n".join(report.lines()))
-    print(f"validation, middle drone: measured {middle.middle_measured_peak:.3f} m, simulated {middle.middle_simulated_peak:.3f} m")
+    print(f"validation, middle drone: measured {middle.middle_measured_peak:.3f} m, " f"simulated {middle.middle_simulated_peak:.3f} m")
     figure(flight, report, middle, Path(args.output))
 
 

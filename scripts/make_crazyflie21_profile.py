@@ -52,8 +52,8 @@ def jet_speeds(heights: np.ndarray, radii: np.ndarray) -> np.ndarray:
 
 def hover_speeds(heights, radii):
     try:
-        from windres.sim import hover_wind_speeds  # calibrated simulator model
         from windres.profiles import load_profile
+        from windres.sim import hover_wind_speeds  # calibrated simulator model
 
         return np.asarray(hover_wind_speeds(load_profile("crazyflie21"), heights, radii)), "windres.sim downwash model"
     except Exception:  # the simulator is not built: fall back to the round-jet formula
@@ -103,8 +103,8 @@ def main():
             "safety": "body plus 35 mm horizontal and 45 mm vertical margin for position-estimate error (mocap)",
             "limits": "conservative swarm-show settings for Crazyswarm goTo/trajectories; not a hardware limit",
             "rotor": "mass with markers as flown in the Neural-Swarm data (windres/data/neural-swarm); 47 mm props",
-            "stopping_distance": "model: 0.1 s reaction + braking at 2 m/s^2 (+/- 1 m/s^2 with elevation); the paper's Fig. 3 data are not published",
-            "wind": "readings from the downwash model calibrated on Neural-Swarm flights (a drone 0.29 m below sinks 0.13 m); threshold 1.5 m/s",
+            "stopping_distance": "model: 0.1 s reaction + braking at 2 m/s^2 (+/- 1 m/s^2 with elevation); " "the paper's Fig. 3 data are not published",
+            "wind": "readings from the downwash model calibrated on Neural-Swarm flights " "(a drone 0.29 m below sinks 0.13 m); " "threshold 1.5 m/s",
         },
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)

@@ -7,6 +7,7 @@ import numpy as np
 from windres import _core
 from windres.errors import InputError
 from windres.options import ASSIGNMENTS
+
 # Candidate goals per drone first tried by the bottleneck search (sparse; widened when needed).
 NEAREST_GOALS = 32
 # Edges within the candidates' bottleneck taken in full for the exact optimum (about 100 MB).

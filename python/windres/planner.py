@@ -195,7 +195,7 @@ def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, lis
         points = problem.starts if at_start else problem.goals
         count = len(at_start) + len(at_goal)
         raise RuntimeError(
-            f"full compatibility is impossible for drones {lower} and {upper}: {RelaxedPair(lower, upper, where).reason} "
+            f"full compatibility is impossible for drones {lower} and {upper}: " f"{RelaxedPair(lower, upper, where).reason} "
             f"({_xyz(points[lower])} under {_xyz(points[upper])})"
             + (f" and {count - 1} more pairs hover so" if count > 1 else "")
             + "; use --mode auto (mode='auto') to hold only such pairs to partial compatibility"
@@ -268,7 +268,7 @@ def _reserve_predicted_deviations(formation, plan, schedule, compat, options, pr
         predictor = DeviationPredictor.load_default(motion="mixed")
     deviated: set[int] = set()
     rounds = 0
-    for rounds in range(1, MAX_PREDICTION_ROUNDS + 1):
+    for rounds in range(1, MAX_PREDICTION_ROUNDS + 1):  # noqa: B007 - read after the loop
         entering = dev.entering_drones(validate(plan, "partial"))
         if not entering - deviated:
             break

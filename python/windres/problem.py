@@ -21,7 +21,7 @@ class Arena:
     high: tuple[float, float, float]
 
     @staticmethod
-    def parse(spec: Any) -> "Arena | None":
+    def parse(spec: Any) -> Arena | None:
         if spec is None or isinstance(spec, Arena):
             return spec
         if isinstance(spec, dict):
@@ -134,8 +134,8 @@ class Problem:
                 if np.any(outside):
                     i = int(np.argmax(outside))
                     raise InputError(
-                        f"{what} pose of drone {i} at ({pts[i, 0]:.3f}, {pts[i, 1]:.3f}, {pts[i, 2]:.3f}) is outside the arena "
-                        f"[{', '.join(f'{v:g}' for v in self.arena.low)}] - [{', '.join(f'{v:g}' for v in self.arena.high)}]"
+                        f"{what} pose of drone {i} at ({pts[i, 0]:.3f}, {pts[i, 1]:.3f}, {pts[i, 2]:.3f}) " f"is outside the arena "
+                        f"[{', '.join(f'{v:g}' for v in self.arena.low)}] " f"- [{', '.join(f'{v:g}' for v in self.arena.high)}]"
                     )
         _check_spacing(self.starts, self.profile, "start formation")
         _check_spacing(self.goals, self.profile, "goal formation")
@@ -145,5 +145,5 @@ class Problem:
         return len(self.starts)
 
     @staticmethod
-    def from_csv(start_csv, goal_csv, profile: Any = "crazyflie21", arena: Any = None) -> "Problem":
+    def from_csv(start_csv, goal_csv, profile: Any = "crazyflie21", arena: Any = None) -> Problem:
         return Problem(read_positions_csv(start_csv), read_positions_csv(goal_csv), profile=profile, arena=arena)

@@ -29,7 +29,7 @@ class Piece:
         return {"duration": self.duration, "x": x, "y": y, "z": z, "yaw": yaw}
 
     @staticmethod
-    def from_json(obj: dict, where: str) -> "Piece":
+    def from_json(obj: dict, where: str) -> Piece:
         try:
             duration = float(obj["duration"])
             rows = []
@@ -181,7 +181,7 @@ class TimedPlan:
         os.replace(tmp, path)
 
     @staticmethod
-    def from_json(obj: dict, source: str = "plan") -> "TimedPlan":
+    def from_json(obj: dict, source: str = "plan") -> TimedPlan:
         if not isinstance(obj, dict) or obj.get("format") != FORMAT:
             raise InputError(f"{source}: not a windres plan (expected \"format\": \"{FORMAT}\")")
         if obj.get("version") != VERSION:
@@ -240,7 +240,7 @@ class TimedPlan:
         return plan
 
     @staticmethod
-    def load(path) -> "TimedPlan":
+    def load(path) -> TimedPlan:
         path = Path(path)
         try:
             with open(path) as f:
@@ -272,7 +272,7 @@ def _check_ids(drones: list, source: str) -> None:
                              f"list the drones in id order 0..{n - 1}")
 
 
-def _check_consistency(plan: "TimedPlan", source: str) -> None:
+def _check_consistency(plan: TimedPlan, source: str) -> None:
     """Every moving drone has pieces, and they begin at its start and end at its goal."""
     from windres.plan_checks import endpoint_findings, missing_pieces
 

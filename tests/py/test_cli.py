@@ -3,9 +3,7 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
-
 from conftest import write_csv
 
 GOOD_START = [[0, 0, 1], [1, 0, 1], [2, 0, 1]]
@@ -15,7 +13,7 @@ GOOD_GOAL = [[0, 2, 1.5], [1, 2, 1.5], [2, 2, 1.5]]
 def assert_one_line_error(code, out, err, needle):
     assert code != 0
     assert "Traceback" not in err and "Traceback" not in out
-    lines = [l for l in err.strip().splitlines() if l.strip()]
+    lines = [line for line in err.strip().splitlines() if line.strip()]
     assert len(lines) == 1, err
     assert needle in lines[0], lines[0]
 

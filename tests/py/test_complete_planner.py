@@ -6,12 +6,12 @@ import json
 
 import numpy as np
 import pytest
+from conftest import write_csv
 
 import windres
 from windres import _core
 from windres.assignment import assign_goals, bottleneck_assignment, flight_times
 from windres.formations import random_formation
-from conftest import write_csv
 
 ROOM = (0, 0, 0, 5, 5, 3)
 

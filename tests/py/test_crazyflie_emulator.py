@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-cflib = pytest.importorskip("cflib")
+pytest.importorskip("cflib")
 
 import cflib.crtp  # noqa: E402
 from cflib.crazyflie import Crazyflie  # noqa: E402
@@ -96,7 +96,11 @@ def test_cflib_connects_reads_tocs_params_and_uses_the_cache(emu, tmp_path):
     finally:
         scf.close_link()
     assert len(list(tmp_path.glob("*.json"))) == 2  # log and param TOCs cached by CRC
-    n_items = lambda: sum(1 for _, p in emu.drones[0].firmware.received if p.port in (2, 5) and p.channel == 0 and p.data[0] == 2)  # noqa: E731
+
+    def n_items():
+        received = emu.drones[0].firmware.received
+        return sum(1 for _, p in received if p.port in (2, 5) and p.channel == 0 and p.data[0] == 2)
+
     before = n_items()
     scf = _connect(emu.uris[0], str(tmp_path))
     scf.close_link()

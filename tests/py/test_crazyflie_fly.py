@@ -16,12 +16,11 @@ import pytest
 
 pytest.importorskip("cflib")
 
+import windres.crazyflie  # noqa: E402
 from windres.crazyflie import poly4d  # noqa: E402
 from windres.crazyflie.emulator import EmulatorSwarm  # noqa: E402
 from windres.crazyflie.swarm_file import write_swarm  # noqa: E402
 from windres.timed_plan import TimedPlan  # noqa: E402
-
-import windres.crazyflie  # noqa: E402
 
 PACKAGE_ROOT = Path(windres.crazyflie.__file__).resolve().parents[2]  # the windres this test imported
 START_TOLERANCE_S = 0.020  # the runtime's behaviour requirement: start commands within 20 ms

@@ -40,7 +40,7 @@ def test_crazyflies_yaml_lists_every_drone(tmp_path, planned):
     config = yaml.safe_load((out / "crazyflies.yaml").read_text())
     assert config["fileversion"] == 3
     assert list(config["robots"]) == [f"cf{i + 1}" for i in range(plan.n)]
-    for i, (name, robot) in enumerate(config["robots"].items()):
+    for i, robot in enumerate(config["robots"].values()):
         assert robot["enabled"] is True and robot["type"] in config["robot_types"]
         assert robot["uri"] == f"radio://0/80/2M/E7E7E7E7{i + 1:02X}"
         assert robot["initial_position"] == pytest.approx([plan.starts[i][0], plan.starts[i][1], 0.0])

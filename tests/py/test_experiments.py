@@ -6,8 +6,16 @@ import pytest
 
 from windres.cli import main
 from windres.errors import InputError
-from windres.experiments import (METHOD_KEYS, format_table, make_scenario, markdown_table, read_results, run_experiment,
-                                 summarize, write_results)
+from windres.experiments import (
+    METHOD_KEYS,
+    format_table,
+    make_scenario,
+    markdown_table,
+    read_results,
+    run_experiment,
+    summarize,
+    write_results,
+)
 
 TIMING = {"plan_seconds", "sim_seconds"}
 

@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.distance import pdist
 
 from windres import formations
-from windres.bitmap_font import GLYPH_HEIGHT, GLYPH_WIDTH, _GLYPHS, text_mask
+from windres.bitmap_font import _GLYPHS, GLYPH_HEIGHT, GLYPH_WIDTH, text_mask
 from windres.errors import InputError
 from windres.problem import read_positions_csv
 

@@ -11,8 +11,8 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from windres.predict.averaging import averaged_forward, choose_subsets, per_subset_forward  # noqa: E402
 from windres.errors import InputError  # noqa: E402
+from windres.predict.averaging import averaged_forward, choose_subsets, per_subset_forward  # noqa: E402
 from windres.predict.export import export_model, jit_script, load_model, load_scripted, supports_export  # noqa: E402
 from windres.predict.metrics import constant_velocity_np  # noqa: E402
 from windres.predict.model import SocialAttentionLSTM  # noqa: E402

@@ -10,8 +10,14 @@ import pytest
 from conftest import REPO
 
 from windres.errors import InputError
-from windres.predict.real_flights import (_smooth_step, default_root, find_flights, intended_path, load_real_flights,
-                                          read_log)
+from windres.predict.real_flights import (
+    _smooth_step,
+    default_root,
+    find_flights,
+    intended_path,
+    load_real_flights,
+    read_log,
+)
 
 pytest.importorskip("windres._core")
 

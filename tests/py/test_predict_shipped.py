@@ -13,8 +13,14 @@ from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
 from windres.predict.export import supports_export  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
-from windres.predict.predictor import (DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL, REAL_MODEL,  # noqa: E402
-                                       SIM_MODEL, models_dir)
+from windres.predict.predictor import (  # noqa: E402
+    DEFAULT_MODEL,
+    MIXED_MODEL,
+    OBSERVED_ONLY_MODEL,
+    REAL_MODEL,
+    SIM_MODEL,
+    models_dir,
+)
 
 torch.set_num_threads(2)
 

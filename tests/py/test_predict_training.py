@@ -37,8 +37,8 @@ def test_training_is_deterministic_for_a_seed():
     ds = synthetic()
     m1, h1 = train(ds, cfg(seed=5), progress=False)
     m2, h2 = train(ds, cfg(seed=5), progress=False)
-    m3, h3 = train(ds, cfg(seed=6), progress=False)
-    s1, s2, s3 = m1.state_dict(), m2.state_dict(), m3.state_dict()
+    _, h3 = train(ds, cfg(seed=6), progress=False)
+    s1, s2 = m1.state_dict(), m2.state_dict()
     assert all(torch.equal(s1[k], s2[k]) for k in s1)
     assert h1["train_loss"] == h2["train_loss"] and h1["val_ade"] == h2["val_ade"]
     assert h1["train_loss"] != h3["train_loss"]

@@ -8,6 +8,7 @@ import sys
 import termios
 
 from conftest import write_csv
+
 from windres.formations import ground_grid
 
 

@@ -29,9 +29,9 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--restarts", type=int, default=8, help="random restarts of the schedule search (default 8)")
     p.add_argument("--arena", default=None, help="xmin,ymin,zmin,xmax,ymax,zmax: every pose must lie inside")
     p.add_argument("--predict", action="store_true",
-                   help="with --mode partial: reserve drones that enter a wind buffer along their predicted deviated flights (needs torch)")
+                   help="with --mode partial: reserve drones that enter a wind buffer along their predicted " "deviated flights (needs torch)")
     p.add_argument("--exact-interval", type=float, default=0.02,
-                   help="refine grid delays with exact geometry over intervals of this many seconds (default 0.02; 0: tiles only, as in the paper)")
+                   help="refine grid delays with exact geometry over intervals of this many seconds (default 0.02; " "0: tiles only, as in the paper)")
 
 
 def planning_kwargs(args) -> dict:

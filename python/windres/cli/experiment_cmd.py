@@ -94,7 +94,7 @@ def run(args) -> int:
     except ImportError as exc:  # matplotlib missing: results stay usable
         print(f"windres experiment: no figure ({exc})")
     trials_used = trials if trials is not None else exp.default_trials
-    print(f"Experiment {experiment}: {exp.name}; n = {', '.join(map(str, drones))}; {trials_used} trials; seed {seed}; poses {args.poses}; "
+    print(f"Experiment {experiment}: {exp.name}; n = {', '.join(map(str, drones))}; {trials_used} trials; " f"seed {seed}; poses {args.poses}; "
           f"wind on; {len(rows)} runs in {wall:.0f} s ({'Ray' if args.ray else f'{workers} workers'})")
     print(format_table(summary))
     print("makespan (common): mean ± std (s) over the scenarios every method completed (count); own mean: over the "

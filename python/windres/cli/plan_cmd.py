@@ -37,7 +37,7 @@ def run(args) -> int:
         raise
     progress.close()
     info = plan.extra["planner"]
-    print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
+    print(f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): " f"makespan {plan.makespan:.2f} s, "
           f"lower bound {info['lower_bound']:.2f} s, {int((plan.start_times > 0).sum())} drones delayed, "
           f"{len(info['detoured_drones'])} detoured, {len(info['parked_drones'])} parked on the way; wrote {out}")
     print(f"grid: {info['grid']}")

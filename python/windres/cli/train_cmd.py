@@ -2,8 +2,6 @@
 with TorchScript (and a torch.export archive), its metadata JSON and its loss curve (docs/predictor.md)."""
 from __future__ import annotations
 
-import json
-import sys
 import time
 from pathlib import Path
 

@@ -2,8 +2,15 @@
 5 m x 5 m x 3 m arena, n drones) and Experiment 2 (six drones in a small room), comparing the four
 windres variants (entering wind fields on/off x goal swapping on/off) with the IM, BVC and APF
 baselines. `windres experiment` runs them; docs/experiments.md has the results."""
-from windres.experiments.aggregation import (format_table, markdown_table, read_results, read_summary, summarize,
-                                             write_results, write_summary)
+from windres.experiments.aggregation import (
+    format_table,
+    markdown_table,
+    read_results,
+    read_summary,
+    summarize,
+    write_results,
+    write_summary,
+)
 from windres.experiments.methods import METHOD_KEYS, METHODS, RUN_FIELDS, Method, run_method
 from windres.experiments.runner import parse_drones, run_experiment
 from windres.experiments.scenarios import EXPERIMENTS, Scenario, make_scenario, setup

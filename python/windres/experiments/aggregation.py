@@ -171,7 +171,7 @@ def read_summary(path) -> list[dict]:
 def format_table(summary: list[dict]) -> str:
     """A fixed-width table: one line per (n, method)."""
     head = (f"{'n':>3}  {'method':<10} {'makespan (common)':>18} {'plan':>6} {'own mean':>9} {'success':>8} "
-            f"{'reached':>8} {'deadlk':>7} {'coll/run':>8} {'min sep':>8} {'max dev':>7} {'wind s':>7} {'vs ref':>10} {'plan s':>7}")
+            f"{'reached':>8} {'deadlk':>7} {'coll/run':>8} {'min sep':>8} {'max dev':>7} " f"{'wind s':>7} {'vs ref':>10} {'plan s':>7}")
     lines = [head, "-" * len(head)]
     last_n = None
     for s in summary:
@@ -187,8 +187,9 @@ def format_table(summary: list[dict]) -> str:
             f"{int(s['n']):>3}  {s['method']:<10} {ms + ' (' + str(int(s['common_scenarios'])) + ')':>18} "
             f"{f(s['plan_makespan_mean'], '.2f'):>6} {f(s['own_makespan_mean'], '.2f'):>9} "
             f"{s['success_rate']:>8.0%} {s['reached_rate']:>8.0%} {s['deadlock_rate']:>7.0%} "
-            f"{f(s['mean_collisions'], '.2f'):>8} {('>0.5' if _num(s['min_separation']) == math.inf else f(s['min_separation'], '.3f')):>8} {f(s['max_deviation'], '.3f'):>7} {f(s['mean_wind_time'], '.2f'):>7} "
-            f"{(f(s['paired_ratio'], '.2f') + ' (' + str(int(s['paired_scenarios'])) + ')'):>10} {f(s['mean_plan_seconds'], '.2f'):>7}"
+            f"{f(s['mean_collisions'], '.2f'):>8} "
+            f"{('>0.5' if _num(s['min_separation']) == math.inf else f(s['min_separation'], '.3f')):>8} " f"{f(s['max_deviation'], '.3f'):>7} " f"{f(s['mean_wind_time'], '.2f'):>7} "
+            f"{(f(s['paired_ratio'], '.2f') + ' (' + str(int(s['paired_scenarios'])) + ')'):>10} " f"{f(s['mean_plan_seconds'], '.2f'):>7}"
         )
     return "\n".join(lines)
 

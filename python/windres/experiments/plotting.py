@@ -54,8 +54,8 @@ def plot_makespan(summary: list[dict], path, experiment: int = 1, title: str | N
         ax.set_xticks(list(xs), methods, rotation=45)
         k = int(_f(get[(n, methods[0])]["common_scenarios"]))
         ax.set_ylabel("average makespan (s)")
-        ax.set_title(f"{n} drones: mean over {'the ' + str(k) + ' scenarios every method completed' if use_common else 'each method’s completed runs (± std)'}",
-                     fontsize=9)
+        over = f"the {k} scenarios every method completed" if use_common else "each method’s completed runs (± std)"
+        ax.set_title(f"{n} drones: mean over {over}", fontsize=9)
         ax2.bar(xs, [_f(get[(n, m)]["success_rate"]) * 100 for m in methods], color=cols)
         ax2.set_xticks(list(xs), methods, rotation=45)
     else:

@@ -1,6 +1,7 @@
 """Deviation predictor (paper Sec. VI): a Social LSTM with attention, trained on simulated flights
-and fine-tuned on real ones, shipped as TorchScript and torch.export, that predicts how drones deviate from their intended paths in each
-other's downwash. docs/predictor.md documents the data format, the model and the contract.
+and fine-tuned on real ones, shipped as TorchScript and torch.export, that predicts how drones
+deviate from their intended paths in each other's downwash. docs/predictor.md documents the data
+format, the model and the contract.
 
     from windres.predict import DeviationPredictor
     pred = DeviationPredictor.load_default()

@@ -76,7 +76,7 @@ class DeviationDataset:
         h.update(repr(self.dt).encode())
         return h.hexdigest()
 
-    def subset(self, index) -> "DeviationDataset":
+    def subset(self, index) -> DeviationDataset:
         idx = np.asarray(index)
         return DeviationDataset(self.positions[idx], self.references[idx], self.valid[idx], self.dt,
                                 self.in_wind[idx], self.source, dict(self.config))
@@ -115,7 +115,7 @@ class DeviationDataset:
         return path
 
     @classmethod
-    def load(cls, path) -> "DeviationDataset":
+    def load(cls, path) -> DeviationDataset:
         path = Path(path)
         if not path.exists():
             raise InputError(f"dataset file not found: {path}")
@@ -133,7 +133,7 @@ class DeviationDataset:
             raise InputError(f"{path}: cannot read the dataset ({exc})") from None
 
     @classmethod
-    def concatenate(cls, parts: list["DeviationDataset"]) -> "DeviationDataset":
+    def concatenate(cls, parts: list[DeviationDataset]) -> DeviationDataset:
         if not parts:
             raise InputError("no datasets to concatenate")
         N = max(p.max_drones for p in parts)

@@ -1,8 +1,6 @@
 """Evaluation of a predictor on a deviation dataset: ADE / FDE next to the baselines."""
 from __future__ import annotations
 
-import numpy as np
-
 from windres.predict.dataset import DeviationDataset
 from windres.predict.metrics import evaluate_methods, format_table
 from windres.predict.windows import make_windows

@@ -17,7 +17,7 @@ import argparse
 import math
 import os
 import sys
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -53,7 +53,7 @@ class GeneratorConfig:
     profile: str = "crazyflie21"
     seed: int = 0
 
-    def validate(self) -> "GeneratorConfig":
+    def validate(self) -> GeneratorConfig:
         if self.sequences < 1 or self.drones < 1:
             raise InputError(f"need at least one sequence and one drone, got {self.sequences} and {self.drones}")
         if not (self.duration > 0 and self.dt > 0 and self.duration >= 2 * self.dt):
@@ -72,7 +72,7 @@ class GeneratorConfig:
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
 
     @classmethod
-    def from_dict(cls, d: dict) -> "GeneratorConfig":
+    def from_dict(cls, d: dict) -> GeneratorConfig:
         known = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k in cls.__dataclass_fields__}
         return cls(**known)
 

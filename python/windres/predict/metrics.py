@@ -49,5 +49,5 @@ def format_table(results: dict, title: str) -> str:
     lines = [title, f"  {'method':<28} {'ADE all':>9} {'FDE all':>9} {'ADE wind':>9} {'FDE wind':>9}  drones (all / in wind)"]
     for name, r in results.items():
         a, w = r["all"], r["in_wind"]
-        lines.append(f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f}  {a['drones']} / {w['drones']}")
+        lines.append(f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f} " f" {a['drones']} / {w['drones']}")
     return "\n".join(lines)

@@ -22,7 +22,6 @@ programs, with the loop over the horizon outside them (windres.predict.export).
 from __future__ import annotations
 
 import math
-from typing import Optional
 
 from windres.errors import require
 
@@ -88,12 +87,12 @@ class SocialAttentionLSTM(nn.Module):
         nn.init.zeros_(self.out.weight)
         nn.init.zeros_(self.out.bias)
 
-    def reference(self, observed: Tensor, intended: Optional[Tensor]) -> Tensor:
+    def reference(self, observed: Tensor, intended: Tensor | None) -> Tensor:
         if self.uses_intended and intended is not None:
             return intended
         return constant_velocity(observed, self.horizon_steps, self.dt, self.cv_window)
 
-    def forward(self, observed: Tensor, intended: Optional[Tensor] = None, mask: Optional[Tensor] = None) -> Tensor:
+    def forward(self, observed: Tensor, intended: Tensor | None = None, mask: Tensor | None = None) -> Tensor:
         ref = self.reference(observed, intended)
         H = ref.shape[1]
         if mask is None:

@@ -48,14 +48,14 @@ class DeviationPredictor:
         self.rounds = int(metadata.get("averaging_rounds", 3))
 
     @classmethod
-    def load(cls, path) -> "DeviationPredictor":
+    def load(cls, path) -> DeviationPredictor:
         """A model file: a torch.export archive (.pt2) or a TorchScript file (.pt)."""
         module, meta = load_model(path)
         return cls(module, meta)
 
     @classmethod
     def load_default(cls, uses_intended: bool = True, motion: str | None = None, format: str = "auto",
-                     trained_on: str | None = None) -> "DeviationPredictor":
+                     trained_on: str | None = None) -> DeviationPredictor:
         """A shipped model. By default (trained_on="real") the intended-path model fine-tuned on the
         real Neural-Swarm flights jointly with simulated ones (docs/predictor.md, section 6).
         trained_on="sim", or any `motion` or uses_intended=False, picks a simulation-only model:

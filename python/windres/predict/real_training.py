@@ -90,7 +90,7 @@ def cross_validate(base_model, base_meta: dict, ds: DeviationDataset, k: int = 4
         out.append(entry)
         if log:
             log(f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE fine-tuned "
-                f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
+                f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, " f"base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
                 f"nominal {1000 * r['nominal line']['in_wind']['ade']:.1f}, "
                 f"CV {1000 * r['constant velocity']['in_wind']['ade']:.1f} "
                 f"({100 * entry['in_wind_ade_reduction']:.0f} % below the better baseline)")

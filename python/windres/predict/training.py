@@ -143,7 +143,7 @@ def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool =
                 # rotate about the batch's own horizontal centre (the model is translation invariant in x, y)
                 centre = obs[:, -1].mean(dim=1, keepdim=True).unsqueeze(1).clone()
                 centre[..., 2] = 0.0
-                rot = lambda x: torch.einsum("bij,btnj->btni", R, x - centre) + centre  # noqa: E731
+                rot = lambda x: torch.einsum("bij,btnj->btni", R, x - centre) + centre  # noqa: E731, B023
                 obs, itd, fut = rot(obs), rot(itd), rot(fut)
             pred = model(obs, itd, msk)
             loss = _loss(pred, fut, msk, cfg.loss)

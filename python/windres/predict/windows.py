@@ -22,7 +22,7 @@ class Windows:
     def __len__(self) -> int:
         return self.observed.shape[0]
 
-    def subset(self, idx) -> "Windows":
+    def subset(self, idx) -> Windows:
         return Windows(self.observed[idx], self.intended[idx], self.future[idx], self.mask[idx], self.in_wind[idx], self.dt)
 
 

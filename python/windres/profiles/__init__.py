@@ -29,7 +29,7 @@ def _read_file(path: Path) -> dict:
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
     except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise InputError(f"profile {path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'} ({str(exc).splitlines()[0]})") from None
+        raise InputError(f"profile {path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'} " f"({str(exc).splitlines()[0]})") from None
     if not isinstance(data, dict):
         raise InputError(f"profile {path}: expected a mapping of keys (docs/profiles.md)")
     return data

@@ -74,7 +74,7 @@ class CalibrationReport:
 
     def lines(self) -> list[str]:
         out = [
-            f"peak sink: measured {self.measured_peak:.3f} m, simulated {self.simulated_peak:.3f} m (error {100 * self.peak_error:.1f}%)",
+            f"peak sink: measured {self.measured_peak:.3f} m, simulated {self.simulated_peak:.3f} m " f"(error {100 * self.peak_error:.1f}%)",
             f"shape error (RMS over crossing windows / measured peak): {100 * self.shape_error:.1f}%",
         ]
         for k, (m, s) in enumerate(self.event_peaks):

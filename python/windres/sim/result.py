@@ -2,7 +2,6 @@
 (trajectories) and JSON (metrics) writers."""
 from __future__ import annotations
 
-import csv
 import json
 import math
 import os
@@ -52,7 +51,7 @@ class SimResult:
         return len(self.collisions)
 
     @staticmethod
-    def from_core(res, goals=None, plan_makespan=None) -> "SimResult":
+    def from_core(res, goals=None, plan_makespan=None) -> SimResult:
         pair = (res.min_separation_i, res.min_separation_j) if res.min_separation_i >= 0 else None
         return SimResult(
             controller=res.controller,

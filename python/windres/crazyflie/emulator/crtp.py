@@ -33,7 +33,7 @@ class Packet:
         return bytes([header(self.port, self.channel)]) + bytes(self.data)
 
     @staticmethod
-    def decode(datagram: bytes) -> "Packet | None":
+    def decode(datagram: bytes) -> Packet | None:
         if not datagram:
             return None
         h = datagram[0]

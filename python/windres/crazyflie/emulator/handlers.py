@@ -13,7 +13,15 @@ from windres.crazyflie import poly4d
 from windres.crazyflie.emulator import crtp
 from windres.crazyflie.emulator.faults import Faults
 from windres.crazyflie.emulator.physics import DronePhysics
-from windres.crazyflie.emulator.tocs import LOG_TYPES, LOG_VARS, PARAM_TYPES, PARAM_VARS, log_toc_item, param_toc_item, toc_crc
+from windres.crazyflie.emulator.tocs import (
+    LOG_TYPES,
+    LOG_VARS,
+    PARAM_TYPES,
+    PARAM_VARS,
+    log_toc_item,
+    param_toc_item,
+    toc_crc,
+)
 
 PROTOCOL_VERSION = 12  # >= 4: v2 TOCs; >= 12: supervisor port (what cflib 0.1.3x expects of current firmware)
 MAGIC = b"Bitcraze Crazyflie"

@@ -109,7 +109,7 @@ class EmulatorSwarm:
     def uris(self) -> list[str]:
         return [d.uri for d in self.drones]
 
-    def start(self) -> "EmulatorSwarm":
+    def start(self) -> EmulatorSwarm:
         self._thread.start()
         return self
 
@@ -121,7 +121,7 @@ class EmulatorSwarm:
                 d._close()
         self._selector.close()
 
-    def __enter__(self) -> "EmulatorSwarm":
+    def __enter__(self) -> EmulatorSwarm:
         return self.start()
 
     def __exit__(self, *exc) -> None:
