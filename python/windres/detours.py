@@ -58,13 +58,13 @@ def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interv
     low, high = room_of(problem)
     sequence = _core.sequential_legs(clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes,
                                      low, high)
-    legs = [_LegView(l.drone, [np.asarray(w, float) for w in l.waypoints]) for l in sequence.legs]
+    legs = [_LegView(leg.drone, [np.asarray(w, float) for w in leg.waypoints]) for leg in sequence.legs]
     # Drones already on their goals fly no leg, but they hover in everyone's way: they stay in the
     # legs' formation so that every rescheduling sees them.
-    moving = {l.drone for l in legs}
+    moving = {leg.drone for leg in legs}
     legs += [_LegView(i, [goals[i], goals[i]]) for i in range(problem.n) if i not in moving]
-    formation = _core.Formation(problem.profile, np.array([l.waypoints[0] for l in legs]),
-                                np.array([l.waypoints[-1] for l in legs]), grid, threads)
+    formation = _core.Formation(problem.profile, np.array([leg.waypoints[0] for leg in legs]),
+                                np.array([leg.waypoints[-1] for leg in legs]), grid, threads)
     sample_dt = formation.check_interval(exact_interval)
     for k, leg in enumerate(legs):
         if len(leg.waypoints) > 2:
