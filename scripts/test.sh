@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Run every test: install (scripts/install.sh), build and run the C++ GoogleTest suite with ctest,
-# then the Python suite with pytest against the installed package.
+# Run every test: install (scripts/install.sh), lint (scripts/lint.sh), build and run the C++
+# GoogleTest suite with ctest, then the Python suite with pytest against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
+bash scripts/lint.sh
 
 py=$(pwd)/.venv/bin/python
 build=build/tests
