@@ -4,9 +4,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from windres.assignment import ASSIGNMENTS
 from windres.errors import InputError
-from windres.planner import MODES
+from windres.options import ASSIGNMENTS, METHODS, MODES
 
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
@@ -26,16 +25,16 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-smooth", action="store_true",
                    help="where start times cannot help, use only rest-to-rest detours (the sequential construction), "
                         "not smooth trajectories")
-    p.add_argument("--method", choices=("schedule", "swap"), default="schedule",
+    p.add_argument("--method", choices=METHODS, default="schedule",
                    help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it")
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
     p.add_argument("--k-max", type=int, default=200, help="swaps without improvement before a restart (default 200)")
     p.add_argument("--restarts", type=int, default=8, help="random restarts of the schedule search (default 8)")
     p.add_argument("--arena", default=None, help="xmin,ymin,zmin,xmax,ymax,zmax: every pose must lie inside")
     p.add_argument("--predict", action="store_true",
-                   help="with --mode partial: reserve drones that enter a wind buffer along their predicted deviated flights (needs torch)")
+                   help="with --mode partial: reserve drones that enter a wind buffer along their predicted " "deviated flights (needs torch)")
     p.add_argument("--exact-interval", type=float, default=0.02,
-                   help="refine grid delays with exact geometry over intervals of this many seconds (default 0.02; 0: tiles only, as in the paper)")
+                   help="refine grid delays with exact geometry over intervals of this many seconds (default 0.02; " "0: tiles only, as in the paper)")
 
 
 def planning_kwargs(args) -> dict:

@@ -23,8 +23,8 @@ def constant_velocity_np(observed: np.ndarray, horizon: int, dt: float, window: 
     w = min(window, To - 1)
     last = obs[:, -1]
     vel = (last - obs[:, -1 - w]) / (w * dt) if w >= 1 else np.zeros_like(last)
-    steps = np.arange(1, horizon + 1) * dt
-    return last[:, None] + steps[None, :, None, None] * vel[:, None]
+    lead_times = np.arange(1, horizon + 1) * dt  # s
+    return last[:, None] + lead_times[None, :, None, None] * vel[:, None]
 
 
 def summarize(pred: np.ndarray, truth: np.ndarray, mask: np.ndarray) -> dict:
@@ -49,5 +49,5 @@ def format_table(results: dict, title: str) -> str:
     lines = [title, f"  {'method':<28} {'ADE all':>9} {'FDE all':>9} {'ADE wind':>9} {'FDE wind':>9}  drones (all / in wind)"]
     for name, r in results.items():
         a, w = r["all"], r["in_wind"]
-        lines.append(f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f}  {a['drones']} / {w['drones']}")
+        lines.append(f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f} " f" {a['drones']} / {w['drones']}")
     return "\n".join(lines)
