@@ -13,6 +13,7 @@
    the safety radius) as it is and with its preferred velocity changing no faster than the
    profile's acceleration limit, each against its own bound.
 
+    pip install '.[bench]'                                 # ORCA (pyrvo), bench-only
     python bench/bench_complete_planner.py                 # everything (about an hour on 2 cores)
     python bench/bench_complete_planner.py --scenes 20     # fewer random scenes
 """
