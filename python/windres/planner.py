@@ -70,8 +70,8 @@ def plan(
         the drones that need it (docs/planner.md, "Detours"); False refuses such problems as the
         paper's planner does.
     smooth: try smooth trajectories for every drone over one horizon (docs/planner.md, "Smooth
-        trajectories") before the sequential construction's rest-to-rest detours; False: the
-        construction only.
+        trajectories") before the sequential construction's rest-to-rest detours; False, or with
+        predict (predictions are honoured by rescheduling start times): the construction only.
     progress: called with the name of each stage as it begins (PLAN_STAGES), e.g. for a progress bar.
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
@@ -100,7 +100,9 @@ def plan(
         return validate(trial, sample_dt=CHECK_DT_SMOOTH).valid
 
     attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
-                                exact_interval, threads, assign, smooth_plan_valid if smooth else None)
+                                exact_interval, threads, assign,
+                                # predictions are honoured by rescheduling start times, which smooth plans have not
+                                smooth_plan_valid if smooth and not predict else None)
     formation, schedule, goal_index, swaps, detoured = (attempt.formation, attempt.schedule, attempt.goal_index,
                                                         attempt.swaps, attempt.detoured)
     t2 = time.perf_counter()
@@ -115,10 +117,7 @@ def plan(
     else:
         _apply_detours(result, problem, detoured, grid)
     result.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, goal_index)]
-    if predict and attempt.smooth is not None:
-        result.extra["prediction"] = {"deviated_drones": [], "kept_nominal": "smooth trajectories share one horizon: "
-                                      "there are no start times to reschedule around predicted deviations"}
-    elif predict:
+    if predict:
         schedule = _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured)
     t3 = time.perf_counter()
     result.extra["planner"] = {

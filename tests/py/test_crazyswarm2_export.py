@@ -23,7 +23,8 @@ from windres.timed_plan import TimedPlan
 def planned(tmp_path):
     starts = np.array([[0, 0, 1], [2, 0, 1], [1, -1, 1], [1, 1, 1.5], [3, 3, 1]], float)
     goals = np.array([[2, 0, 1], [0, 0, 1], [1, 1, 1], [1, -1, 1.5], [3, 3, 1]], float)
-    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    # Rest-to-rest detours (not smooth trajectories, which all start at once): drones leave at different times.
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity", smooth=False)
     assert len(set(plan.start_times[plan.durations > 0])) > 1 and plan.durations[4] == 0
     plan.save(tmp_path / "plan.json")
     return plan, tmp_path / "plan.json"

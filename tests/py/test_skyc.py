@@ -27,10 +27,11 @@ def _bernstein(points, s):
 
 
 def _planned(tmp_path):
-    """A windres plan with a delayed drone and two detours (quadratic trapezoid pieces)."""
+    """A windres plan with a delayed drone and two detours (quadratic trapezoid pieces; the
+    sequential construction's, not smooth trajectories, which all start at once)."""
     starts = np.array([[0, 0, 1], [2, 0, 1], [1, -1, 1], [1, 1, 1.5], [3, 3, 1]], float)
     goals = np.array([[2, 0, 1], [0, 0, 1], [1, 1, 1], [1, -1, 1.5], [3, 3, 1]], float)
-    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity", smooth=False)
     assert np.any(plan.start_times > 0) and plan.paths and plan.durations[4] == 0
     path = tmp_path / "plan.json"
     plan.save(path)

@@ -26,7 +26,8 @@ def planned(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("view")
     starts = np.array([[0, 0, 1], [2, 0, 1], [1, -1, 1], [1, 1, 1.5], [3, 3, 1]], float)
     goals = np.array([[2, 0, 1], [0, 0, 1], [1, 1, 1], [1, -1, 1.5], [3, 3, 1]], float)
-    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    # The sequential construction's detours: drones delayed, detoured and hovering, each state shown.
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity", smooth=False)
     plan.save(tmp / "plan.json")
     return plan, tmp / "plan.json"
 
