@@ -10,8 +10,12 @@ from windres.errors import InputError
 ASSIGNMENTS = ("bottleneck", "hungarian", "identity")
 # Candidate goals per drone first tried by the bottleneck search (sparse; widened when needed).
 NEAREST_GOALS = 32
-# Edges within the candidates' bottleneck taken in full for the exact optimum (about 100 MB).
+# Edges within the bottleneck taken in full for the exact tie-break (about 100 MB).
 EXACT_EDGE_BUDGET = 4_000_000
+# Drone-goal pairs tested against the bottleneck's Hall witness before it counts as proved only
+# over the candidates; they are queried in parts of PAIRS_PER_QUERY (about 100 MB each).
+CERTIFY_PAIR_BUDGET = 50_000_000
+PAIRS_PER_QUERY = 2_000_000
 
 
 def assign_goals(starts: np.ndarray, goals: np.ndarray, assign: str, limits=None) -> np.ndarray:
@@ -39,86 +43,144 @@ def flight_times(starts: np.ndarray, goals: np.ndarray, rows: np.ndarray, cols: 
 
 
 def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
-                          exact_edge_budget: int = EXACT_EDGE_BUDGET) -> np.ndarray:
+                          exact_edge_budget: int = EXACT_EDGE_BUDGET,
+                          certify_budget: int = CERTIFY_PAIR_BUDGET) -> np.ndarray:
     """Least makespan of straight flights (the slowest flight), ties broken by the least sum of
-    squared flight times. Edges are sparse: each drone's nearest goals and each goal's nearest
-    drones, widened until a perfect matching exists. Its bottleneck bounds the optimum; where the
-    edges no slower than that bound number at most `exact_edge_budget` (found by a radius query,
-    since a flight of time T spans at most T times the top speed), the matching is taken over all of
-    them, so the result is exactly the dense problem's. Beyond (a show whose every flight is shorter
-    than the slowest one, e.g. 16,000 drones from a ground grid to a sphere), it is the optimum over
-    the nearest candidates (docs/planner.md, "Assignment")."""
+    squared flight times (up to `exact_edge_budget` edges within it). Edges are sparse: each drone's nearest goals and each goal's nearest
+    drones, completed among the unmatched until a perfect matching exists. The least threshold T
+    over them (core's bottleneck_matching) is then proved for the dense problem: its Hall witness
+    (drones, or goals, that reach too few of the other side with faster edges) is tested against
+    every flight faster than T (a radius query: a flight of time T spans at most T times the top
+    speed); a faster flight it lacks is added and T found again, until none is left or the pairs to
+    test exceed `certify_budget` (then T is the optimum over the candidates). The tie-break is taken
+    over every edge within T when they are at most `exact_edge_budget`; beyond, the matching is the
+    bottleneck search's own (docs/planner.md, "Assignment")."""
     from scipy.spatial import cKDTree
 
     n = len(starts)
     start_tree, goal_tree = cKDTree(starts), cKDTree(goals)
-    rows, cols, times, bound = _nearest_candidates(starts, goals, start_tree, goal_tree, limits)
     top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
+    edges, matching = _complete_candidates(starts, goals, start_tree, goal_tree, limits)
+    matching = _proved_bottleneck(starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed,
+                                  certify_budget)
+    bound = matching.threshold
     radius = bound * top_speed + 1e-9
-    if int(goal_tree.count_neighbors(start_tree, radius)) <= exact_edge_budget:
-        pairs = goal_tree.query_ball_point(starts, r=radius)
-        rows = np.repeat(np.arange(n), [len(p) for p in pairs])
-        cols = np.concatenate([np.asarray(p, dtype=int) for p in pairs])
-        times = flight_times(starts, goals, rows, cols, limits)
-        keep = times <= bound + 1e-12
-        rows, cols, times = rows[keep], cols[keep], times[keep]
-        bound = _threshold(rows, cols, times, n)
+    if int(goal_tree.count_neighbors(start_tree, radius)) > exact_edge_budget:
+        # scipy's least-squares matching takes minutes on the sparse candidates of a large show
+        # (5,000 drones, ground grid to sphere) where it takes a second on all edges within T.
+        return np.asarray(matching.col_of_row, dtype=int)
+    pairs = goal_tree.query_ball_point(starts, r=radius)
+    rows = np.repeat(np.arange(n), [len(p) for p in pairs])
+    cols = np.concatenate([np.asarray(p, dtype=np.int64) for p in pairs]) if n else np.zeros(0, np.int64)
+    times = flight_times(starts, goals, rows, cols, limits)
     keep = times <= bound + 1e-12
     return _least_squares_matching(rows[keep], cols[keep], times[keep], n)
 
 
-def _nearest_candidates(starts, goals, start_tree, goal_tree, limits):
-    """Edges drone -> goal among each side's k nearest of the other, k doubled until they hold a
-    perfect matching; with their flight times and that matching's least bottleneck."""
+def _nearest_edges(sources, targets, target_tree, k):
+    """(source, target) index pairs: each source's k nearest targets."""
+    k = min(k, len(targets))
+    _, near = target_tree.query(sources, k=k)
+    return np.repeat(np.arange(len(sources)), k), np.asarray(near).reshape(len(sources), k).reshape(-1)
+
+
+def _complete_candidates(starts, goals, start_tree, goal_tree, limits):
+    """Edges drone -> goal (rows, cols, flight times) and their bottleneck matching: each side's
+    nearest of the other, then, while a maximum matching of them leaves drones unmatched, each
+    unmatched drone's nearest unmatched goals and back; every round matches at least one more, so
+    the edges hold a perfect matching."""
+    from scipy.spatial import cKDTree
+
     n = len(starts)
-    k = min(n, NEAREST_GOALS)
+    to_goal, from_goal = _nearest_edges(starts, goals, goal_tree, NEAREST_GOALS)
+    to_start, from_start = _nearest_edges(goals, starts, start_tree, NEAREST_GOALS)
+    rows, cols = _unique_edges(np.concatenate([to_goal, from_start]), np.concatenate([from_goal, to_start]), n)
+    times = flight_times(starts, goals, rows, cols, limits)
+    col_of_row = np.zeros(0, dtype=np.int32)
     while True:
-        _, near_goals = goal_tree.query(starts, k=k)
-        _, near_starts = start_tree.query(goals, k=k)
-        rows = np.concatenate([np.repeat(np.arange(n), k), np.asarray(near_starts).reshape(-1)])
-        cols = np.concatenate([np.asarray(near_goals).reshape(-1), np.repeat(np.arange(n), k)])
-        edges = np.unique(rows.astype(np.int64) * n + cols)
-        rows, cols = edges // n, edges % n
-        times = flight_times(starts, goals, rows, cols, limits)
-        bound = _threshold(rows, cols, times, n)
-        if bound is not None or k == n:
-            return rows, cols, times, bound
-        k = min(n, 2 * k)
+        col_of_row = np.asarray(_core.maximum_matching(n, rows, cols, times, initial=col_of_row), dtype=np.int32)
+        if col_of_row.min(initial=0) >= 0:
+            return (rows, cols, times), _core.bottleneck_matching(n, rows, cols, times, col_of_row)
+        free_rows = np.flatnonzero(col_of_row < 0)
+        free_cols = np.setdiff1d(np.arange(n), col_of_row[col_of_row >= 0])
+        r1, c1 = _nearest_edges(starts[free_rows], goals[free_cols], cKDTree(goals[free_cols]), NEAREST_GOALS)
+        c2, r2 = _nearest_edges(goals[free_cols], starts[free_rows], cKDTree(starts[free_rows]), NEAREST_GOALS)
+        new_rows = free_rows[np.concatenate([r1, r2])]
+        new_cols = free_cols[np.concatenate([c1, c2])]
+        rows, cols, times = _merged(edges=(rows, cols, times), new=(new_rows, new_cols), starts=starts, goals=goals,
+                                    limits=limits)
 
 
-def _has_perfect_matching(rows, cols, n) -> bool:
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import maximum_bipartite_matching
-
-    graph = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
-    return bool(np.all(maximum_bipartite_matching(graph, perm_type="column") >= 0))
+def _unique_codes(codes):
+    """Sorted distinct values (np.unique's hashing is slow on millions of int64)."""
+    codes = np.sort(codes)
+    return codes[np.r_[True, codes[1:] != codes[:-1]]] if len(codes) else codes
 
 
-def _threshold(rows, cols, times, n):
-    """The least time T such that the edges no slower than T hold a perfect matching, or None.
-    Every drone and every goal needs one edge, so the slowest of their fastest edges bounds T from
-    below; on show formations it is T itself, and one matching proves it."""
-    fastest_of_row, fastest_of_col = np.full(n, np.inf), np.full(n, np.inf)
-    np.minimum.at(fastest_of_row, rows, times)
-    np.minimum.at(fastest_of_col, cols, times)
-    floor = max(fastest_of_row.max(), fastest_of_col.max())
-    if not np.isfinite(floor):
-        return None
-    at_floor = times <= floor
-    if _has_perfect_matching(rows[at_floor], cols[at_floor], n):
-        return float(floor)
-    if not _has_perfect_matching(rows, cols, n):
-        return None
-    values = np.unique(times[times > floor])
-    lo, hi = 0, len(values) - 1
-    while lo < hi:
-        mid = (lo + hi) // 2
-        keep = times <= values[mid]
-        if _has_perfect_matching(rows[keep], cols[keep], n):
-            hi = mid
-        else:
-            lo = mid + 1
-    return float(values[lo])
+def _unique_edges(rows, cols, n):
+    codes = _unique_codes(rows.astype(np.int64) * n + cols)
+    return codes // n, codes % n
+
+
+def _merged(edges, new, starts, goals, limits):
+    """The edges (sorted by row, then column) with the new (rows, cols) added once each, flight times
+    computed for the new ones only."""
+    n = len(starts)
+    rows, cols, times = edges
+    codes = rows * n + cols
+    added = _unique_codes(new[0].astype(np.int64) * n + new[1])
+    at = np.searchsorted(codes, added)
+    fresh = (at == len(codes)) | (codes[np.minimum(at, len(codes) - 1)] != added)
+    added, at = added[fresh], at[fresh]
+    codes = np.insert(codes, at, added)
+    times = np.insert(times, at, flight_times(starts, goals, added // n, added % n, limits))
+    return codes // n, codes % n, times
+
+
+def _proved_bottleneck(starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed, budget):
+    """The candidates' bottleneck matching, with the dense problem's faster edges added from its
+    Hall witness until the witness holds for every flight (or `budget` pairs were tested)."""
+    n = len(starts)
+    tested = 0
+    while True:
+        bound = matching.threshold
+        witness = np.asarray(matching.witness, dtype=np.int64)
+        if len(witness) == 0:
+            return matching
+        # The witness's side queries the other side's tree; edges are kept as (drone, goal).
+        here, tree = (goals, start_tree) if matching.witness_is_columns else (starts, goal_tree)
+        radius = bound * top_speed + 1e-9
+        counts = tree.query_ball_point(here[witness], r=radius, return_length=True)
+        tested += int(counts.sum())
+        if tested > budget:
+            return matching
+        reached = np.asarray(matching.reached, dtype=np.int64)
+        found = [_faster_outside(part, here, tree, radius, reached, matching.witness_is_columns, starts, goals, limits,
+                                 bound) for part in _chunks(witness, counts, PAIRS_PER_QUERY)]
+        drone = np.concatenate([f[0] for f in found])
+        goal = np.concatenate([f[1] for f in found])
+        if len(drone) == 0:
+            return matching
+        edges = _merged(edges=edges, new=(drone, goal), starts=starts, goals=goals, limits=limits)
+        matching = _core.bottleneck_matching(n, *edges, np.asarray(matching.col_of_row, dtype=np.int32))
+
+
+def _chunks(vertices, counts, pairs):
+    """Consecutive parts of `vertices` whose counts add up to about `pairs` each."""
+    cuts = np.searchsorted(np.cumsum(counts), np.arange(pairs, int(np.sum(counts)), pairs), side="right")
+    return [part for part in np.split(vertices, np.unique(cuts)) if len(part)]
+
+
+def _faster_outside(witness, here, tree, radius, reached, witness_is_columns, starts, goals, limits, bound):
+    """Edges (drones, goals) from the witness to the other side outside `reached`, faster than bound."""
+    near = tree.query_ball_point(here[witness], r=radius)
+    mine = np.repeat(witness, [len(p) for p in near])
+    other = np.concatenate([np.asarray(p, dtype=np.int64) for p in near])
+    outside = ~np.isin(other, reached)
+    mine, other = mine[outside], other[outside]
+    drone, goal = (other, mine) if witness_is_columns else (mine, other)
+    faster = flight_times(starts, goals, drone, goal, limits) < bound
+    return drone[faster], goal[faster]
 
 
 def _least_squares_matching(rows, cols, times, n) -> np.ndarray:

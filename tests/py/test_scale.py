@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 import windres
+from windres import _core, assignment
 from windres.assignment import bottleneck_assignment, flight_times
-from windres.formations import ground_grid, random_formation
+from windres.formations import ground_grid, random_formation, sphere
 from windres.grid_resolution import resolve
 
 
@@ -31,11 +32,59 @@ def test_nearest_candidates_alone_reach_the_dense_bottleneck(n, seed):
     side = 5.0 * np.sqrt(n / 100)
     s = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
     g = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
-    # A budget of 0 edges skips the exact widening: the optimum over each side's nearest 32 only.
+    # A budget of 0 edges skips the exact tie-break: the least squares over the candidates only.
     got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
     assert sorted(got) == list(range(n))
     slowest = flight_times(s, g, np.arange(n), got, limits).max()
     assert slowest == pytest.approx(dense_bottleneck(s, g, limits))
+
+
+@pytest.mark.parametrize("nearest,seed", [(1, 0), (1, 1), (2, 2), (3, 3), (1, 4), (2, 5)])
+def test_the_hall_witness_proves_the_dense_bottleneck_from_poor_candidates(monkeypatch, nearest, seed):
+    # One to three nearest goals hold no perfect matching and a worse bottleneck than the dense
+    # one: completion among the unmatched and the witness's faster flights must close the gap.
+    monkeypatch.setattr(assignment, "NEAREST_GOALS", nearest)
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(seed)
+    n = 120
+    s = rng.uniform((0, 0, 0), (12, 12, 1), (n, 3))
+    g = rng.uniform((3, 3, 2), (8, 8, 6), (n, 3))  # a denser block above the middle of the starts
+    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    assert sorted(got) == list(range(n))
+    assert flight_times(s, g, np.arange(n), got, limits).max() == pytest.approx(dense_bottleneck(s, g, limits))
+
+
+def test_ground_grid_to_a_sphere_reaches_the_dense_bottleneck():
+    # The show shape of bench_scale.py: most of the grid lies outside the sphere's footprint, so
+    # the nearest candidates alone hold no perfect matching.
+    limits = windres.load_profile("crazyflie21").limits
+    s = ground_grid(400, spacing=1.0, z=0.0)
+    g = sphere(400, spacing=1.0)
+    g = g - g.mean(axis=0) + [s[:, 0].mean(), s[:, 1].mean(), 0.0]
+    g[:, 2] += 5.0 - g[:, 2].min()
+    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    assert sorted(got) == list(range(400))
+    assert flight_times(s, g, np.arange(400), got, limits).max() == pytest.approx(dense_bottleneck(s, g, limits))
+
+
+def test_core_bottleneck_matching_against_the_dense_threshold():
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(11)
+    for n in (5, 30, 80):
+        s, g = rng.uniform(0, 4, (n, 3)), rng.uniform(0, 4, (n, 3))
+        rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+        times = flight_times(s, g, rows, cols, limits)
+        m = _core.bottleneck_matching(n, rows, cols, times)
+        assert m.perfect and m.threshold == pytest.approx(dense_bottleneck(s, g, limits))
+        assert sorted(m.col_of_row) == list(range(n))
+        assert times.reshape(n, n)[np.arange(n), m.col_of_row].max() <= m.threshold
+        below = times < m.threshold
+        assert min(_core.maximum_matching(n, rows[below], cols[below], times[below])) == -1
+    # No perfect matching: drones 0 and 1 share their only goal; a maximum matching comes back.
+    m = _core.bottleneck_matching(3, np.array([0, 1, 2, 2]), np.array([0, 0, 1, 2]), np.array([1.0, 2.0, 1.0, 1.0]))
+    assert not m.perfect and sorted(m.col_of_row)[0] == -1 and sorted(m.col_of_row)[1:] in ([0, 1], [0, 2])
+    with pytest.raises(ValueError, match="leaves"):
+        _core.bottleneck_matching(2, np.array([0, 2]), np.array([0, 0]), np.array([1.0, 2.0]))
 
 
 def test_grid_adapts_to_the_spacing_and_keeps_what_the_user_gives():

@@ -1,9 +1,12 @@
 // Scheduling bindings: the Formation (motions + footprints), delays, Algorithm 1.
+#include <cmath>
+
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "windres/schedule/bottleneck_matching.hpp"
 #include "windres/schedule/formation.hpp"
 #include "windres/schedule/goal_swapping.hpp"
 #include "windres/schedule/sequential_legs.hpp"
@@ -73,6 +76,39 @@ void bind_schedule(py::module_& m) {
       py::arg("clearance"), py::arg("starts"), py::arg("goals"), py::arg("modes"), py::arg("low"), py::arg("high"),
       py::arg("lattice") = 0.1, py::call_guard<py::gil_scoped_release>(),
       "An order of flights, one drone at a time, each clear of the others where they hover (detours, parking)");
+  using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+  using WeightArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  auto to_vector = [](const auto& a) { return std::vector(a.data(), a.data() + a.size()); };
+  py::class_<BottleneckMatching>(m, "BottleneckMatching")
+      .def_readonly("perfect", &BottleneckMatching::perfect)
+      .def_readonly("threshold", &BottleneckMatching::threshold)
+      .def_readonly("col_of_row", &BottleneckMatching::col_of_row)
+      .def_readonly("witness_is_columns", &BottleneckMatching::witness_is_columns)
+      .def_readonly("witness", &BottleneckMatching::witness)
+      .def_readonly("reached", &BottleneckMatching::reached);
+  m.def(
+      "bottleneck_matching",
+      [to_vector](int n, const IndexArray& rows, const IndexArray& cols, const WeightArray& weights,
+                  const std::vector<int>& initial) {
+        auto r = to_vector(rows), c = to_vector(cols);
+        auto w = to_vector(weights);
+        py::gil_scoped_release release;
+        return bottleneck_matching(n, r, c, w, initial);
+      },
+      py::arg("n"), py::arg("rows"), py::arg("cols"), py::arg("weights"), py::arg("initial") = std::vector<int>{},
+      "Least threshold whose edges hold a perfect matching, the matching, and a Hall witness");
+  m.def(
+      "maximum_matching",
+      [to_vector](int n, const IndexArray& rows, const IndexArray& cols, const WeightArray& weights, double limit,
+                  const std::vector<int>& initial) {
+        auto r = to_vector(rows), c = to_vector(cols);
+        auto w = to_vector(weights);
+        py::gil_scoped_release release;
+        return maximum_matching(n, r, c, w, limit, initial);
+      },
+      py::arg("n"), py::arg("rows"), py::arg("cols"), py::arg("weights"), py::arg("limit") = INFINITY,
+      py::arg("initial") = std::vector<int>{},
+      "A maximum matching (column of each row, -1 = unmatched) of the edges with weight <= limit, grown from initial");
   py::class_<ScheduleOptions>(m, "ScheduleOptions")
       .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs, double exact_interval) {
              return ScheduleOptions{k_max, restarts, seed, independent_pairs, exact_interval};
