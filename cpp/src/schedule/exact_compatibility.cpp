@@ -151,9 +151,36 @@ double ExactPairCheck::first_clash(const StraightLineMotion& a, double start_a, 
     const double T = m.duration();
     return piece_over(profile_, m, std::clamp(t0 - start, 0.0, T), std::clamp(t1 - start, 0.0, T));
   };
+  // Blocks of intervals are tested through the boxes of their whole pieces first: a piece over a
+  // block holds every interval's segment, stopping distance and (between its wind scales at rest
+  // and at the block's top speed) wind box, so boxes that do not meet clear the whole block.
+  constexpr long kBlock = 64;
+  auto wind_hull = [&](IntervalTrack::Piece p) {
+    Box box = wind_box(p);
+    p.wind_scale = profile_.wind_scale(0.0);
+    box.cover(wind_box(p));
+    return box;
+  };
+  auto block_may_clash = [&](double t0, double t1) {
+    const IntervalTrack::Piece x = over(a, start_a, t0, t1), y = over(b, start_b, t0, t1);
+    if (safety_box(x).meets(safety_box(y))) return true;
+    return mode == Compatibility::Full && (wind_hull(x).meets(safety_box(y)) || wind_hull(y).meets(safety_box(x)));
+  };
   for (long k = 0; k <= n; ++k) {
     const double t0 = k * interval_, t1 = (k + 1) * interval_;
+    if (k % kBlock == 0 && !block_may_clash(t0, (k + kBlock) * interval_)) {
+      k += kBlock - 1;
+      continue;
+    }
     if (clash(over(a, start_a, t0, t1), over(b, start_b, t0, t1), mode)) return t0;
+    // While neither drone moves, every interval has the same two pieces: skip to just before the
+    // next start (the one test above stands for them all; never moving again: no clash ever).
+    const bool a_waits = t1 <= start_a, b_waits = t1 <= start_b;
+    if ((a_waits || t0 >= start_a + a.duration()) && (b_waits || t0 >= start_b + b.duration())) {
+      if (!a_waits && !b_waits) return -1.0;
+      const double next = std::min(a_waits ? start_a : end, b_waits ? start_b : end);
+      k = std::max(k, static_cast<long>(std::floor(next / interval_)) - 2);
+    }
   }
   return -1.0;
 }

@@ -173,9 +173,16 @@ ValidationReport Formation::validate(const std::vector<double>& start_times, Com
     }
     return check.first_clash(motions_[v.drone_a], start_times[v.drone_a], motions_[v.drone_b], start_times[v.drone_b], m) >= 0.0;
   };
+  // Each clash is confirmed on its own (both cores), then sorted out in the grid's order.
+  const std::size_t clashes = report.violations.size();
+  std::vector<char> real(clashes + report.wind_entries.size());
+  parallel_for(real.size(), threads_, [&](std::size_t k) {
+    real[k] = k < clashes ? confirmed(report.violations[k], mode) : confirmed(report.wind_entries[k - clashes], Compatibility::Full);
+  });
   std::vector<Violation> kept, kept_entries;
-  for (const Violation& v : report.violations) (confirmed(v, mode) ? kept : report.unconfirmed).push_back(v);
-  for (const Violation& v : report.wind_entries) (confirmed(v, Compatibility::Full) ? kept_entries : report.unconfirmed).push_back(v);
+  for (std::size_t k = 0; k < clashes; ++k) (real[k] ? kept : report.unconfirmed).push_back(report.violations[k]);
+  for (std::size_t k = clashes; k < real.size(); ++k)
+    (real[k] ? kept_entries : report.unconfirmed).push_back(report.wind_entries[k - clashes]);
   report.violations = std::move(kept);
   report.wind_entries = std::move(kept_entries);
   report.valid = report.violations.empty();
