@@ -73,18 +73,44 @@ bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d
 void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b, std::vector<PackedCell>& out) {
   const double cell = grid.cell_size();
+  // Each cell of the cylinders' joint key box is tested once, against the cylinders whose own key
+  // box holds it, until one overlaps it: the union of the cylinders' cells, without testing a cell
+  // again for every thin slab that reaches it.
+  struct Slab {
+    Frustum cylinder;
+    octomap::OcTreeKey k0, k1;
+  };
+  std::vector<Slab> slabs;
+  octomap::OcTreeKey lo_key, hi_key;
   for (const Frustum& cyl : solid.circumscribing_cylinders(0.5 * cell)) {
     const double r = cyl.r_top;
     const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r, std::min(a.z(), b.z()) + cyl.z_bottom);
     const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r, std::max(a.z(), b.z()) + cyl.z_top);
-    const octomap::OcTreeKey k0 = grid.key_of(lo), k1 = grid.key_of(hi);
-    for (unsigned x = k0[0]; x <= k1[0]; ++x) {
-      for (unsigned y = k0[1]; y <= k1[1]; ++y) {
-        for (unsigned z = k0[2]; z <= k1[2]; ++z) {
-          const octomap::OcTreeKey k(x, y, z);
-          const Eigen::Vector3d cmin = grid.cell_min(k);
-          if (swept_cylinder_overlaps_box(a, b, r, cyl.z_bottom, cyl.z_top, cmin, cmin + Eigen::Vector3d::Constant(cell)))
+    const Slab slab{cyl, grid.key_of(lo), grid.key_of(hi)};
+    for (int ax = 0; ax < 3; ++ax) {
+      lo_key[ax] = slabs.empty() ? slab.k0[ax] : std::min(lo_key[ax], slab.k0[ax]);
+      hi_key[ax] = slabs.empty() ? slab.k1[ax] : std::max(hi_key[ax], slab.k1[ax]);
+    }
+    slabs.push_back(slab);
+  }
+  if (slabs.empty()) return;
+  std::vector<const Slab*> layer;
+  for (unsigned z = lo_key[2]; z <= hi_key[2]; ++z) {
+    layer.clear();
+    for (const Slab& s : slabs)
+      if (z >= s.k0[2] && z <= s.k1[2]) layer.push_back(&s);
+    for (unsigned x = lo_key[0]; x <= hi_key[0]; ++x) {
+      for (unsigned y = lo_key[1]; y <= hi_key[1]; ++y) {
+        const octomap::OcTreeKey k(x, y, z);
+        const Eigen::Vector3d cmin = grid.cell_min(k);
+        const Eigen::Vector3d cmax = cmin + Eigen::Vector3d::Constant(cell);
+        for (const Slab* sp : layer) {
+          const Slab& s = *sp;
+          if (x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] &&
+              swept_cylinder_overlaps_box(a, b, s.cylinder.r_top, s.cylinder.z_bottom, s.cylinder.z_top, cmin, cmax)) {
             out.push_back(pack(k));
+            break;
+          }
         }
       }
     }
