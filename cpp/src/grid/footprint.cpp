@@ -119,46 +119,54 @@ void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, cons
 
 namespace {
 
-// Merges per-step cell sets into runs of consecutive steps.
+// Merges per-step cell sets into runs of consecutive steps. The runs still open (the previous
+// step's cells) are kept sorted by cell, so each step is one merge with them, without hashing.
 class RunBuilder {
  public:
   void add_step(std::int64_t step, std::vector<PackedCell>& cells) {
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    next_.clear();
+    std::size_t j = 0;
     for (PackedCell c : cells) {
-      auto it = active_.find(c);
-      if (it != active_.end() && it->second.last == step - 1) {
-        it->second.last = step;
+      while (j < open_.size() && open_[j].cell < c) ++j;
+      if (j < open_.size() && open_[j].cell == c) {
+        runs_[open_[j].run].last = step;
+        next_.push_back(open_[j]);
       } else {
-        if (it != active_.end()) done_.push_back(it->second);
-        active_[c] = StepRun{c, step, step};
+        next_.push_back(Open{c, runs_.size()});
+        runs_.push_back(StepRun{c, step, step});
       }
     }
+    open_.swap(next_);
   }
   // Open the runs of the start cells into the past and the goal cells into the future.
   std::vector<StepRun> finish(const std::vector<PackedCell>& start_cells, const std::vector<PackedCell>& goal_cells,
                               std::int64_t flight_steps) {
     std::unordered_set<PackedCell> goal(goal_cells.begin(), goal_cells.end());
-    for (auto& [c, run] : active_) {
-      if (goal.count(c) && run.last == flight_steps - 1) {
-        run.last = StepRun::kAfterArrival;
-        goal.erase(c);
+    for (const Open& o : open_) {  // the last step's cells: flight_steps - 1
+      if (goal.count(o.cell)) {
+        runs_[o.run].last = StepRun::kAfterArrival;
+        goal.erase(o.cell);
       }
-      done_.push_back(run);
     }
-    for (PackedCell c : goal) done_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
+    for (PackedCell c : goal) runs_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
     std::unordered_set<PackedCell> start(start_cells.begin(), start_cells.end());
-    for (auto& run : done_)
+    for (auto& run : runs_)
       if (run.first == 0 && start.count(run.cell)) run.first = StepRun::kBeforeStart;
-    std::sort(done_.begin(), done_.end(), [](const StepRun& x, const StepRun& y) {
+    std::sort(runs_.begin(), runs_.end(), [](const StepRun& x, const StepRun& y) {
       return x.cell != y.cell ? x.cell < y.cell : x.first < y.first;
     });
-    return std::move(done_);
+    return std::move(runs_);
   }
 
  private:
-  std::unordered_map<PackedCell, StepRun> active_;
-  std::vector<StepRun> done_;
+  struct Open {
+    PackedCell cell;
+    std::size_t run;  // index in runs_
+  };
+  std::vector<Open> open_, next_;
+  std::vector<StepRun> runs_;
 };
 
 std::vector<PackedCell> cells_at_rest(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& p) {
