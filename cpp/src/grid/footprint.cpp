@@ -157,6 +157,7 @@ class RunBuilder {
     std::sort(runs_.begin(), runs_.end(), [](const StepRun& x, const StepRun& y) {
       return x.cell != y.cell ? x.cell < y.cell : x.first < y.first;
     });
+    runs_.shrink_to_fit();  // kept for the whole plan, thousands of drones: no spare capacity
     return std::move(runs_);
   }
 
