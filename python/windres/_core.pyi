@@ -6,7 +6,29 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__ = ['BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'compute_footprint', 'find_path', 'fit_wind_shape', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+__all__ = ['BottleneckMatching', 'BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'bottleneck_matching', 'compute_footprint', 'find_path', 'fit_wind_shape', 'maximum_matching', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+class BottleneckMatching:
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    @property
+    def col_of_row(self) -> list[int]:
+        ...
+    @property
+    def perfect(self) -> bool:
+        ...
+    @property
+    def reached(self) -> list[int]:
+        ...
+    @property
+    def threshold(self) -> float:
+        ...
+    @property
+    def witness(self) -> list[int]:
+        ...
+    @property
+    def witness_is_columns(self) -> bool:
+        ...
 class BufferKind:
     """
     Members:
@@ -1257,6 +1279,10 @@ class WindReadings:
     @property
     def speeds(self) -> list[list[float]]:
         ...
+def bottleneck_matching(n: typing.SupportsInt | typing.SupportsIndex, rows: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], cols: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], initial: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> BottleneckMatching:
+    """
+    Least threshold whose edges hold a perfect matching, the matching, and a Hall witness
+    """
 def compute_footprint(profile: DroneProfile, motion: StraightLineMotion, grid: GridSpec, with_wind: bool = True) -> Footprint:
     ...
 def find_path(clearance: StaticClearance, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], hovers: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], modes: collections.abc.Sequence[Compatibility], low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], lattice: bool = True) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]] | None:
@@ -1266,6 +1292,10 @@ def find_path(clearance: StaticClearance, a: typing.Annotated[numpy.typing.Array
 def fit_wind_shape(readings: WindReadings, threshold: typing.SupportsFloat | typing.SupportsIndex) -> VerticalSolid:
     """
     Smallest star-shaped cylinder + cone union containing every reading above the threshold
+    """
+def maximum_matching(n: typing.SupportsInt | typing.SupportsIndex, rows: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], cols: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], limit: typing.SupportsFloat | typing.SupportsIndex = float('inf'), initial: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> list[int]:
+    """
+    A maximum matching (column of each row, -1 = unmatched) of the edges with weight <= limit, grown from initial
     """
 def optimize_by_goal_swapping(formation: ..., goals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], assignment: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], bound: PoseBoundPairs, options: GoalSwapOptions) -> GoalSwapResult:
     """
