@@ -73,18 +73,44 @@ bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d
 void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b, std::vector<PackedCell>& out) {
   const double cell = grid.cell_size();
+  // Each cell of the cylinders' joint key box is tested once, against the cylinders whose own key
+  // box holds it, until one overlaps it: the union of the cylinders' cells, without testing a cell
+  // again for every thin slab that reaches it.
+  struct Slab {
+    Frustum cylinder;
+    octomap::OcTreeKey k0, k1;
+  };
+  std::vector<Slab> slabs;
+  octomap::OcTreeKey lo_key, hi_key;
   for (const Frustum& cyl : solid.circumscribing_cylinders(0.5 * cell)) {
     const double r = cyl.r_top;
     const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r, std::min(a.z(), b.z()) + cyl.z_bottom);
     const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r, std::max(a.z(), b.z()) + cyl.z_top);
-    const octomap::OcTreeKey k0 = grid.key_of(lo), k1 = grid.key_of(hi);
-    for (unsigned x = k0[0]; x <= k1[0]; ++x) {
-      for (unsigned y = k0[1]; y <= k1[1]; ++y) {
-        for (unsigned z = k0[2]; z <= k1[2]; ++z) {
-          const octomap::OcTreeKey k(x, y, z);
-          const Eigen::Vector3d cmin = grid.cell_min(k);
-          if (swept_cylinder_overlaps_box(a, b, r, cyl.z_bottom, cyl.z_top, cmin, cmin + Eigen::Vector3d::Constant(cell)))
+    const Slab slab{cyl, grid.key_of(lo), grid.key_of(hi)};
+    for (int ax = 0; ax < 3; ++ax) {
+      lo_key[ax] = slabs.empty() ? slab.k0[ax] : std::min(lo_key[ax], slab.k0[ax]);
+      hi_key[ax] = slabs.empty() ? slab.k1[ax] : std::max(hi_key[ax], slab.k1[ax]);
+    }
+    slabs.push_back(slab);
+  }
+  if (slabs.empty()) return;
+  std::vector<const Slab*> layer;
+  for (unsigned z = lo_key[2]; z <= hi_key[2]; ++z) {
+    layer.clear();
+    for (const Slab& s : slabs)
+      if (z >= s.k0[2] && z <= s.k1[2]) layer.push_back(&s);
+    for (unsigned x = lo_key[0]; x <= hi_key[0]; ++x) {
+      for (unsigned y = lo_key[1]; y <= hi_key[1]; ++y) {
+        const octomap::OcTreeKey k(x, y, z);
+        const Eigen::Vector3d cmin = grid.cell_min(k);
+        const Eigen::Vector3d cmax = cmin + Eigen::Vector3d::Constant(cell);
+        for (const Slab* sp : layer) {
+          const Slab& s = *sp;
+          if (x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] &&
+              swept_cylinder_overlaps_box(a, b, s.cylinder.r_top, s.cylinder.z_bottom, s.cylinder.z_top, cmin, cmax)) {
             out.push_back(pack(k));
+            break;
+          }
         }
       }
     }
@@ -93,46 +119,55 @@ void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, cons
 
 namespace {
 
-// Merges per-step cell sets into runs of consecutive steps.
+// Merges per-step cell sets into runs of consecutive steps. The runs still open (the previous
+// step's cells) are kept sorted by cell, so each step is one merge with them, without hashing.
 class RunBuilder {
  public:
   void add_step(std::int64_t step, std::vector<PackedCell>& cells) {
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    next_.clear();
+    std::size_t j = 0;
     for (PackedCell c : cells) {
-      auto it = active_.find(c);
-      if (it != active_.end() && it->second.last == step - 1) {
-        it->second.last = step;
+      while (j < open_.size() && open_[j].cell < c) ++j;
+      if (j < open_.size() && open_[j].cell == c) {
+        runs_[open_[j].run].last = step;
+        next_.push_back(open_[j]);
       } else {
-        if (it != active_.end()) done_.push_back(it->second);
-        active_[c] = StepRun{c, step, step};
+        next_.push_back(Open{c, runs_.size()});
+        runs_.push_back(StepRun{c, step, step});
       }
     }
+    open_.swap(next_);
   }
   // Open the runs of the start cells into the past and the goal cells into the future.
   std::vector<StepRun> finish(const std::vector<PackedCell>& start_cells, const std::vector<PackedCell>& goal_cells,
                               std::int64_t flight_steps) {
     std::unordered_set<PackedCell> goal(goal_cells.begin(), goal_cells.end());
-    for (auto& [c, run] : active_) {
-      if (goal.count(c) && run.last == flight_steps - 1) {
-        run.last = StepRun::kAfterArrival;
-        goal.erase(c);
+    for (const Open& o : open_) {  // the last step's cells: flight_steps - 1
+      if (goal.count(o.cell)) {
+        runs_[o.run].last = StepRun::kAfterArrival;
+        goal.erase(o.cell);
       }
-      done_.push_back(run);
     }
-    for (PackedCell c : goal) done_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
+    for (PackedCell c : goal) runs_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
     std::unordered_set<PackedCell> start(start_cells.begin(), start_cells.end());
-    for (auto& run : done_)
+    for (auto& run : runs_)
       if (run.first == 0 && start.count(run.cell)) run.first = StepRun::kBeforeStart;
-    std::sort(done_.begin(), done_.end(), [](const StepRun& x, const StepRun& y) {
+    std::sort(runs_.begin(), runs_.end(), [](const StepRun& x, const StepRun& y) {
       return x.cell != y.cell ? x.cell < y.cell : x.first < y.first;
     });
-    return std::move(done_);
+    runs_.shrink_to_fit();  // kept for the whole plan, thousands of drones: no spare capacity
+    return std::move(runs_);
   }
 
  private:
-  std::unordered_map<PackedCell, StepRun> active_;
-  std::vector<StepRun> done_;
+  struct Open {
+    PackedCell cell;
+    std::size_t run;  // index in runs_
+  };
+  std::vector<Open> open_, next_;
+  std::vector<StepRun> runs_;
 };
 
 std::vector<PackedCell> cells_at_rest(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& p) {
