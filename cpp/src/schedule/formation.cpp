@@ -5,6 +5,7 @@
 #include <string>
 
 #include "windres/grid/formation_footprints.hpp"
+#include "windres/parallel.hpp"
 
 namespace windres {
 
