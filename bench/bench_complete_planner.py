@@ -17,6 +17,7 @@
     python bench/bench_complete_planner.py                 # everything (about an hour on 2 cores)
     python bench/bench_complete_planner.py --scenes 20     # fewer random scenes
 """
+
 from __future__ import annotations
 
 import argparse
@@ -54,19 +55,35 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
     seconds = time.perf_counter() - t0
     info = plan.extra["planner"]
     exact = windres.validate(plan, sample_dt=sample_dt) if sample_dt else None
-    return {"n": len(starts), "planned": True, "valid": bool(exact.valid) if exact else None, "seconds": seconds,
-            "makespan": plan.makespan, "bound": info["lower_bound"], "ratio": plan.makespan / info["lower_bound"],
-            "detoured": len(info["detoured_drones"]), "parked": len(info["parked_drones"]), "relaxed": len(plan.relaxed),
-            "smooth": info.get("smooth") is not None,
-            "assignment_used": info.get("assignment_used")}
+    return {
+        "n": len(starts),
+        "planned": True,
+        "valid": bool(exact.valid) if exact else None,
+        "seconds": seconds,
+        "makespan": plan.makespan,
+        "bound": info["lower_bound"],
+        "ratio": plan.makespan / info["lower_bound"],
+        "detoured": len(info["detoured_drones"]),
+        "parked": len(info["parked_drones"]),
+        "relaxed": len(plan.relaxed),
+        "smooth": info.get("smooth") is not None,
+        "assignment_used": info.get("assignment_used"),
+    }
 
 
 def random_job(args) -> dict:
     seed, roles, mode = args
     s, g = random_scene(seed)
     if mode == "before":
-        out = plan_and_check(s, g, ROOM, sample_dt=None, mode="full", detours=False,
-                             assign="hungarian" if roles == "interchangeable" else "identity")
+        out = plan_and_check(
+            s,
+            g,
+            ROOM,
+            sample_dt=None,
+            mode="full",
+            detours=False,
+            assign="hungarian" if roles == "interchangeable" else "identity",
+        )
     else:
         out = plan_and_check(s, g, ROOM, mode=mode, assign=ROLES[roles])
     if out["planned"] and roles == "interchangeable":
@@ -124,15 +141,22 @@ def planar_job(name) -> dict:
     rows = {"windres": ours}
     for label, accel in (("ORCA", None), ("ORCA, accel-limited", lim.a_horizontal)):
         run = fly_orca(s, g, profile.safety_radius, lim.v_horizontal, accel)
-        rows[label] = {"planned": run.completed, "makespan": run.makespan, "bound": orca_bound,
-                       "ratio": run.makespan / orca_bound, "min_distance": run.min_distance,
-                       "collides": run.min_distance < 2 * profile.safety_radius - 1e-3}
+        rows[label] = {
+            "planned": run.completed,
+            "makespan": run.makespan,
+            "bound": orca_bound,
+            "ratio": run.makespan / orca_bound,
+            "min_distance": run.min_distance,
+            "collides": run.min_distance < 2 * profile.safety_radius - 1e-3,
+        }
     return {"scene": name, **rows}
 
 
 def summarise_random(rows: list) -> list[str]:
-    out = [f"{'roles':16s}{'mode':8s}{'scenes':>7s}{'planned':>9s}{'valid':>8s}{'ratio mean':>11s}{'ratio max':>10s}"
-           f"{'plan s mean':>12s}{'plan s max':>11s}{'detoured':>9s}{'relaxed':>8s}{'smooth':>7s}"]
+    out = [
+        f"{'roles':16s}{'mode':8s}{'scenes':>7s}{'planned':>9s}{'valid':>8s}{'ratio mean':>11s}{'ratio max':>10s}"
+        f"{'plan s mean':>12s}{'plan s max':>11s}{'detoured':>9s}{'relaxed':>8s}{'smooth':>7s}"
+    ]
     for roles in ROLES:
         for mode in ("before",) + MODES:
             if not any(r["roles"] == roles and r["mode"] == mode for r in rows):
@@ -145,14 +169,19 @@ def summarise_random(rows: list) -> list[str]:
             valid = "-" if mode == "before" else f"{sum(bool(r['valid']) for r in ok)}"
             ratio = [r["ratio"] for r in ok]
             secs = [r["seconds"] for r in ok]
-            out.append(f"{roles:16s}{mode:8s}{len(sel):7d}{len(ok):9d}{valid:>8s}{np.mean(ratio):11.2f}{np.max(ratio):10.2f}"
-                       f"{np.mean(secs):12.3f}{np.max(secs):11.3f}{np.mean([r['detoured'] for r in ok]):9.2f}"
-                       f"{np.mean([r['relaxed'] for r in ok]):8.2f}{sum(r.get('smooth', False) for r in ok):7d}")
+            out.append(
+                f"{roles:16s}{mode:8s}{len(sel):7d}{len(ok):9d}{valid:>8s}{np.mean(ratio):11.2f}{np.max(ratio):10.2f}"
+                f"{np.mean(secs):12.3f}{np.max(secs):11.3f}{np.mean([r['detoured'] for r in ok]):9.2f}"
+                f"{np.mean([r['relaxed'] for r in ok]):8.2f}{sum(r.get('smooth', False) for r in ok):7d}"
+            )
     return out
 
 
 def summarise_large(rows: list) -> list[str]:
-    out = [f"{'assign':12s}{'mode':8s}{'planned':>8s}{'valid':>6s}{'ratio mean':>11s}" f"{'ratio max':>10s}{'plan s':>8s}{'detoured':>9s}"]
+    out = [
+        f"{'assign':12s}{'mode':8s}{'planned':>8s}{'valid':>6s}{'ratio mean':>11s}"
+        f"{'ratio max':>10s}{'plan s':>8s}{'detoured':>9s}"
+    ]
     for assign in ("bottleneck", "hungarian"):
         for mode in ("auto", "partial"):
             sel = [r for r in rows if r["assign"] == assign and r["mode"] == mode]
@@ -160,9 +189,11 @@ def summarise_large(rows: list) -> list[str]:
             if not ok:
                 out.append(f"{assign:12s}{mode:8s}{0:8d}")
                 continue
-            out.append(f"{assign:12s}{mode:8s}{len(ok):5d}/{len(sel):<2d}{sum(bool(r['valid']) for r in ok):6d}"
-                       f"{np.mean([r['ratio'] for r in ok]):11.2f}{np.max([r['ratio'] for r in ok]):10.2f}"
-                       f"{np.mean([r['seconds'] for r in ok]):8.2f}{np.mean([r['detoured'] for r in ok]):9.1f}")
+            out.append(
+                f"{assign:12s}{mode:8s}{len(ok):5d}/{len(sel):<2d}{sum(bool(r['valid']) for r in ok):6d}"
+                f"{np.mean([r['ratio'] for r in ok]):11.2f}{np.max([r['ratio'] for r in ok]):10.2f}"
+                f"{np.mean([r['seconds'] for r in ok]):8.2f}{np.mean([r['detoured'] for r in ok]):9.1f}"
+            )
     return out
 
 
@@ -178,7 +209,10 @@ def summarise_planar(rows: list) -> list[str]:
             if not x["planned"]:
                 out.append(f"{r['scene']:14s}{label:22s}{'no':>5s}{'-':>11s}")
                 continue
-            out.append(f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}" f"{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}")
+            out.append(
+                f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}"
+                f"{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}"
+            )
     return out
 
 
@@ -187,8 +221,11 @@ def main() -> int:
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
     ap.add_argument("--large", type=int, default=5, help="random 100-drone scenes (default 5)")
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--modes", default=",".join(("before",) + MODES),
-                    help="modes of part 1, comma-separated (default: before,auto,full,partial)")
+    ap.add_argument(
+        "--modes",
+        default=",".join(("before",) + MODES),
+        help="modes of part 1, comma-separated (default: before,auto,full,partial)",
+    )
     ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     args = ap.parse_args()
@@ -197,15 +234,34 @@ def main() -> int:
     parts, modes = args.parts.split(","), args.modes.split(",")
     with ProcessPoolExecutor(args.workers) as pool:
         planar = list(pool.map(planar_job, list(planar_scenes()))) if "3" in parts else []
-        large = list(pool.map(large_job, [(s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian")
-                                          for m in ("auto", "partial")])) if "2" in parts else []
+        large = (
+            list(
+                pool.map(
+                    large_job,
+                    [
+                        (s, a, m)
+                        for s in range(args.large)
+                        for a in ("bottleneck", "hungarian")
+                        for m in ("auto", "partial")
+                    ],
+                )
+            )
+            if "2" in parts
+            else []
+        )
         jobs = [(seed, roles, mode) for roles in ROLES for mode in modes for seed in range(args.scenes)]
         rows = list(pool.map(random_job, jobs, chunksize=2)) if "1" in parts else []
-    lines = [f"bench_complete_planner.py: {args.scenes} random scenes per kind of roles, {args.large} 100-drone scenes, "
-             f"{time.perf_counter() - t0:.0f} s with {args.workers} workers", "",
-             "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)"]
+    lines = [
+        f"bench_complete_planner.py: {args.scenes} random scenes per kind of roles, {args.large} 100-drone scenes, "
+        f"{time.perf_counter() - t0:.0f} s with {args.workers} workers",
+        "",
+        "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)",
+    ]
     lines += summarise_random(rows)
-    lines += ["", "2. Random 100-drone transitions, interchangeable drones, 4.8 x 4.8 x 2.4 m (ratio to the bottleneck bound)"]
+    lines += [
+        "",
+        "2. Random 100-drone transitions, interchangeable drones, 4.8 x 4.8 x 2.4 m (ratio to the bottleneck bound)",
+    ]
     lines += summarise_large(large)
     lines += ["", "3. Planar fixed roles and the line swap: windres (auto) vs ORCA, each against its own bound"]
     lines += summarise_planar(planar)

@@ -7,6 +7,7 @@ radius with the pole offsets windres uses against the standard half-step Fibonac
 
 Writes bench/results/formations.txt.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,7 +34,7 @@ def disc_png(folder: Path) -> Path:
 
     y, x = np.mgrid[0:400, 0:400]
     path = folder / "disc.png"
-    mpimg.imsave(path, np.where((x - 199.5) ** 2 + (y - 199.5) ** 2 <= 190 ** 2, 0.0, 1.0), cmap="gray")
+    mpimg.imsave(path, np.where((x - 199.5) ** 2 + (y - 199.5) ** 2 <= 190**2, 0.0, 1.0), cmap="gray")
     return path
 
 
@@ -76,9 +77,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    lines = [f"show formations, 1 m spacing, median of {args.rounds} rounds (ms): generate (with its k-d tree check),",
-             "the k-d tree check alone, and the baseline check of all pairs (scipy pdist)",
-             f"{'shape':<16} {'n':>6} {'drones':>7} {'generate':>9} {'k-d check':>10} {'all pairs':>10} {'closest':>8}"]
+    lines = [
+        f"show formations, 1 m spacing, median of {args.rounds} rounds (ms): generate (with its k-d tree check),",
+        "the k-d tree check alone, and the baseline check of all pairs (scipy pdist)",
+        f"{'shape':<16} {'n':>6} {'drones':>7} {'generate':>9} {'k-d check':>10} {'all pairs':>10} {'closest':>8}",
+    ]
     brute_force_check(np.random.default_rng(0).random((10, 3)))  # imports before the first timing
     with tempfile.TemporaryDirectory() as tmp:
         png = disc_png(Path(tmp))
@@ -86,10 +89,15 @@ def main() -> None:
             for name, fn in shapes(n, png).items():
                 seconds, points = timed(fn, args.rounds)
                 tree, closest = timed(lambda: formations.closest_distance(points), args.rounds)  # noqa: B023
-                brute = (f"{timed(lambda: brute_force_check(points), 1)[0] * 1000:10.1f}"  # noqa: B023
-                         if len(points) <= BRUTE_FORCE_LIMIT else f"{'-':>10}")
-                lines.append(f"{name:<16} {n:>6} {len(points):>7} {seconds * 1000:9.1f} {tree * 1000:10.1f} {brute} "
-                             f"{closest:8.4f}")
+                brute = (
+                    f"{timed(lambda: brute_force_check(points), 1)[0] * 1000:10.1f}"  # noqa: B023
+                    if len(points) <= BRUTE_FORCE_LIMIT
+                    else f"{'-':>10}"
+                )
+                lines.append(
+                    f"{name:<16} {n:>6} {len(points):>7} {seconds * 1000:9.1f} {tree * 1000:10.1f} {brute} "
+                    f"{closest:8.4f}"
+                )
     lines.append("")
     lines.append("sphere radius for 1 m spacing (m): windres lattice vs half-step Fibonacci lattice")
     for n in SIZES:

@@ -10,6 +10,7 @@ Each n runs in its own process so its peak memory is its own.
     python bench/bench_planner.py 10 100          # chosen sizes
     python bench/bench_planner.py --fixed-roles   # makespans when drone i must reach goal i
 """
+
 from __future__ import annotations
 
 import json
@@ -60,7 +61,9 @@ def one(n: int) -> dict:
     # The paper's brute force: for every ordered pair, raise the delay step by step and re-reserve
     # every tile. Timed on a sample of pairs when there are many, and checked against the fast delays.
     pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
-    sample = pairs if len(pairs) <= BRUTE_SAMPLE else [pairs[k] for k in rng.choice(len(pairs), BRUTE_SAMPLE, replace=False)]
+    sample = (
+        pairs if len(pairs) <= BRUTE_SAMPLE else [pairs[k] for k in rng.choice(len(pairs), BRUTE_SAMPLE, replace=False)]
+    )
     fast = coarse.to_numpy()
     tb = time.perf_counter()
     mismatches = 0
@@ -114,8 +117,15 @@ def fixed_roles(sizes=(10, 25, 50), seeds=5) -> list[dict]:
                 # Start times only (the paper's setting): bench_complete_planner.py measures detours.
                 a = windres.plan(problem, assign="identity", mode="partial", seed=seed, detours=False)
                 t1 = time.perf_counter()
-                b = windres.plan(problem, assign="identity", mode="partial", seed=seed, exact_interval=0.0,
-                                 independent_pairs=False, detours=False)
+                b = windres.plan(
+                    problem,
+                    assign="identity",
+                    mode="partial",
+                    seed=seed,
+                    exact_interval=0.0,
+                    independent_pairs=False,
+                    detours=False,
+                )
                 c = windres.plan(problem, method="swap", assign="identity", mode="partial", seed=seed, detours=False)
             except RuntimeError:
                 continue  # drones that block each other in every order
@@ -125,7 +135,14 @@ def fixed_roles(sizes=(10, 25, 50), seeds=5) -> list[dict]:
             got["swap"].append(c.makespan)
             got["bound"].append(a.extra["planner"]["lower_bound"])
             got["seconds"].append(t1 - t0)
-        rows.append({"n": n, "planned": planned, "seeds": seeds, **{k: float(np.mean(v)) if v else float("nan") for k, v in got.items()}})
+        rows.append(
+            {
+                "n": n,
+                "planned": planned,
+                "seeds": seeds,
+                **{k: float(np.mean(v)) if v else float("nan") for k, v in got.items()},
+            }
+        )
     return rows
 
 
@@ -135,12 +152,31 @@ def main(argv: list[str]) -> None:
         return
     if argv and argv[0] == "--fixed-roles":
         rows = fixed_roles()
-        print(" ".join(f"{h:>12}" for h in ("n", "planned", "windres s", "windres", "paper alg.", "goal swap", "lower bd")))
+        print(
+            " ".join(
+                f"{h:>12}" for h in ("n", "planned", "windres s", "windres", "paper alg.", "goal swap", "lower bd")
+            )
+        )
         for r in rows:
-            print(" ".join(f"{v:>12}" for v in (r["n"], f"{r['planned']}/{r['seeds']}", f"{r['seconds']:.3f}", f"{r['windres']:.2f}",
-                                                f"{r['paper']:.2f}", f"{r['swap']:.2f}", f"{r['bound']:.2f}")))
+            print(
+                " ".join(
+                    f"{v:>12}"
+                    for v in (
+                        r["n"],
+                        f"{r['planned']}/{r['seeds']}",
+                        f"{r['seconds']:.3f}",
+                        f"{r['windres']:.2f}",
+                        f"{r['paper']:.2f}",
+                        f"{r['swap']:.2f}",
+                        f"{r['bound']:.2f}",
+                    )
+                )
+            )
         print("mean makespan [s] over the seeds every method planned; fixed roles (drone i to goal i), partial mode")
-        print("paper alg. = tile-only delays + the paper's start-time formula; " "goal swap = Algorithm 2 from the fixed roles")
+        print(
+            "paper alg. = tile-only delays + the paper's start-time formula; "
+            "goal swap = Algorithm 2 from the fixed roles"
+        )
         json.dump(rows, open("bench/results/planner_fixed_roles.json", "w"), indent=1)
         return
     sizes = [int(a) for a in argv] or SIZES
@@ -148,18 +184,47 @@ def main(argv: list[str]) -> None:
     for n in sizes:
         out = subprocess.run([sys.executable, __file__, "--one", str(n)], capture_output=True, text=True, check=True)
         rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
-    head = ("n", "plan s", "footpr s", "delays s", "refine s", "brute s", "delays x", "plan x", "peak MB", "makespan",
-            "paper alg.", "lower bd")
+    head = (
+        "n",
+        "plan s",
+        "footpr s",
+        "delays s",
+        "refine s",
+        "brute s",
+        "delays x",
+        "plan x",
+        "peak MB",
+        "makespan",
+        "paper alg.",
+        "lower bd",
+    )
     print(" ".join(f"{h:>10}" for h in head))
     for r in rows:
         brute = f"{r['brute_force_delays_s']:.1f}{'*' if r['brute_force_extrapolated'] else ''}"
-        print(" ".join(f"{v:>10}" for v in (
-            r["n"], f"{r['planning_s']:.3f}", f"{r['footprints_s']:.3f}", f"{r['grid_delays_s']:.3f}", f"{r['refine_s']:.3f}",
-            brute, f"{r['brute_force_delays_s'] / max(r['grid_delays_s'] + r['refine_s'], 1e-9):.0f}x",
-            f"{(r['footprints_s'] + r['brute_force_delays_s'] + r['search_s']) / r['planning_s']:.0f}x", f"{r['peak_rss_mb']:.0f}",
-            f"{r['makespan']:.2f}", f"{r['makespan_paper']:.2f}", f"{r['lower_bound']:.2f}")))
+        print(
+            " ".join(
+                f"{v:>10}"
+                for v in (
+                    r["n"],
+                    f"{r['planning_s']:.3f}",
+                    f"{r['footprints_s']:.3f}",
+                    f"{r['grid_delays_s']:.3f}",
+                    f"{r['refine_s']:.3f}",
+                    brute,
+                    f"{r['brute_force_delays_s'] / max(r['grid_delays_s'] + r['refine_s'], 1e-9):.0f}x",
+                    f"{(r['footprints_s'] + r['brute_force_delays_s'] + r['search_s']) / r['planning_s']:.0f}x",
+                    f"{r['peak_rss_mb']:.0f}",
+                    f"{r['makespan']:.2f}",
+                    f"{r['makespan_paper']:.2f}",
+                    f"{r['lower_bound']:.2f}",
+                )
+            )
+        )
     print("plan s = footprints + delays + exact refinement + schedule search (Algorithm 1), seconds")
-    print("delays x = brute-force delays (paper: raise each delay, re-reserve every tile) " "/ windres delays incl. refinement")
+    print(
+        "delays x = brute-force delays (paper: raise each delay, re-reserve every tile) "
+        "/ windres delays incl. refinement"
+    )
     print("plan x = planning with brute-force delays / windres planning (footprints and search shared), same run")
     print("* brute force timed on a random sample of ordered pairs and scaled to all n(n-1) pairs")
     print("paper alg. = makespan with tile-only delays and the paper's start-time formula (no refinement)")

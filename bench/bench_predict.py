@@ -5,6 +5,7 @@ the same run: the same averaging one subset at a time, and one forward pass over
 
     PYTHONPATH=python .venv/bin/python bench/bench_predict.py [--model PATH] [--drones 100] [--repeats 5]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -66,7 +67,9 @@ def main() -> None:
     n, k, r = args.drones, pred.train_drones, pred.rounds
     print(f"deviation predictor, {n} drones, {pred.horizon_steps} steps of {pred.dt} s, torch threads {args.threads}")
     print(f"  {'method':<52} {'seconds':>9} {'ratio':>7}")
-    print(f"  {'averaging, batched (' + str(n * r) + ' subsets of ' + str(k) + ', one call)':<52} {t_avg:9.3f} {1.0:7.2f}")
+    print(
+        f"  {'averaging, batched (' + str(n * r) + ' subsets of ' + str(k) + ', one call)':<52} {t_avg:9.3f} {1.0:7.2f}"
+    )
     print(f"  {'averaging, one subset at a time (baseline)':<52} {t_loop:9.3f} {t_loop / t_avg:7.2f}")
     print(f"  {'no averaging, one pass over all ' + str(n) + ' drones':<52} {t_one:9.3f} {t_one / t_avg:7.2f}")
     print(f"  target: batched averaging under 0.5 s -> {'met' if t_avg < 0.5 else 'NOT met'}")

@@ -4,6 +4,7 @@ programs with the loop over the horizon in Python). Both give the same predictio
 
     PYTHONPATH=python .venv/bin/python bench/bench_predict_formats.py [--repeats 5] [--threads 1]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,8 +39,10 @@ def main() -> None:
     for fmt, load_s, t10, t100 in rows:
         print(f"{fmt:<12} {load_s:8.2f} {t10:12.3f} {t100:13.3f}")
     base = rows[0]
-    print(f"{'ratio':<12} {rows[1][1] / base[1]:8.1f} {rows[1][2] / base[2]:12.2f} {rows[1][3] / base[3]:13.2f}"
-          "   (export / torchscript)")
+    print(
+        f"{'ratio':<12} {rows[1][1] / base[1]:8.1f} {rows[1][2] / base[2]:12.2f} {rows[1][3] / base[3]:13.2f}"
+        "   (export / torchscript)"
+    )
 
 
 if __name__ == "__main__":

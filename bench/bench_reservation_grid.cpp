@@ -21,7 +21,8 @@ namespace {
 std::vector<StraightLineMotion> random_flights(int n, double side, std::mt19937_64& rng, const MotionLimits& lim) {
   std::vector<StraightLineMotion> out;
   for (int i = 0; i < n; ++i)
-    out.emplace_back(fixtures::random_point(rng, side, side, 0.5, 3.0), fixtures::random_point(rng, side, side, 0.5, 3.0), lim);
+    out.emplace_back(fixtures::random_point(rng, side, side, 0.5, 3.0),
+                     fixtures::random_point(rng, side, side, 0.5, 3.0), lim);
   return out;
 }
 
@@ -42,7 +43,8 @@ RunResult reserve_runs(const GridSpec& spec, const std::vector<Footprint>& fps, 
       for (const StepRun& r : fps[d].runs(kind)) {
         const std::int64_t first = r.first == StepRun::kBeforeStart ? 0 : r.first;
         const std::int64_t last = r.last == StepRun::kAfterArrival ? fps[d].flight_steps + 1 : r.last;
-        grid.reserve(unpack(r.cell), first, last, static_cast<int>(d), reservation_kind(kind, Compatibility::Full), nullptr, true);
+        grid.reserve(unpack(r.cell), first, last, static_cast<int>(d), reservation_kind(kind, Compatibility::Full),
+                     nullptr, true);
         ++count;
       }
   if (reservations) *reservations = count;
@@ -58,7 +60,8 @@ double reserve_tiles(const GridSpec& spec, const std::vector<Footprint>& fps) {
     for (const StepRun& r : fps[d].safety) {
       const std::int64_t first = r.first == StepRun::kBeforeStart ? 0 : r.first;
       const std::int64_t last = r.last == StepRun::kAfterArrival ? fps[d].flight_steps + 1 : r.last;
-      for (std::int64_t s = first; s <= last; ++s) grid.reserve_tile(unpack(r.cell), s, static_cast<int>(d), ReservationKind::Exclusive);
+      for (std::int64_t s = first; s <= last; ++s)
+        grid.reserve_tile(unpack(r.cell), s, static_cast<int>(d), ReservationKind::Exclusive);
     }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -86,9 +89,9 @@ int main() {
       hash_t = std::min(hash_t, reserve_tiles<ReservationGrid>(spec, fps));
       tree_t = std::min(tree_t, reserve_tiles<OctreeReservationGrid>(spec, fps));
     }
-    std::printf("%6d %9zu %9zu | %11.4f %13.4f %6.2f | %12.4f %14.4f %6.2f | %8.1f %10.1f %6.2f\n", n, reservations, hash.cells,
-                hash.seconds, tree.seconds, tree.seconds / hash.seconds, hash_t, tree_t, tree_t / hash_t, hash.megabytes,
-                tree.megabytes, tree.megabytes / hash.megabytes);
+    std::printf("%6d %9zu %9zu | %11.4f %13.4f %6.2f | %12.4f %14.4f %6.2f | %8.1f %10.1f %6.2f\n", n, reservations,
+                hash.cells, hash.seconds, tree.seconds, tree.seconds / hash.seconds, hash_t, tree_t, tree_t / hash_t,
+                hash.megabytes, tree.megabytes, tree.megabytes / hash.megabytes);
     if (tree.cells != hash.cells) std::printf("  cell counts differ: %zu vs %zu\n", hash.cells, tree.cells);
   }
   std::printf("ratio = octree / hash (> 1: the hash is faster or smaller)\n");

@@ -10,6 +10,7 @@ earlier versions.
 
     python bench/bench_scale.py [--sizes 1000,5000,16000] [--modes auto,partial] [--limit 900] [--json out.json]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -49,14 +50,24 @@ def one(n: int, mode: str, fixed_grid: bool, out) -> None:
         plan.save(Path(tmp) / "plan.json")
     t3 = time.perf_counter()
     info = plan.extra["planner"]
-    out.put({
-        "n": n, "mode": mode, "grid": info["grid"], "fixed_grid": fixed_grid,
-        "assign_s": info["seconds_assignment"], "plan_s": info["seconds_planning"],
-        "plan_total_s": t1 - t0, "validate_s": t2 - t1, "write_s": t3 - t2,
-        "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        "makespan": plan.makespan, "bound": info["lower_bound"], "valid": bool(report.valid),
-        "detoured": len(info["detoured_drones"]),
-    })
+    out.put(
+        {
+            "n": n,
+            "mode": mode,
+            "grid": info["grid"],
+            "fixed_grid": fixed_grid,
+            "assign_s": info["seconds_assignment"],
+            "plan_s": info["seconds_planning"],
+            "plan_total_s": t1 - t0,
+            "validate_s": t2 - t1,
+            "write_s": t3 - t2,
+            "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "makespan": plan.makespan,
+            "bound": info["lower_bound"],
+            "valid": bool(report.valid),
+            "detoured": len(info["detoured_drones"]),
+        }
+    )
 
 
 def run(n: int, mode: str, fixed_grid: bool, limit: float) -> dict:
@@ -70,8 +81,14 @@ def run(n: int, mode: str, fixed_grid: bool, limit: float) -> dict:
         proc.join()
         return {"n": n, "mode": mode, "fixed_grid": fixed_grid, "finished": False, "seconds": time.perf_counter() - t0}
     if proc.exitcode != 0 or queue.empty():
-        return {"n": n, "mode": mode, "fixed_grid": fixed_grid, "finished": False, "failed": True,
-                "exitcode": proc.exitcode}
+        return {
+            "n": n,
+            "mode": mode,
+            "fixed_grid": fixed_grid,
+            "finished": False,
+            "failed": True,
+            "exitcode": proc.exitcode,
+        }
     return {**queue.get(), "finished": True}
 
 
@@ -83,8 +100,10 @@ def row(r: dict) -> str:
     total = r["plan_total_s"] + r["validate_s"]
     target = TARGETS.get(r["n"])
     met = "" if r["fixed_grid"] or target is None else ("yes" if total < target else "NO")
-    return (f"{label} {r['assign_s']:>8.1f} {r['plan_s']:>8.1f} {r['validate_s']:>8.1f} {r['write_s']:>7.1f} "
-            f"{total:>8.1f} {r['peak_mb']:>8.0f} {r['makespan'] / r['bound']:>7.2f} {str(r['valid']):>6} {met:>5}")
+    return (
+        f"{label} {r['assign_s']:>8.1f} {r['plan_s']:>8.1f} {r['validate_s']:>8.1f} {r['write_s']:>7.1f} "
+        f"{total:>8.1f} {r['peak_mb']:>8.0f} {r['makespan'] / r['bound']:>7.2f} {str(r['valid']):>6} {met:>5}"
+    )
 
 
 def main() -> None:
@@ -96,8 +115,10 @@ def main() -> None:
     ap.add_argument("--no-baseline", action="store_true", help="skip the fixed-grid run")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    print(f"{'n':>6} {'mode':>8} {'grid':>8} {'assign s':>8} {'plan s':>8} {'valid s':>8} {'write s':>7} {'total s':>8} "
-          f"{'peak MB':>8} {'ratio':>7} {'valid':>6} {'met':>5}")
+    print(
+        f"{'n':>6} {'mode':>8} {'grid':>8} {'assign s':>8} {'plan s':>8} {'valid s':>8} {'write s':>7} {'total s':>8} "
+        f"{'peak MB':>8} {'ratio':>7} {'valid':>6} {'met':>5}"
+    )
     results = []
     for n in sizes:
         for mode in args.modes.split(","):
@@ -107,13 +128,24 @@ def main() -> None:
                 results.append(run(n, mode, True, args.limit))
                 print(row(results[-1]), flush=True)
     base = next((r for r in results if r["fixed_grid"] and r["finished"]), None)
-    new = next((r for r in results if base and not r["fixed_grid"] and r["finished"] and r["n"] == base["n"]
-                and r["mode"] == base["mode"]), None)
+    new = next(
+        (
+            r
+            for r in results
+            if base and not r["fixed_grid"] and r["finished"] and r["n"] == base["n"] and r["mode"] == base["mode"]
+        ),
+        None,
+    )
     if base and new:
         ratio = (base["plan_total_s"] + base["validate_s"]) / (new["plan_total_s"] + new["validate_s"])
-        print(f"plan + validate at n = {new['n']}, {new['mode']} mode: fixed 0.1 m / 0.1 s grid " f"/ adapted grid = {ratio:.2f}x")
-    print("total = plan (incl. assignment) + validate; ratio = makespan / bound (slowest straight flight of the "
-          "bottleneck assignment); targets: 1,000 <= 5 s, 5,000 < 30 s, 16,000 < 120 s and < 8 GB")
+        print(
+            f"plan + validate at n = {new['n']}, {new['mode']} mode: fixed 0.1 m / 0.1 s grid "
+            f"/ adapted grid = {ratio:.2f}x"
+        )
+    print(
+        "total = plan (incl. assignment) + validate; ratio = makespan / bound (slowest straight flight of the "
+        "bottleneck assignment); targets: 1,000 <= 5 s, 5,000 < 30 s, 16,000 < 120 s and < 8 GB"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1))
 

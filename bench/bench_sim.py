@@ -14,6 +14,7 @@ every step as in a normal run; the all-pairs reference flies a prefix of it:
 
     PYTHONPATH=python .venv/bin/python bench/bench_sim.py [--quick]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -86,8 +87,10 @@ def machine_check(seconds: float, repeats: int) -> None:
         pool.map(_alone, [(0.2, 1)] * 2)  # import and warm up both workers
         alone = pool.apply(_alone, ((seconds, repeats),))
         both = pool.map(_alone, [(seconds, repeats)] * 2)
-    print(f"machine check (show, n = 100, 1 thread, median of {repeats}): alone {alone:.0f}x; two processes at once "
-          f"{both[0]:.0f}x and {both[1]:.0f}x, together {sum(both) / alone:.2f} times one alone")
+    print(
+        f"machine check (show, n = 100, 1 thread, median of {repeats}): alone {alone:.0f}x; two processes at once "
+        f"{both[0]:.0f}x and {both[1]:.0f}x, together {sum(both) / alone:.2f} times one alone"
+    )
 
 
 def main() -> None:
@@ -102,16 +105,21 @@ def main() -> None:
     many = _core.sim_threads_for(0, 100000)  # what automatic gives a large swarm: the hardware threads, up to 8
     share_from = next((n for n in range(1, 100000) if _core.sim_threads_for(0, n) > 1), None)
     print("simulated seconds per wall-clock second of the simulation loop, wind on, best of the repeats; grid: column")
-    print(f"grid neighbours with 1 thread and with {many} (the automatic setting uses {many} from "
-          f"{share_from} drones on, 1 below); pairs: the all-pairs reference, 1 thread")
+    print(
+        f"grid neighbours with 1 thread and with {many} (the automatic setting uses {many} from "
+        f"{share_from} drones on, 1 below); pairs: the all-pairs reference, 1 thread"
+    )
     print("steps/build: steps per rebuild of the grid and candidate lists (grid, 1 thread)")
-    print(f"{'scene':>8} {'n':>5} {'grid 1':>8} {f'grid {many}':>8} {'pairs 1':>8} {f'{many}/1':>7} {'grid/pairs':>11} "
-          f"{'steps/build':>12} {'max |diff| m':>13}")
+    print(
+        f"{'scene':>8} {'n':>5} {'grid 1':>8} {f'grid {many}':>8} {'pairs 1':>8} {f'{many}/1':>7} {'grid/pairs':>11} "
+        f"{'steps/build':>12} {'max |diff| m':>13}"
+    )
     scenes = ("lattice", "show") if args.scene == "both" else (args.scene,)
     for scene, (n, sim_s, ref_s, repeats) in [(sc, c) for sc in scenes for c in cases]:
         refs = references(n, sim_s, scene=scene)
-        best = measure(refs, {"one": (sim_s, "grid", 1), "many": (sim_s, "grid", many), "pairs": (ref_s, "all_pairs", 1)},
-                       repeats)
+        best = measure(
+            refs, {"one": (sim_s, "grid", 1), "many": (sim_s, "grid", many), "pairs": (ref_s, "all_pairs", 1)}, repeats
+        )
         # every configuration gives the same trajectories (compare the common prefix)
         ref = np.asarray(best["one"][1].positions)
         diff = 0.0
@@ -122,8 +130,10 @@ def main() -> None:
         g1, gm, p1 = best["one"][0], best["many"][0], best["pairs"][0]
         one = best["one"][1]
         per_build = one.steps / max(1, one.neighbor_builds)
-        print(f"{scene:>8} {n:>5} {g1:>8.0f} {gm:>8.0f} {p1:>8.0f} {gm / g1:>6.2f}x {g1 / p1:>10.1f}x {per_build:>12.1f} "
-              f"{diff:>13.1e}")
+        print(
+            f"{scene:>8} {n:>5} {g1:>8.0f} {gm:>8.0f} {p1:>8.0f} {gm / g1:>6.2f}x {g1 / p1:>10.1f}x {per_build:>12.1f} "
+            f"{diff:>13.1e}"
+        )
     print("target: >= 1000 simulated seconds per wall second at n = 100 (grid, wind on)")
     machine_check(2.0 if args.quick else 5.0, 3 if args.quick else 8)
 

@@ -12,6 +12,7 @@ CPU time counts the spinning too, so only one-thread rates compare that way).
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -47,8 +48,9 @@ def worker(scene: str, threads: int, repeats: int, n: int, clock: str) -> None:
 def rates(package_dir: str, scene: str, threads: int, repeats: int, n: int, clock: str) -> list[float]:
     env = dict(os.environ, PYTHONPATH=os.path.abspath(package_dir))
     args = ["--worker", scene, str(threads), str(repeats), str(n), clock]
-    out = subprocess.run([sys.executable, os.path.abspath(__file__), *args],
-                         env=env, capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, os.path.abspath(__file__), *args], env=env, capture_output=True, text=True, check=True
+    ).stdout
     return [float(x) for x in out.split()]
 
 
@@ -59,16 +61,24 @@ def main() -> None:
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--rounds", type=int, default=6, help="turns per build (4 runs each)")
     ap.add_argument("--n", type=int, nargs="+", default=[100], help="drone counts")
-    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
-                    help="rates per wall-clock second of the loop, or per CPU second of the process")
+    ap.add_argument(
+        "--clock",
+        choices=("wall", "cpu"),
+        default="wall",
+        help="rates per wall-clock second of the loop, or per CPU second of the process",
+    )
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
-    print(f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} turns of 4 runs per build; "
-          f"simulated s per {args.clock} s")
-    print(f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
-          f"{'new/old':>8}")
+    print(
+        f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} turns of 4 runs per build; "
+        f"simulated s per {args.clock} s"
+    )
+    print(
+        f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
+        f"{'new/old':>8}"
+    )
     for n in args.n:
         for scene in ("lattice", "show"):
             for threads in args.threads:
@@ -77,8 +87,11 @@ def main() -> None:
                     for name in ("old", "new"):
                         got[name] += rates(getattr(args, name), scene, threads, 4, n, args.clock)
                 o, m = got["old"], got["new"]
-                print(f"{scene:>8} {n:>5} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(m):9.0f} "
-                      f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x", flush=True)
+                print(
+                    f"{scene:>8} {n:>5} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(m):9.0f} "
+                    f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

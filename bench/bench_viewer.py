@@ -7,6 +7,7 @@ The synthetic show: drones on a cubic lattice (1 m apart) fly straight to a shuf
 random start delays, as the planner's trapezoid pieces. --check also runs the validation that marks
 wind entries (slow at 1,000 drones). Writes bench/results/viewer.txt.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -47,9 +48,23 @@ def lattice_show(n: int, seed: int = 0) -> TimedPlan:
 
 def open_seconds(chromium: str, page: Path, shot: Path) -> float:
     start = time.perf_counter()
-    subprocess.run([chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                    "--hide-scrollbars", "--window-size=1200,800", "--virtual-time-budget=60000",
-                    f"--screenshot={shot}", f"file://{page}#frame=40"], check=True, capture_output=True, timeout=600)
+    subprocess.run(
+        [
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--hide-scrollbars",
+            "--window-size=1200,800",
+            "--virtual-time-budget=60000",
+            f"--screenshot={shot}",
+            f"file://{page}#frame=40",
+        ],
+        check=True,
+        capture_output=True,
+        timeout=600,
+    )
     return time.perf_counter() - start
 
 
@@ -60,8 +75,9 @@ def main() -> int:
     ap.add_argument("--check", action="store_true")
     args = ap.parse_args()
     chromium = next((c for c in ("chromium", "chromium-browser", "google-chrome") if shutil.which(c)), None)
-    lines = [f"bench_viewer.py: {args.drones} drones vs 10 (baseline), {args.rounds} rounds, "
-             f"cpu count {os.cpu_count()}"]
+    lines = [
+        f"bench_viewer.py: {args.drones} drones vs 10 (baseline), {args.rounds} rounds, cpu count {os.cpu_count()}"
+    ]
     with tempfile.TemporaryDirectory() as tmp:
         pages = {}
         for n in (10, args.drones):
@@ -71,16 +87,19 @@ def main() -> int:
             size = write_html(scene, Path(tmp) / f"v{n}.html")
             built = time.perf_counter() - start
             pages[n] = Path(tmp) / f"v{n}.html"
-            lines.append(f"  {n:5d} drones: {len(scene.times)} frames, page {size / 1e6:.2f} MB, "
-                         f"built in {built:.2f} s")
+            lines.append(
+                f"  {n:5d} drones: {len(scene.times)} frames, page {size / 1e6:.2f} MB, built in {built:.2f} s"
+            )
         if chromium:
             times = {n: [] for n in pages}
             for _ in range(args.rounds):
                 for n, page in pages.items():  # alternate, so slow spells of the machine hit both
                     times[n].append(open_seconds(chromium, page, Path(tmp) / f"shot{n}.png"))
             for n in pages:
-                lines.append(f"  {n:5d} drones: headless Chromium open + render + screenshot, median "
-                             f"{statistics.median(times[n]):.2f} s (runs {', '.join(f'{t:.2f}' for t in times[n])})")
+                lines.append(
+                    f"  {n:5d} drones: headless Chromium open + render + screenshot, median "
+                    f"{statistics.median(times[n]):.2f} s (runs {', '.join(f'{t:.2f}' for t in times[n])})"
+                )
             extra = statistics.median(times[args.drones]) - statistics.median(times[10])
             lines.append(f"  load time of the {args.drones}-drone page beyond the baseline: {extra:.2f} s")
         else:

@@ -3,6 +3,7 @@ bench_complete_planner.py: same drones at one height, agent radius = the safety 
 = the horizontal limit. ORCA agents change velocity instantly; `accel_limit` instead lets the
 preferred velocity change no faster than the profile's horizontal acceleration, for a like-for-like
 figure (ORCA may still pick a velocity away from the preferred one at once)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -22,8 +23,16 @@ class OrcaRun:
         return self.min_distance < 2 * self.radius - 1e-9
 
 
-def fly_orca(starts, goals, radius: float, max_speed: float, accel_limit: float | None = None, dt: float = 0.02,
-             max_time: float = 120.0, tolerance: float = 0.01) -> OrcaRun:
+def fly_orca(
+    starts,
+    goals,
+    radius: float,
+    max_speed: float,
+    accel_limit: float | None = None,
+    dt: float = 0.02,
+    max_time: float = 120.0,
+    tolerance: float = 0.01,
+) -> OrcaRun:
     import pyrvo
 
     starts, goals = np.asarray(starts, float)[:, :2], np.asarray(goals, float)[:, :2]

@@ -9,6 +9,7 @@ search over spreading rate S, push coefficient C and rejection time constant tau
 (objective: peak error + shape error of the lowest drone; the middle drone, not fitted, breaks
 ties), and prints the best candidates.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,8 +25,9 @@ def search(flight) -> None:
     """Rank (S, C, tau) by the lowest drone's peak + shape error; the middle drone's peak error (not
     part of the objective) is printed as the tie-breaker used in docs/simulator.md."""
     rows = []
-    for S, C, tau in itertools.product([0.2, 0.25, 0.3, 0.35, 0.4, 0.5], [1.0, 1.5, 1.8, 2.0, 2.2, 2.5, 3.0],
-                                       [0.075, 0.1, 0.125, 0.15, 0.2, 0.25]):
+    for S, C, tau in itertools.product(
+        [0.2, 0.25, 0.3, 0.35, 0.4, 0.5], [1.0, 1.5, 1.8, 2.0, 2.2, 2.5, 3.0], [0.075, 0.1, 0.125, 0.15, 0.2, 0.25]
+    ):
         cfg = default_config(spreading_rate=S, push_coefficient=C, rejection_time_constant=tau)
         r = calibration.run_calibration(flight, cfg)
         if r.peak_error > 0.3 or r.shape_error > 0.3:
@@ -62,7 +64,13 @@ def figure(flight, report, middle, path: Path) -> None:
     ax = axes[1]
     mm = flight.positions[:, 1, 2] - np.median(flight.positions[:, 1, 2])
     ax.plot(report.times, 100 * mm, color="black", lw=1.2, label="measured (cf51)")
-    ax.plot(report.times, 100 * (middle.simulated_sink_middle), color="tab:red", lw=1.2, label="simulated (cf52 replayed, cf50 simulated)")
+    ax.plot(
+        report.times,
+        100 * (middle.simulated_sink_middle),
+        color="tab:red",
+        lw=1.2,
+        label="simulated (cf52 replayed, cf50 simulated)",
+    )
     for c in flight.crossings:
         ax.axvline(c, color="tab:blue", lw=0.6, ls=":")
     ax.set_ylabel("z - set-point (cm)")
@@ -92,7 +100,10 @@ def main() -> None:
     report = calibration.run_calibration(flight)
     middle = calibration.run_calibration(flight, middle_simulated=True)
     print("\n".join(report.lines()))
-    print(f"validation, middle drone: measured {middle.middle_measured_peak:.3f} m, " f"simulated {middle.middle_simulated_peak:.3f} m")
+    print(
+        f"validation, middle drone: measured {middle.middle_measured_peak:.3f} m, "
+        f"simulated {middle.middle_simulated_peak:.3f} m"
+    )
     figure(flight, report, middle, Path(args.output))
 
 

@@ -10,6 +10,7 @@ fitted on the drones with nothing above them of the other folds' flights; their 
 fold's drones with nothing above (tracking) and, simulated with the downwash on, on the fold's
 drones in another's wind (downwash), by folder (the compensated flights fly another controller).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,8 +40,10 @@ def main() -> int:
     except InputError as exc:
         sys.exit(str(exc))
     folders = sorted({folder for f in folds for folder in f["downwash"]})
-    pooled = {"tracking": pooled_errors(folds, "tracking"),
-              "downwash": {folder: pooled_errors(folds, "downwash", folder) for folder in folders}}
+    pooled = {
+        "tracking": pooled_errors(folds, "tracking"),
+        "downwash": {folder: pooled_errors(folds, "downwash", folder) for folder in folders},
+    }
     print("held-out flights, mean error after 0.5 s (mm), drones")
     for name, v in pooled["tracking"].items():
         print(f"  tracking (nothing above)  {name:<32} {1000 * v['error']:6.2f}  {v['drones']}")

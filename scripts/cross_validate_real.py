@@ -13,6 +13,7 @@ With --model-out it then fine-tunes the base model on every flight the same way 
 metrics, loss curve); --reuse takes the folds from an earlier run's JSON of the same settings
 instead of running them again (the run is deterministic).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,12 @@ def main() -> int:
     ap.add_argument("--folds", type=int, default=4)
     ap.add_argument("--epochs", type=int, default=20)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--sim-sequences", type=int, default=0,
-                    help="train jointly with this many simulated mixed-motion sequences (seed 5)")
+    ap.add_argument(
+        "--sim-sequences",
+        type=int,
+        default=0,
+        help="train jointly with this many simulated mixed-motion sequences (seed 5)",
+    )
     ap.add_argument("-o", "--output", default=None, help="write the folds and pooled results as JSON")
     ap.add_argument("--model-out", default=None, help="also write the model fine-tuned on every flight (.pt)")
     ap.add_argument("--reuse", default=None, help="folds of an earlier run with the same settings (JSON)")
@@ -59,16 +64,27 @@ def main() -> int:
             from windres.predict.generate import GeneratorConfig, generate_dataset
 
             sim = generate_dataset(GeneratorConfig(sequences=args.sim_sequences, seed=5, motion="mixed"), workers=1)
-        cfg = {"base": str(base.name), "folds": args.folds, "epochs": args.epochs, "seed": args.seed,
-               "sim_sequences": args.sim_sequences, "dataset_hash": real.hash}
-        folds = reused_folds(args.reuse, cfg) if args.reuse else cross_validate(model, meta, real, args.folds,
-                                                                                args.epochs, args.seed, sim=sim)
+        cfg = {
+            "base": str(base.name),
+            "folds": args.folds,
+            "epochs": args.epochs,
+            "seed": args.seed,
+            "sim_sequences": args.sim_sequences,
+            "dataset_hash": real.hash,
+        }
+        folds = (
+            reused_folds(args.reuse, cfg)
+            if args.reuse
+            else cross_validate(model, meta, real, args.folds, args.epochs, args.seed, sim=sim)
+        )
     except InputError as exc:
         sys.exit(str(exc))
     total = pooled(folds)
     print(format_table(total, f"pooled over {args.folds} folds (every window tested once), ADE/FDE in metres"))
-    print(f"  in-wind ADE below the better baseline: fine-tuned {100 * improvement(total, 'fine-tuned'):.1f} %, "
-          f"{BASE_LABEL} {100 * improvement(total, BASE_LABEL):.1f} %")
+    print(
+        f"  in-wind ADE below the better baseline: fine-tuned {100 * improvement(total, 'fine-tuned'):.1f} %, "
+        f"{BASE_LABEL} {100 * improvement(total, BASE_LABEL):.1f} %"
+    )
     if args.output:
         Path(args.output).write_text(json.dumps({"config": cfg, "folds": folds, "pooled": total}, indent=2) + "\n")
     if args.model_out:
@@ -94,27 +110,54 @@ def write_model(base_model, base_meta, real, sim, cfg: dict, folds: list, total:
     flights = sorted(set(flight_of_windows(real).tolist()))
     metadata = {
         "train_config": {**fine_tune_config(base_meta, cfg["epochs"], cfg["seed"]).to_dict(), **cfg},
-        "dataset": {"hash": real.hash, "source": "neural-swarm", "flights": flights, "windows": real.num_sequences,
-                    "simulated": None if sim is None else {"hash": sim.hash, "config": sim.config},
-                    "base_model": base_meta.get("dataset", {}), "config": base_meta.get("dataset", {}).get("config")},
-        "split": {"by": "flight", "validation_flight": history["validation_flight"],
-                  "cross_validation": [{k: f[k] for k in ("fold", "test_flights", "validation_flight", "best_epoch")}
-                                       for f in folds]},
+        "dataset": {
+            "hash": real.hash,
+            "source": "neural-swarm",
+            "flights": flights,
+            "windows": real.num_sequences,
+            "simulated": None if sim is None else {"hash": sim.hash, "config": sim.config},
+            "base_model": base_meta.get("dataset", {}),
+            "config": base_meta.get("dataset", {}).get("config"),
+        },
+        "split": {
+            "by": "flight",
+            "validation_flight": history["validation_flight"],
+            "cross_validation": [
+                {k: f[k] for k in ("fold", "test_flights", "validation_flight", "best_epoch")} for f in folds
+            ],
+        },
         "train_drones": base_meta.get("train_drones", 10),
         "averaging_rounds": base_meta.get("averaging_rounds", 3),
         "history": history,
         "training_seconds": history["seconds"],
         "base": cfg["base"],
-        "metrics": {"real_flights_cross_validation": {
-            "folds": [{k: f[k] for k in ("fold", "test_flights", "results", "in_wind_ade_reduction",
-                                         "base_in_wind_ade_reduction")} for f in folds],
-            "pooled": total, "in_wind_ade_reduction": improvement(total, "fine-tuned")},
-            "sim_held_out": base_meta.get("metrics", {}).get("sim_held_out")},
+        "metrics": {
+            "real_flights_cross_validation": {
+                "folds": [
+                    {
+                        k: f[k]
+                        for k in (
+                            "fold",
+                            "test_flights",
+                            "results",
+                            "in_wind_ade_reduction",
+                            "base_in_wind_ade_reduction",
+                        )
+                    }
+                    for f in folds
+                ],
+                "pooled": total,
+                "in_wind_ade_reduction": improvement(total, "fine-tuned"),
+            },
+            "sim_held_out": base_meta.get("metrics", {}).get("sim_held_out"),
+        },
     }
     export_model(model, out, metadata)
     save_loss_curve(history, out.with_name(out.stem + "-loss.png"), "fine-tuning on real flights (+ simulated)")
-    print(f"wrote {out}, {out.with_suffix('.pt2').name}, {out.with_suffix('.json').name}; best epoch "
-          f"{history['best_epoch']} on {history['validation_flight']}")
+    print(
+        f"wrote {out}, {out.with_suffix('.pt2').name}, {out.with_suffix('.json').name}; best epoch "
+        f"{history['best_epoch']} on {history['validation_flight']}"
+    )
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ converts models trained before it did.
 
     PYTHONPATH=python .venv/bin/python scripts/export_pt2.py python/windres/predict/models/*.pt [--force]
 """
+
 from __future__ import annotations
 
 import argparse

@@ -12,6 +12,7 @@ LSTM was cross-validated on the same folds, its figures from its metadata. With 
 model is fitted on every flight and exported (TorchScript, torch.export archive, metadata JSON with
 the data, the split, the cross-validation and the simulated held-out set's figures).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -87,23 +88,42 @@ def write_model(real, cfg: dict, folds: list, total: dict, out: Path, sim_sequen
     r_sim = evaluate(model, model.config(), sim, RESPONSE_LABEL)
     metadata = {
         "train_config": {"fit": "ridge regression", **cfg},
-        "dataset": {"hash": real.hash, "source": "neural-swarm",
-                    "flights": sorted(set(flight_of_windows(real).tolist())),
-                    "windows": real.num_sequences, "config": {k: v for k, v in real.config.items() if k != "root"}},
-        "split": {"by": "flight", "fitted_on": "every flight",
-                  "cross_validation": [{k: f[k] for k in ("fold", "test_flights")} for f in folds]},
+        "dataset": {
+            "hash": real.hash,
+            "source": "neural-swarm",
+            "flights": sorted(set(flight_of_windows(real).tolist())),
+            "windows": real.num_sequences,
+            "config": {k: v for k, v in real.config.items() if k != "root"},
+        },
+        "split": {
+            "by": "flight",
+            "fitted_on": "every flight",
+            "cross_validation": [{k: f[k] for k in ("fold", "test_flights")} for f in folds],
+        },
         "train_drones": 10,
         "averaging_rounds": 3,
-        "metrics": {"real_flights_cross_validation": {
-            "folds": [{k: f[k] for k in ("fold", "test_flights", "results", "in_wind_ade_reduction")} for f in folds],
-            "pooled": total, "in_wind_ade_reduction": improvement(total, RESPONSE_LABEL)},
-            "sim_held_out": {"results": r_sim, "in_wind_ade_reduction": improvement(r_sim, RESPONSE_LABEL),
-                             "dataset_hash": sim.hash, "sequences": sim_sequences}},
+        "metrics": {
+            "real_flights_cross_validation": {
+                "folds": [
+                    {k: f[k] for k in ("fold", "test_flights", "results", "in_wind_ade_reduction")} for f in folds
+                ],
+                "pooled": total,
+                "in_wind_ade_reduction": improvement(total, RESPONSE_LABEL),
+            },
+            "sim_held_out": {
+                "results": r_sim,
+                "in_wind_ade_reduction": improvement(r_sim, RESPONSE_LABEL),
+                "dataset_hash": sim.hash,
+                "sequences": sim_sequences,
+            },
+        },
     }
     export_model(model, out, metadata)
-    print(f"wrote {out}, {out.with_suffix('.pt2').name}, {out.with_suffix('.json').name}; simulated held-out set: "
-          f"in-wind ADE {1000 * r_sim[RESPONSE_LABEL]['in_wind']['ade']:.1f} mm, nominal "
-          f"{1000 * r_sim['nominal line']['in_wind']['ade']:.1f} mm")
+    print(
+        f"wrote {out}, {out.with_suffix('.pt2').name}, {out.with_suffix('.json').name}; simulated held-out set: "
+        f"in-wind ADE {1000 * r_sim[RESPONSE_LABEL]['in_wind']['ade']:.1f} mm, nominal "
+        f"{1000 * r_sim['nominal line']['in_wind']['ade']:.1f} mm"
+    )
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
 """Regenerate the README/docs figures of the planner: the demo plan, tile-only vs refined."""
+
 from __future__ import annotations
 
 from pathlib import Path

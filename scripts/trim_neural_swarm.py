@@ -11,6 +11,7 @@ microseconds (whole numbers in the originals), positions in metres with 3 decima
 are whole millimetres), so the kept columns are bit-identical after reading. Output is gzip'd CSV
 with a fixed timestamp, so the same input gives the same bytes.
 """
+
 from __future__ import annotations
 
 import argparse

@@ -3,6 +3,7 @@
 Plan a transition between two formations so that no drone collides and the makespan is short,
 while accounting for the downwash each drone blows onto the drones near it (docs/architecture.md).
 """
+
 from windres.errors import InputError
 from windres.planner import plan
 from windres.problem import Arena, Problem

@@ -1,5 +1,6 @@
 """Which goal each drone flies to: the bottleneck assignment of straight-line flight times (default),
 the Hungarian assignment of squared distances (CAPT's), or the identity (fixed roles)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -42,13 +43,18 @@ def flight_times(starts: np.ndarray, goals: np.ndarray, rows: np.ndarray, cols: 
     return np.asarray(_core.straight_line_durations(starts[rows], goals[cols], limits), dtype=float)
 
 
-def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
-                          exact_edge_budget: int = EXACT_EDGE_BUDGET,
-                          certify_budget: int = CERTIFY_PAIR_BUDGET) -> np.ndarray:
+def bottleneck_assignment(
+    starts: np.ndarray,
+    goals: np.ndarray,
+    limits,
+    exact_edge_budget: int = EXACT_EDGE_BUDGET,
+    certify_budget: int = CERTIFY_PAIR_BUDGET,
+) -> np.ndarray:
     """Least makespan of straight flights (the slowest flight), ties broken by the least sum of
-    squared flight times (up to `exact_edge_budget` edges within it). Edges are sparse: each drone's nearest goals and each goal's nearest
-    drones, completed among the unmatched until a perfect matching exists. The least threshold T
-    over them (core's bottleneck_matching) is then proved for the dense problem: its Hall witness
+    squared flight times (up to `exact_edge_budget` edges within it). Edges are sparse: each
+    drone's nearest goals and each goal's nearest drones, completed among the unmatched until a
+    perfect matching exists. The least threshold T over them (core's bottleneck_matching) is then
+    proved for the dense problem: its Hall witness
     (drones, or goals, that reach too few of the other side with faster edges) is tested against
     every flight faster than T (a radius query: a flight of time T spans at most T times the top
     speed); a faster flight it lacks is added and T found again, until none is left or the pairs to
@@ -61,8 +67,9 @@ def bottleneck_assignment(starts: np.ndarray, goals: np.ndarray, limits,
     start_tree, goal_tree = cKDTree(starts), cKDTree(goals)
     top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
     edges, matching = _complete_candidates(starts, goals, start_tree, goal_tree, limits)
-    matching = _proved_bottleneck(starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed,
-                                  certify_budget)
+    matching = _proved_bottleneck(
+        starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed, certify_budget
+    )
     bound = matching.threshold
     radius = bound * top_speed + 1e-9
     if int(goal_tree.count_neighbors(start_tree, radius)) > exact_edge_budget:
@@ -107,8 +114,9 @@ def _complete_candidates(starts, goals, start_tree, goal_tree, limits):
         c2, r2 = _nearest_edges(goals[free_cols], starts[free_rows], cKDTree(starts[free_rows]), NEAREST_GOALS)
         new_rows = free_rows[np.concatenate([r1, r2])]
         new_cols = free_cols[np.concatenate([c1, c2])]
-        rows, cols, times = _merged(edges=(rows, cols, times), new=(new_rows, new_cols), starts=starts, goals=goals,
-                                    limits=limits)
+        rows, cols, times = _merged(
+            edges=(rows, cols, times), new=(new_rows, new_cols), starts=starts, goals=goals, limits=limits
+        )
 
 
 def _unique_codes(codes):
@@ -155,8 +163,12 @@ def _proved_bottleneck(starts, goals, start_tree, goal_tree, edges, matching, li
         if tested > budget:
             return matching
         reached = np.asarray(matching.reached, dtype=np.int64)
-        found = [_faster_outside(part, here, tree, radius, reached, matching.witness_is_columns, starts, goals, limits,
-                                 bound) for part in _chunks(witness, counts, PAIRS_PER_QUERY)]
+        found = [
+            _faster_outside(
+                part, here, tree, radius, reached, matching.witness_is_columns, starts, goals, limits, bound
+            )
+            for part in _chunks(witness, counts, PAIRS_PER_QUERY)
+        ]
         drone = np.concatenate([f[0] for f in found])
         goal = np.concatenate([f[1] for f in found])
         if len(drone) == 0:

@@ -1,5 +1,6 @@
 """A 5 x 7 dot-matrix font (A-Z, 0-9, a few symbols), drawn for windres, that turns a line of text
 into a boolean mask for show formations: one font pixel is one cell of the mask."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,8 +83,10 @@ def text_mask(text: str) -> np.ndarray:
     unknown = sorted({c for c, u in zip(text, upper) if u not in _GLYPHS})
     if unknown:
         symbols = "".join(c for c in SUPPORTED if not c.isalnum() and c != " ")
-        raise InputError(f"the text has characters the built-in font lacks: {''.join(unknown)!r} "
-                         f"(it has A-Z, 0-9, space and {symbols})")
+        raise InputError(
+            f"the text has characters the built-in font lacks: {''.join(unknown)!r} "
+            f"(it has A-Z, 0-9, space and {symbols})"
+        )
     gap = np.zeros((GLYPH_HEIGHT, LETTER_GAP), dtype=bool)
     pieces = []
     for i, char in enumerate(upper):

@@ -2,6 +2,7 @@
 of the C++ core (an order of flights, each clear of the other drones where they hover, with
 detours and parking spots where needed), scheduled like straight lines, then joined back into one
 flight per drone."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -51,20 +52,28 @@ def clearance_of(profile, grid, exact_interval: float):
     return _core.StaticClearance(profile, grid.dt / per_step, grid.dt)
 
 
-def plan_detoured(problem, goals: np.ndarray, grid, modes, options, exact_interval: float, threads: int) -> DetouredFlights:
+def plan_detoured(
+    problem, goals: np.ndarray, grid, modes, options, exact_interval: float, threads: int
+) -> DetouredFlights:
     """Legs for every drone, scheduled with the same delays and Algorithm 1 as straight lines."""
     if exact_interval <= 0:
         raise InputError("detours need the exact refinement (exact_interval > 0)")
     low, high = room_of(problem)
-    sequence = _core.sequential_legs(clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes,
-                                     low, high)
+    sequence = _core.sequential_legs(
+        clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes, low, high
+    )
     legs = [_LegView(leg.drone, [np.asarray(w, float) for w in leg.waypoints]) for leg in sequence.legs]
     # Drones already on their goals fly no leg, but they hover in everyone's way: they stay in the
     # legs' formation so that every rescheduling sees them.
     moving = {leg.drone for leg in legs}
     legs += [_LegView(i, [goals[i], goals[i]]) for i in range(problem.n) if i not in moving]
-    formation = _core.Formation(problem.profile, np.array([leg.waypoints[0] for leg in legs]),
-                                np.array([leg.waypoints[-1] for leg in legs]), grid, threads)
+    formation = _core.Formation(
+        problem.profile,
+        np.array([leg.waypoints[0] for leg in legs]),
+        np.array([leg.waypoints[-1] for leg in legs]),
+        grid,
+        threads,
+    )
     sample_dt = formation.check_interval(exact_interval)
     for k, leg in enumerate(legs):
         if len(leg.waypoints) > 2:
@@ -120,7 +129,11 @@ class _Shortening:
         finish = steps * self.formation.grid.dt + np.asarray(self.formation.durations)
         last = int(np.argmax(finish))
         delays = self.formation.delays(self.modes, self.options.exact_interval).to_numpy()
-        holding = [j for j in range(len(steps)) if j != last and delays[j, last] > 0 and steps[j] + delays[j, last] == steps[last]]
+        holding = [
+            j
+            for j in range(len(steps))
+            if j != last and delays[j, last] > 0 and steps[j] + delays[j, last] == steps[last]
+        ]
         return [last] + holding
 
     def _alternatives(self, k: int) -> list:

@@ -2,6 +2,7 @@
 drone's wind buffer, the deviation predictor says how the wind will push it, and the drone's safety
 and wind tiles are reserved along that deviated trajectory instead of its straight line; the
 schedule is searched again, and this repeats until no new drone enters a wind buffer."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -35,7 +36,9 @@ def predicted_positions(plan: TimedPlan, predictor, seed: int = 0) -> tuple[np.n
     return times, np.asarray(out[: len(times)])
 
 
-def deviated_flight(plan: TimedPlan, i: int, times: np.ndarray, predicted: np.ndarray, sample_dt: float = SAMPLE_DT) -> np.ndarray:
+def deviated_flight(
+    plan: TimedPlan, i: int, times: np.ndarray, predicted: np.ndarray, sample_dt: float = SAMPLE_DT
+) -> np.ndarray:
     """Drone i's flight (from its start time to arrival) with the predicted deviation from its
     nominal path added, resampled every sample_dt and brought back to the goal by arrival."""
     t_i, T_i = float(plan.start_times[i]), float(sum(p.duration for p in plan.pieces[i]))

@@ -2,6 +2,7 @@
 docs/formations.md), built-in scenarios (demo, experiments) and random formations for tests and
 benchmarks, all with a minimum spacing so no two hovering safety buffers overlap. Each show shape
 is checked on its finished points and refused with an InputError when it cannot keep the spacing."""
+
 from __future__ import annotations
 
 import math
@@ -88,8 +89,9 @@ def ring_radius(n: int, spacing: float) -> float:
     return 0.0 if n == 1 else spacing / (2.0 * math.sin(math.pi / n)) * _GROWTH
 
 
-def ring(n: int | None, radius: float | None = None, centre=(0.0, 0.0, 1.5),
-         spacing: float | None = None) -> np.ndarray:
+def ring(
+    n: int | None, radius: float | None = None, centre=(0.0, 0.0, 1.5), spacing: float | None = None
+) -> np.ndarray:
     """n drones evenly round a horizontal circle; its radius given, or derived from `spacing`
     (the chord between neighbours). With both, the spacing is checked; n None: as many as fit."""
     if n is None:
@@ -105,8 +107,10 @@ def ring(n: int | None, radius: float | None = None, centre=(0.0, 0.0, 1.5),
     else:
         radius = _positive(radius, "the radius")
     if spacing is not None and n > ring_capacity(radius, spacing):
-        raise InputError(f"a ring of radius {radius:g} m holds at most {ring_capacity(radius, spacing)} drones "
-                         f"{spacing:g} m apart, not {n}: give a larger radius or fewer drones")
+        raise InputError(
+            f"a ring of radius {radius:g} m holds at most {ring_capacity(radius, spacing)} drones "
+            f"{spacing:g} m apart, not {n}: give a larger radius or fewer drones"
+        )
     ang = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     points = np.c_[centre[0] + radius * np.cos(ang), centre[1] + radius * np.sin(ang), np.full(n, centre[2])]
     return points if spacing is None else verify_spacing(points, spacing, f"a ring of radius {radius:g} m")
@@ -150,13 +154,16 @@ def _fibonacci_unit_sphere(n: int) -> np.ndarray:
 def _sphere_capacity(radius: float, spacing: float) -> int:
     """The most lattice points a sphere of `radius` holds `spacing` apart: a bracket round the
     estimate from the lattice's density, then bisection (keeping fits(lo) and not fits(hi))."""
+
     def fits(k: int) -> bool:
         return k == 1 or radius * closest_distance(_fibonacci_unit_sphere(k)) >= spacing
 
     ratio = radius / spacing
-    if 10.0 * ratio ** 2 > 2 * MAX_DRONES:  # the lattice holds about 11 (r/s)^2 drones
-        raise InputError(f"a sphere of radius {radius:g} m with drones {spacing:g} m apart would hold more than "
-                         f"{MAX_DRONES:,} drones")
+    if 10.0 * ratio**2 > 2 * MAX_DRONES:  # the lattice holds about 11 (r/s)^2 drones
+        raise InputError(
+            f"a sphere of radius {radius:g} m with drones {spacing:g} m apart would hold more than "
+            f"{MAX_DRONES:,} drones"
+        )
     guess = max(2, int((3.3 * ratio) ** 2))
     lo, hi = max(1, int(0.95 * guess)), int(1.05 * guess) + 2
     while not fits(lo):
@@ -169,8 +176,9 @@ def _sphere_capacity(radius: float, spacing: float) -> int:
     return lo
 
 
-def sphere(n: int | None = None, spacing: float = 1.0, radius: float | None = None,
-           centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+def sphere(
+    n: int | None = None, spacing: float = 1.0, radius: float | None = None, centre=(0.0, 0.0, 0.0)
+) -> np.ndarray:
     """n drones on a sphere (a Fibonacci lattice), every pair at least `spacing` apart. Without a
     radius, the least radius that keeps the spacing; without n, as many drones as the radius holds."""
     spacing = _positive(spacing, "the spacing")
@@ -187,8 +195,10 @@ def sphere(n: int | None = None, spacing: float = 1.0, radius: float | None = No
     if radius is None:
         radius = least_radius
     elif radius < least_radius / _GROWTH:
-        raise InputError(f"a sphere of radius {radius:g} m cannot hold {n} drones {spacing:g} m apart "
-                         f"(it needs {least_radius:.3f} m): give a larger radius or fewer drones")
+        raise InputError(
+            f"a sphere of radius {radius:g} m cannot hold {n} drones {spacing:g} m apart "
+            f"(it needs {least_radius:.3f} m): give a larger radius or fewer drones"
+        )
     return verify_spacing(centre + radius * unit, spacing, f"a sphere of radius {radius:g} m")
 
 
@@ -203,13 +213,15 @@ def _mask_points(mask: np.ndarray, spacing: float, n: int | None, pixel: float |
         pixel = spacing / pitch
     else:
         pitch = spacing / pixel
-        about = int(mask.sum() / pitch ** 2)
+        about = int(mask.sum() / pitch**2)
         if about > 4 * MAX_DRONES:
             raise InputError(f"{what} would hold about {about:,} drones {spacing:g} m apart, more than {MAX_DRONES:,}")
         fits = mask_sampling.count_inside(mask, pitch)
         if n is not None and fits < n:
-            raise InputError(f"{what} holds at most {fits} drones {spacing:g} m apart, not {n}: "
-                             "make it larger or the spacing smaller")
+            raise InputError(
+                f"{what} holds at most {fits} drones {spacing:g} m apart, not {n}: "
+                "make it larger or the spacing smaller"
+            )
         if n is not None:
             pitch = mask_sampling.widest_pitch(mask, n, pitch)
     points = mask_sampling.grid_inside(mask, pitch)
@@ -230,8 +242,9 @@ def _vertical_plane(points: np.ndarray, mask_shape, pixel: float, centre: np.nda
     return np.c_[x, np.full(len(points), centre[1]), z]
 
 
-def text(string: str, spacing: float = 1.0, n: int | None = None, height: float | None = None,
-         centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+def text(
+    string: str, spacing: float = 1.0, n: int | None = None, height: float | None = None, centre=(0.0, 0.0, 0.0)
+) -> np.ndarray:
     """A line of text in the built-in 5 x 7 font, standing in the vertical x-z plane through `centre`
     (read from -y, left to right along +x), letters `height` metres high. Without n, a drone on every
     grid point `spacing` apart (no height either: one drone per font pixel); with n and no height,
@@ -279,11 +292,12 @@ def image_mask(path) -> np.ndarray:
     rows, cols = np.nonzero(inside)
     if not len(rows):
         raise InputError(f"{path}: no dark or opaque pixels, so no silhouette to draw")
-    return inside[rows.min():rows.max() + 1, cols.min():cols.max() + 1]
+    return inside[rows.min() : rows.max() + 1, cols.min() : cols.max() + 1]
 
 
-def image(path, spacing: float = 1.0, n: int | None = None, size: float | None = None,
-          centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+def image(
+    path, spacing: float = 1.0, n: int | None = None, size: float | None = None, centre=(0.0, 0.0, 0.0)
+) -> np.ndarray:
     """The silhouette of a picture (image_mask) in the vertical x-z plane through `centre`, its longer
     side `size` metres, drones `spacing` apart on a grid: every grid point without n, n of them
     evenly with n; with n and no size, the smallest silhouette that holds n drones."""
@@ -316,7 +330,9 @@ def demo_scenario() -> tuple[np.ndarray, np.ndarray, tuple]:
     return starts, goals, arena
 
 
-def random_formation(n: int, rng: np.random.Generator, low, high, min_gap: float = 0.35, max_tries: int = 200000) -> np.ndarray:
+def random_formation(
+    n: int, rng: np.random.Generator, low, high, min_gap: float = 0.35, max_tries: int = 200000
+) -> np.ndarray:
     """n points uniformly in the box [low, high] at least min_gap apart (dart throwing on a cell hash)."""
     low = np.asarray(low, float)
     high = np.asarray(high, float)

@@ -10,6 +10,7 @@ rounded down to 5 cm, within [0.1 m, 1 m]; step = the time to cross one cell at 
 speed, rounded down to 0.05 s, within [0.1 s, 1 s]. Formations 0.5 m apart or closer keep 0.1 m /
 0.1 s.
 """
+
 from __future__ import annotations
 
 import math
@@ -51,5 +52,6 @@ def resolve(starts: np.ndarray, goals: np.ndarray, limits, cell: float | None, d
     chosen_cell = auto_cell if cell is None else cell
     top_speed = max(limits.v_horizontal, limits.v_vertical)
     auto_dt = _round_down(float(chosen_cell) / top_speed, 0.05, STEP_RANGE)
-    return Resolution(cell=chosen_cell, dt=auto_dt if dt is None else dt, spacing=spacing,
-                      adapted=cell is None or dt is None)
+    return Resolution(
+        cell=chosen_cell, dt=auto_dt if dt is None else dt, spacing=spacing, adapted=cell is None or dt is None
+    )

@@ -1,5 +1,6 @@
 """Evenly spaced points inside a 2D boolean mask (a text, an image silhouette): a square grid of a
 given pitch, so every two points are at least one pitch apart, widened until it holds n points."""
+
 from __future__ import annotations
 
 import numpy as np

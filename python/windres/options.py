@@ -63,8 +63,9 @@ def check_sample_dt(sample_dt) -> None:
         raise InputError(f"sample_dt must be a positive number of seconds, got {sample_dt!r}")
 
 
-def check_plan_options(*, method, mode, assign, cell, dt, seed, k_max, restarts, swap_k_max, exact_interval,
-                       predict) -> None:
+def check_plan_options(
+    *, method, mode, assign, cell, dt, seed, k_max, restarts, swap_k_max, exact_interval, predict
+) -> None:
     """Every option of windres.plan, before any work is done."""
     check_choice("method", method, METHODS)
     check_choice("mode", mode, MODES)

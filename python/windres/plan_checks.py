@@ -4,6 +4,7 @@ Crazyflie trajectory memory (docs/plan-format.md, "What a valid plan satisfies")
 
 Every piece of every drone is evaluated at once (numpy, pieces stacked): analytically at its two ends
 for the joint checks, and on a grid of samples at most MAX_SAMPLE_STEP apart for the rest."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -25,8 +26,16 @@ MIN_SAMPLES = 9
 MAX_SAMPLES = 4097
 CHUNK_SAMPLES = 1 << 21  # samples evaluated at once (bounds the memory used for 16,000-drone plans)
 
-CATEGORY = {"ids": "consistency", "pieces": "consistency", "endpoints": "consistency", "finite": "consistency",
-            "arena": "consistency", "continuity": "continuity", "limits": "limits", "memory": "memory"}
+CATEGORY = {
+    "ids": "consistency",
+    "pieces": "consistency",
+    "endpoints": "consistency",
+    "finite": "consistency",
+    "arena": "consistency",
+    "continuity": "continuity",
+    "limits": "limits",
+    "memory": "memory",
+}
 
 
 @dataclass(frozen=True)
@@ -77,8 +86,9 @@ def _stack(plan) -> _Pieces:
             t += p.duration
     if not coeffs:
         return _Pieces(np.zeros((0, 3, 8)), np.zeros(0), np.zeros(0, int), np.zeros(0, int), np.zeros(0))
-    return _Pieces(np.stack(coeffs), np.array(duration, float), np.array(drone), np.array(index),
-                   np.array(begin, float))
+    return _Pieces(
+        np.stack(coeffs), np.array(duration, float), np.array(drone), np.array(index), np.array(begin, float)
+    )
 
 
 def _derivative(c: np.ndarray) -> np.ndarray:
@@ -94,7 +104,7 @@ def _horner(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
     out = np.broadcast_to(c[:, :, -1:], (c.shape[0], 3, tau.shape[1])).copy()
     for k in range(c.shape[-1] - 2, -1, -1):
         out *= tau[:, None, :]
-        out += c[:, :, k:k + 1]
+        out += c[:, :, k : k + 1]
     return out.transpose(0, 2, 1)
 
 
@@ -124,8 +134,17 @@ def missing_pieces(plan) -> list[Finding]:
             continue
         gap = float(np.linalg.norm(np.asarray(plan.goals[i]) - np.asarray(plan.starts[i])))
         if gap > POSITION_TOLERANCE:
-            out.append(Finding("pieces", i, None, None, gap, POSITION_TOLERANCE,
-                               f"drone {i}: its goal is {gap:.3f} m from its start but it has no pieces to fly there"))
+            out.append(
+                Finding(
+                    "pieces",
+                    i,
+                    None,
+                    None,
+                    gap,
+                    POSITION_TOLERANCE,
+                    f"drone {i}: its goal is {gap:.3f} m from its start but it has no pieces to fly there",
+                )
+            )
     return out
 
 
@@ -154,13 +173,31 @@ def endpoint_findings(plan, pieces: _Pieces | None = None) -> list[Finding]:
             t = pieces.begin[j] + (pieces.duration[j] if col else 0.0)
             verb = "begins" if col == 0 else "ends"
             if not np.all(np.isfinite(pos[j, col])):
-                out.append(Finding("finite", i, k, float(t), float("nan"), 0.0,
-                                   f"drone {i} piece {k}: {verb} at ({_fmt(pos[j, col])}), a position that is not "
-                                   f"finite at t = {t:.2f} s (coefficients too large?)"))
+                out.append(
+                    Finding(
+                        "finite",
+                        i,
+                        k,
+                        float(t),
+                        float("nan"),
+                        0.0,
+                        f"drone {i} piece {k}: {verb} at ({_fmt(pos[j, col])}), a position that is not "
+                        f"finite at t = {t:.2f} s (coefficients too large?)",
+                    )
+                )
                 continue
-            out.append(Finding("endpoints", i, k, float(t), g, POSITION_TOLERANCE,
-                               f"drone {i} piece {k}: {verb} at ({_fmt(pos[j, col])}), {g:.4g} m from the drone's "
-                               f"{name} ({_fmt(target[i])}) at t = {t:.2f} s (allowed {POSITION_TOLERANCE * 1000:g} mm)"))
+            out.append(
+                Finding(
+                    "endpoints",
+                    i,
+                    k,
+                    float(t),
+                    g,
+                    POSITION_TOLERANCE,
+                    f"drone {i} piece {k}: {verb} at ({_fmt(pos[j, col])}), {g:.4g} m from the drone's "
+                    f"{name} ({_fmt(target[i])}) at t = {t:.2f} s (allowed {POSITION_TOLERANCE * 1000:g} mm)",
+                )
+            )
     return out
 
 
@@ -188,12 +225,23 @@ def continuity_findings(plan, pieces: _Pieces) -> list[Finding]:
         jump_p = np.linalg.norm(pos[:, 0] - pos_before, axis=1)
         jump_v = np.linalg.norm(vel[:, 0] - vel_before, axis=1)
         end_v = np.where(last, np.linalg.norm(vel[:, 1], axis=1), 0.0)  # a last piece hands over to hover
-    return (_jumps(pieces, np.flatnonzero(jump_p > POSITION_TOLERANCE), jump_p, "position", "m", POSITION_TOLERANCE,
-                   "start")
-            + _jumps(pieces, np.flatnonzero(~(jump_v <= VELOCITY_TOLERANCE)), jump_v, "velocity", "m/s",
-                     VELOCITY_TOLERANCE, "start")
-            + _jumps(pieces, np.flatnonzero(~(end_v <= VELOCITY_TOLERANCE)), end_v, "velocity", "m/s",
-                     VELOCITY_TOLERANCE, "end"))
+    return (
+        _jumps(
+            pieces, np.flatnonzero(jump_p > POSITION_TOLERANCE), jump_p, "position", "m", POSITION_TOLERANCE, "start"
+        )
+        + _jumps(
+            pieces,
+            np.flatnonzero(~(jump_v <= VELOCITY_TOLERANCE)),
+            jump_v,
+            "velocity",
+            "m/s",
+            VELOCITY_TOLERANCE,
+            "start",
+        )
+        + _jumps(
+            pieces, np.flatnonzero(~(end_v <= VELOCITY_TOLERANCE)), end_v, "velocity", "m/s", VELOCITY_TOLERANCE, "end"
+        )
+    )
 
 
 def _jumps(pieces: _Pieces, where, size, what: str, unit: str, allowed: float, at: str) -> list[Finding]:
@@ -207,9 +255,18 @@ def _jumps(pieces: _Pieces, where, size, what: str, unit: str, allowed: float, a
             t, joint = pieces.begin[j], f"from hover at the start of piece {k}"
         else:
             t, joint = pieces.begin[j], f"between pieces {int(pieces.index[j - 1])} and {k}"
-        out.append(Finding("continuity", i, k, float(t), float(size[j]), allowed,
-                           f"drone {i}: {what} jumps by {size[j]:.4g} {unit} {joint} at t = {t:.2f} s "
-                           f"(allowed {allowed:g} {unit})"))
+        out.append(
+            Finding(
+                "continuity",
+                i,
+                k,
+                float(t),
+                float(size[j]),
+                allowed,
+                f"drone {i}: {what} jumps by {size[j]:.4g} {unit} {joint} at t = {t:.2f} s "
+                f"(allowed {allowed:g} {unit})",
+            )
+        )
     return out
 
 
@@ -241,7 +298,7 @@ def _sample(pieces: _Pieces, arena) -> _Worst:
         rows = np.flatnonzero(counts == count)
         rows_per_batch = max(1, CHUNK_SAMPLES // int(count))
         for lo in range(0, len(rows), rows_per_batch):
-            _sample_batch(pieces, rows[lo:lo + rows_per_batch], int(count), arena, worst)
+            _sample_batch(pieces, rows[lo : lo + rows_per_batch], int(count), arena, worst)
     return worst
 
 
@@ -289,9 +346,18 @@ def sampled_findings(plan, pieces: _Pieces, limits=None, arena=None) -> list[Fin
     out = []
     for j in _per_drone_worst(pieces, worst.tau["nonfinite"], worst.value["nonfinite"] > 0):
         i, k, t = int(pieces.drone[j]), int(pieces.index[j]), pieces.begin[j] + worst.tau["nonfinite"][j]
-        out.append(Finding("finite", i, k, float(t), float("nan"), 0.0,
-                           f"drone {i} piece {k}: position, velocity or acceleration is not finite at t = {t:.2f} s "
-                           f"(coefficients too large?)"))
+        out.append(
+            Finding(
+                "finite",
+                i,
+                k,
+                float(t),
+                float("nan"),
+                0.0,
+                f"drone {i} piece {k}: position, velocity or acceleration is not finite at t = {t:.2f} s "
+                f"(coefficients too large?)",
+            )
+        )
     nonfinite_drones = {f.drone for f in out}
     if arena is not None:
         out += _arena_findings(pieces, worst, arena, nonfinite_drones)
@@ -308,14 +374,27 @@ def _arena_findings(pieces: _Pieces, worst: _Worst, arena, skip) -> list[Finding
         if i in skip:
             continue
         t, d = pieces.begin[j] + worst.tau["outside"][j], worst.value["outside"][j]
-        out.append(Finding("arena", i, k, float(t), float(d), ARENA_TOLERANCE,
-                           f"drone {i} piece {k}: at ({_fmt(worst.point[j])}) at t = {t:.2f} s, {d:.3f} m outside the "
-                           f"arena [{_fmt(low)}] - [{_fmt(high)}]"))
+        out.append(
+            Finding(
+                "arena",
+                i,
+                k,
+                float(t),
+                float(d),
+                ARENA_TOLERANCE,
+                f"drone {i} piece {k}: at ({_fmt(worst.point[j])}) at t = {t:.2f} s, {d:.3f} m outside the "
+                f"arena [{_fmt(low)}] - [{_fmt(high)}]",
+            )
+        )
     return out
 
 
-LIMIT_NAMES = {"v_horizontal": ("horizontal speed", "m/s"), "v_vertical": ("vertical speed", "m/s"),
-               "a_horizontal": ("horizontal acceleration", "m/s^2"), "a_vertical": ("vertical acceleration", "m/s^2")}
+LIMIT_NAMES = {
+    "v_horizontal": ("horizontal speed", "m/s"),
+    "v_vertical": ("vertical speed", "m/s"),
+    "a_horizontal": ("horizontal acceleration", "m/s^2"),
+    "a_vertical": ("vertical acceleration", "m/s^2"),
+}
 
 
 def _limit_findings(pieces: _Pieces, worst: _Worst, limits, skip) -> list[Finding]:
@@ -330,9 +409,18 @@ def _limit_findings(pieces: _Pieces, worst: _Worst, limits, skip) -> list[Findin
             t = pieces.begin[j] + worst.tau[q][j]
             with np.errstate(over="ignore"):
                 over = (value[j] / limit - 1) * 100
-            out.append(Finding("limits", i, k, float(t), float(value[j]), limit,
-                               f"drone {i} piece {k}: {what} {value[j]:.3f} {unit} at t = {t:.2f} s exceeds the "
-                               f"profile's {limit:g} {unit} by {over:.0f} % (tolerance {LIMIT_TOLERANCE * 100:g} %)"))
+            out.append(
+                Finding(
+                    "limits",
+                    i,
+                    k,
+                    float(t),
+                    float(value[j]),
+                    limit,
+                    f"drone {i} piece {k}: {what} {value[j]:.3f} {unit} at t = {t:.2f} s exceeds the "
+                    f"profile's {limit:g} {unit} by {over:.0f} % (tolerance {LIMIT_TOLERANCE * 100:g} %)",
+                )
+            )
     return out
 
 
@@ -344,10 +432,19 @@ def memory_findings(plan, memory_bytes: int, piece_bytes: int, embed_hold: bool 
     for i in range(plan.n):
         count = len(plan.pieces[i]) + (1 if embed_hold and plan.start_times[i] > 0 else 0)
         if count > max_pieces:
-            out.append(Finding("memory", i, None, None, float(count), float(max_pieces),
-                               f"drone {i}: {count} pieces ({count * piece_bytes} bytes) do not fit the Crazyflie "
-                               f"trajectory memory ({memory_bytes} bytes = {max_pieces} pieces); export and fly "
-                               f"need --refit"))
+            out.append(
+                Finding(
+                    "memory",
+                    i,
+                    None,
+                    None,
+                    float(count),
+                    float(max_pieces),
+                    f"drone {i}: {count} pieces ({count * piece_bytes} bytes) do not fit the Crazyflie "
+                    f"trajectory memory ({memory_bytes} bytes = {max_pieces} pieces); export and fly "
+                    f"need --refit",
+                )
+            )
     return out
 
 

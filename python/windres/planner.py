@@ -1,4 +1,5 @@
 """windres.plan: assignment, straight-line motions, pairwise delays and schedule search (Algorithm 1)."""
+
 from __future__ import annotations
 
 import time
@@ -76,8 +77,19 @@ def plan(
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
     """
-    check_plan_options(method=method, mode=mode, assign=assign, cell=cell, dt=dt, seed=seed, k_max=k_max,
-                       restarts=restarts, swap_k_max=swap_k_max, exact_interval=exact_interval, predict=predict)
+    check_plan_options(
+        method=method,
+        mode=mode,
+        assign=assign,
+        cell=cell,
+        dt=dt,
+        seed=seed,
+        k_max=k_max,
+        restarts=restarts,
+        swap_k_max=swap_k_max,
+        exact_interval=exact_interval,
+        predict=predict,
+    )
     resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
     grid = grid_spec(resolution.cell, resolution.dt)
     clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
@@ -99,12 +111,29 @@ def plan(
         trial.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, index)]
         return validate(trial, sample_dt=CHECK_DT_SMOOTH).valid
 
-    attempt = _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours,
-                                exact_interval, threads, assign,
-                                # predictions are honoured by rescheduling start times, which smooth plans have not
-                                smooth_plan_valid if smooth and not predict else None)
-    formation, schedule, goal_index, swaps, detoured = (attempt.formation, attempt.schedule, attempt.goal_index,
-                                                        attempt.swaps, attempt.detoured)
+    attempt = _assigned_attempt(
+        problem,
+        goal_index,
+        grid,
+        bound,
+        options,
+        method,
+        swap_k_max,
+        seed,
+        detours,
+        exact_interval,
+        threads,
+        assign,
+        # predictions are honoured by rescheduling start times, which smooth plans have not
+        smooth_plan_valid if smooth and not predict else None,
+    )
+    formation, schedule, goal_index, swaps, detoured = (
+        attempt.formation,
+        attempt.schedule,
+        attempt.goal_index,
+        attempt.swaps,
+        attempt.detoured,
+    )
     t2 = time.perf_counter()
 
     goals = problem.goals[goal_index]
@@ -128,8 +157,9 @@ def plan(
         "independent_pairs": independent_pairs,
         "detoured_drones": _detoured_drones(attempt),
         "parked_drones": [] if detoured is None else detoured.parked,
-        "smooth": None if attempt.smooth is None else {"horizon": attempt.smooth.horizon,
-                                                        "tried": [list(t) for t in attempt.smooth.tried]},
+        "smooth": None
+        if attempt.smooth is None
+        else {"horizon": attempt.smooth.horizon, "tried": [list(t) for t in attempt.smooth.tried]},
         "assignment_used": attempt.assign,
         "grid": resolution.describe(),
         "seconds_assignment": seconds_assignment,
@@ -167,8 +197,21 @@ def _detoured_drones(attempt: _Attempt) -> list:
     return [] if attempt.detoured is None else attempt.detoured.detoured
 
 
-def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval,
-                      threads, assign, smooth_valid) -> _Attempt:
+def _assigned_attempt(
+    problem,
+    goal_index,
+    grid,
+    bound,
+    options,
+    method,
+    swap_k_max,
+    seed,
+    detours,
+    exact_interval,
+    threads,
+    assign,
+    smooth_valid,
+) -> _Attempt:
     """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
     also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
@@ -177,8 +220,23 @@ def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_
     candidates = [(assign, goal_index)]
     for name, index in candidates:
         try:
-            attempts.append(_attempt(problem, index, grid, bound, options, method, swap_k_max, seed, detours,
-                                     exact_interval, threads, name, smooth_valid))
+            attempts.append(
+                _attempt(
+                    problem,
+                    index,
+                    grid,
+                    bound,
+                    options,
+                    method,
+                    swap_k_max,
+                    seed,
+                    detours,
+                    exact_interval,
+                    threads,
+                    name,
+                    smooth_valid,
+                )
+            )
         except RuntimeError as exc:
             if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
                 raise
@@ -192,27 +250,58 @@ def _assigned_attempt(problem, goal_index, grid, bound, options, method, swap_k_
     return min(attempts, key=lambda a: a.makespan)
 
 
-def _attempt(problem, goal_index, grid, bound, options, method, swap_k_max, seed, detours, exact_interval, threads,
-             assign, smooth_valid) -> _Attempt:
+def _attempt(
+    problem,
+    goal_index,
+    grid,
+    bound,
+    options,
+    method,
+    swap_k_max,
+    seed,
+    detours,
+    exact_interval,
+    threads,
+    assign,
+    smooth_valid,
+) -> _Attempt:
     formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
     try:
         if method == "swap":
-            swaps = _core.optimize_by_goal_swapping(formation, problem.goals, [int(g) for g in goal_index], bound,
-                                                    _core.GoalSwapOptions(swap_k_max, 40, int(seed), options))
+            swaps = _core.optimize_by_goal_swapping(
+                formation,
+                problem.goals,
+                [int(g) for g in goal_index],
+                bound,
+                _core.GoalSwapOptions(swap_k_max, 40, int(seed), options),
+            )
             return _Attempt(formation, swaps.schedule, np.asarray(swaps.assignment, dtype=int), assign, swaps=swaps)
-        return _Attempt(formation, formation.schedule(bound.modes_for([int(g) for g in goal_index]), options),
-                        goal_index, assign)
+        return _Attempt(
+            formation, formation.schedule(bound.modes_for([int(g) for g in goal_index]), options), goal_index, assign
+        )
     except RuntimeError as exc:
         if not str(exc).startswith("no valid ordering"):
             raise
         if not detours:
             raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
         if exact_interval <= 0:
-            raise RuntimeError(f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
-                               "detour can still look blocked") from None
+            raise RuntimeError(
+                f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
+                "detour can still look blocked"
+            ) from None
     modes = bound.modes_for([int(g) for g in goal_index])
-    smooth = None if smooth_valid is None else plan_smooth(problem, problem.goals[goal_index], modes, room_of(problem),
-                                                           seed, lambda pieces: smooth_valid(goal_index, pieces))
+    smooth = (
+        None
+        if smooth_valid is None
+        else plan_smooth(
+            problem,
+            problem.goals[goal_index],
+            modes,
+            room_of(problem),
+            seed,
+            lambda pieces: smooth_valid(goal_index, pieces),
+        )
+    )
     if smooth is not None:
         return _Attempt(formation, None, goal_index, assign, smooth=smooth)
     detoured = plan_detoured(problem, problem.goals[goal_index], grid, modes, options, float(exact_interval), threads)
@@ -231,7 +320,8 @@ def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, lis
         points = problem.starts if at_start else problem.goals
         count = len(at_start) + len(at_goal)
         raise RuntimeError(
-            f"full compatibility is impossible for drones {lower} and {upper}: " f"{RelaxedPair(lower, upper, where).reason} "
+            f"full compatibility is impossible for drones {lower} and {upper}: "
+            f"{RelaxedPair(lower, upper, where).reason} "
             f"({_xyz(points[lower])} under {_xyz(points[upper])})"
             + (f" and {count - 1} more pairs hover so" if count > 1 else "")
             + "; use --mode auto (mode='auto') to hold only such pairs to partial compatibility"
@@ -265,10 +355,15 @@ def _predict_or_keep(formation, result, schedule, options, predictor, seed, deto
         return _reserve_predicted_deviations(formation, result, schedule, compat, options, predictor, seed)
     nominal = (result.start_times.copy(), dict(result.reserved))
     try:
-        return _reserve_predicted_deviations(planned_flights(result), result, schedule, compat, options, predictor, seed)
+        return _reserve_predicted_deviations(
+            planned_flights(result), result, schedule, compat, options, predictor, seed
+        )
     except RuntimeError as exc:
         result.start_times, result.reserved = nominal
-        result.extra["prediction"] = {"deviated_drones": [], "kept_nominal": f"no schedule honours the predictions ({exc})"}
+        result.extra["prediction"] = {
+            "deviated_drones": [],
+            "kept_nominal": f"no schedule honours the predictions ({exc})",
+        }
         return schedule
 
 
@@ -324,7 +419,13 @@ def _reserve_predicted_deviations(formation, plan, schedule, compat, options, pr
         "deviated_drones": sorted(deviated),
         "rounds": rounds,
         "max_deviation": {
-            str(i): float(np.max(np.linalg.norm(pos - plan.positions(plan.start_times[i] + np.arange(len(pos)) * sample_dt)[:, i, :], axis=1)))
+            str(i): float(
+                np.max(
+                    np.linalg.norm(
+                        pos - plan.positions(plan.start_times[i] + np.arange(len(pos)) * sample_dt)[:, i, :], axis=1
+                    )
+                )
+            )
             for i, (sample_dt, pos) in plan.reserved.items()
         },
     }

@@ -1,4 +1,5 @@
 """Problem: a start formation, a goal formation, a drone profile and an arena (paper Sec. III)."""
+
 from __future__ import annotations
 
 import csv
@@ -35,7 +36,9 @@ class Arena:
         except (TypeError, ValueError):
             raise InputError(f"arena must be six numbers xmin,ymin,zmin,xmax,ymax,zmax, got {spec!r}") from None
         if len(v) != 6 or not all(map(math.isfinite, v)) or not all(v[a] < v[a + 3] for a in range(3)):
-            raise InputError(f"arena must be six finite numbers xmin,ymin,zmin,xmax,ymax,zmax with min < max, got {spec!r}")
+            raise InputError(
+                f"arena must be six finite numbers xmin,ymin,zmin,xmax,ymax,zmax with min < max, got {spec!r}"
+            )
         return Arena(tuple(v[:3]), tuple(v[3:]))
 
     def to_json(self) -> dict:
@@ -122,10 +125,14 @@ class Problem:
         self.starts = _as_points(starts, "starts")
         self.goals = _as_points(goals, "goals")
         if len(self.starts) != len(self.goals):
-            raise InputError(f"{len(self.starts)} start poses but {len(self.goals)} goal poses (one goal per drone needed)")
+            raise InputError(
+                f"{len(self.starts)} start poses but {len(self.goals)} goal poses (one goal per drone needed)"
+            )
         # Plans embed the profile's mapping, so it is kept next to the C++ object built from it.
         self.profile_data = profile_dict(profile)
-        self.profile = build_profile(self.profile_data, f"profile {profile}" if isinstance(profile, (str, Path)) else "profile")
+        self.profile = build_profile(
+            self.profile_data, f"profile {profile}" if isinstance(profile, (str, Path)) else "profile"
+        )
         self.arena = Arena.parse(arena)
         if self.arena is not None:
             for what, pts in (("start", self.starts), ("goal", self.goals)):
@@ -134,8 +141,10 @@ class Problem:
                 if np.any(outside):
                     i = int(np.argmax(outside))
                     raise InputError(
-                        f"{what} pose of drone {i} at ({pts[i, 0]:.3f}, {pts[i, 1]:.3f}, {pts[i, 2]:.3f}) " f"is outside the arena "
-                        f"[{', '.join(f'{v:g}' for v in self.arena.low)}] " f"- [{', '.join(f'{v:g}' for v in self.arena.high)}]"
+                        f"{what} pose of drone {i} at ({pts[i, 0]:.3f}, {pts[i, 1]:.3f}, {pts[i, 2]:.3f}) "
+                        f"is outside the arena "
+                        f"[{', '.join(f'{v:g}' for v in self.arena.low)}] "
+                        f"- [{', '.join(f'{v:g}' for v in self.arena.high)}]"
                     )
         _check_spacing(self.starts, self.profile, "start formation")
         _check_spacing(self.goals, self.profile, "goal formation")

@@ -2,6 +2,7 @@
 poses allow it; a pair where one drone hovers inside the other's wind buffer at the start or at the
 goal can never be fully compatible (they hover so from the first instant or to the last), so that
 pair alone is held to partial compatibility."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

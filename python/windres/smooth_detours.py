@@ -1,6 +1,7 @@
 """Smooth detours (docs/planner.md, "Smooth trajectories"): when no ordering of straight flights
 exists, every drone flies a smooth trajectory over one common horizon (windres.smooth_trajectories),
 the shortest horizon of a few tried that gives trajectories the exact check passes."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -40,8 +41,16 @@ def plan_smooth(problem, goals, modes, room, seed: int, check) -> SmoothFlights 
     slowest = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
     tried = []
     for factor in HORIZONS:
-        programme = SmoothTrajectories(problem.profile, problem.starts, goals, slowest * factor, full,
-                                       relaxed=list(modes.relaxed), room=room, seed=seed)
+        programme = SmoothTrajectories(
+            problem.profile,
+            problem.starts,
+            goals,
+            slowest * factor,
+            full,
+            relaxed=list(modes.relaxed),
+            room=room,
+            seed=seed,
+        )
         solution = programme.solve()
         if solution is None:
             tried.append((factor, "no convergence"))

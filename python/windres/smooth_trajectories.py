@@ -6,6 +6,7 @@ every pair kept apart by a separating plane taken from the previous iterate (inc
 sequential convex programming), until a sweep over all drones leaves every pair clear. The
 profile's speed and acceleration limits hold by construction; the result is checked with exact
 geometry before it is used."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -125,7 +126,9 @@ class _DroneProgramme:
         self.eq = _Triplets()
         for k in range(K):
             for ax in range(3):
-                self.eq.row({self.p(k + 1, ax): 1, self.p(k, ax): -1, self.v(k, ax): -h, self.a(k, ax): -0.5 * h * h}, 0)
+                self.eq.row(
+                    {self.p(k + 1, ax): 1, self.p(k, ax): -1, self.v(k, ax): -h, self.a(k, ax): -0.5 * h * h}, 0
+                )
                 self.eq.row({self.v(k + 1, ax): 1, self.v(k, ax): -1, self.a(k, ax): -h}, 0)
         for ax in range(3):
             self.eq.row({self.p(0, ax): 1}, start[ax])
@@ -135,15 +138,17 @@ class _DroneProgramme:
         self.ge = _Triplets()  # rows @ x >= value
         # Horizontal limits as second-order cones ||(x, y)|| <= top (rows: top - 0, -x, -y), vertical as bounds.
         self.cones = _Triplets()
-        for var, count, top_h, top_v in ((self.v, K + 1, limits.v_horizontal, limits.v_vertical),
-                                         (self.a, K, limits.a_horizontal, limits.a_vertical)):
+        for var, count, top_h, top_v in (
+            (self.v, K + 1, limits.v_horizontal, limits.v_vertical),
+            (self.a, K, limits.a_horizontal, limits.a_vertical),
+        ):
             for k in range(count):
                 self.cones.row({}, top_h * LIMIT_SHARE)
                 self.cones.row({var(k, 0): 1}, 0.0)
                 self.cones.row({var(k, 1): 1}, 0.0)
                 self.ge.row({var(k, 2): 1}, -top_v * LIMIT_SHARE)
                 self.ge.row({var(k, 2): -1}, -top_v * LIMIT_SHARE)
-        self.n_cones = (2 * K + 1)
+        self.n_cones = 2 * K + 1
         if room is not None:
             # A pose on the room's wall keeps its own side of the margin.
             low = np.minimum(np.asarray(room[0]) + ROOM_MARGIN, np.minimum(start, goal))
@@ -153,7 +158,7 @@ class _DroneProgramme:
                     self.ge.row({self.p(k, ax): 1}, low[ax])
                     self.ge.row({self.p(k, ax): -1}, -high[ax])
         diag = np.zeros(self.n_var)
-        diag[self.A_at:] = h
+        diag[self.A_at :] = h
         self.energy = diag
         self._fixed = None  # the equality and limit rows as matrices, built on first solve
 
@@ -170,9 +175,9 @@ class _DroneProgramme:
         """The variables of accelerations acc (K, 3) flown from rest at start."""
         kin = self.kin
         x = np.zeros(self.n_var)
-        x[self.P_at: self.V_at] = (start + kin.knot_pos @ acc).ravel()
-        x[self.V_at: self.A_at] = (kin.knot_vel @ acc).ravel()
-        x[self.A_at:] = acc.ravel()
+        x[self.P_at : self.V_at] = (start + kin.knot_pos @ acc).ravel()
+        x[self.V_at : self.A_at] = (kin.knot_vel @ acc).ravel()
+        x[self.A_at :] = acc.ravel()
         return x
 
     def pair_rows(self, samples, weights, kappas, lows):
@@ -183,8 +188,10 @@ class _DroneProgramme:
         w, kap = np.asarray(weights, float).reshape(m, 3), np.asarray(kappas, float)
         k, tau = self.kin.ks[samples], self.kin.taus[samples]
         axes = np.arange(3)
-        cols = np.concatenate([self.P_at + 3 * k[:, None] + axes, self.V_at + 3 * k[:, None] + axes,
-                               self.A_at + 3 * k[:, None] + axes], axis=1)
+        cols = np.concatenate(
+            [self.P_at + 3 * k[:, None] + axes, self.V_at + 3 * k[:, None] + axes, self.A_at + 3 * k[:, None] + axes],
+            axis=1,
+        )
         vals = np.concatenate([w, w * (tau + kap)[:, None], w * (0.5 * tau * tau + kap * tau)[:, None]], axis=1)
         rows = np.repeat(np.arange(m), cols.shape[1])
         return (rows, cols.ravel(), vals.ravel()), np.asarray(lows, float)
@@ -196,8 +203,13 @@ class _DroneProgramme:
             ge_A, ge_b = self.ge.matrix(self.n_var)
             top = sp.vstack([eq_A, -ge_A]).tocoo()
             cone = self.cones.matrix(self.n_var)[0].tocoo()
-            self._fixed = ((top.row, top.col, top.data), np.concatenate([eq_b, -ge_b]), len(eq_b),
-                           (cone.row, cone.col, cone.data), self.cones.matrix(self.n_var)[1])
+            self._fixed = (
+                (top.row, top.col, top.data),
+                np.concatenate([eq_b, -ge_b]),
+                len(eq_b),
+                (cone.row, cone.col, cone.data),
+                self.cones.matrix(self.n_var)[1],
+            )
         return self._fixed
 
     def solve(self, x_prev, pairs):
@@ -228,7 +240,7 @@ class _DroneProgramme:
         x = np.asarray(solution.x)
         if not np.all(np.isfinite(x)):
             return None, np.inf
-        return x[self.A_at: self.n_var].reshape(-1, 3), float(np.max(x[self.n_var:])) if g else 0.0
+        return x[self.A_at : self.n_var].reshape(-1, 3), float(np.max(x[self.n_var :])) if g else 0.0
 
 
 class _Triplets:
@@ -249,7 +261,6 @@ class _Triplets:
         return sp.csr_matrix((self.v, (self.r, self.c)), shape=(len(self.b), cols)), np.array(self.b)
 
 
-
 class SmoothTrajectories:
     """One horizon's incremental sequential convex programme for n drones (starts, goals (n, 3)),
     a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full)."""
@@ -267,8 +278,9 @@ class SmoothTrajectories:
         self.margin = margin
         self.cap_r, self.cap_h = self._pose_caps()
         self.seed = seed
-        self.programmes = [_DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room)
-                           for i in range(self.n)]
+        self.programmes = [
+            _DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room) for i in range(self.n)
+        ]
         self.verbose = False
 
     # ---- iterate ----------------------------------------------------------------------------
@@ -280,7 +292,7 @@ class SmoothTrajectories:
         K = self.kin.K
         mid = (np.arange(K) + 0.5) / K
         accel_shape = (60 * mid - 180 * mid**2 + 120 * mid**3) / self.horizon**2  # minimum-jerk pace
-        bump = -np.pi**2 * np.sin(np.pi * mid) / self.horizon**2
+        bump = -(np.pi**2) * np.sin(np.pi * mid) / self.horizon**2
         a = np.zeros((self.n, K, 3))
         for i in range(self.n):
             d = self.goals[i] - self.starts[i]
@@ -326,7 +338,9 @@ class SmoothTrajectories:
             grow = np.maximum(since - POSE_HOLD, 0.0)
             by_radius = inside & (across / rest_r >= up / rest_h)
             by_half = inside & ~by_radius
-            cap_r = np.where(by_radius[..., None], np.minimum(cap_r, (across - self.margin)[..., None] + 0.5 * grow), cap_r)
+            cap_r = np.where(
+                by_radius[..., None], np.minimum(cap_r, (across - self.margin)[..., None] + 0.5 * grow), cap_r
+            )
             cap_h = np.where(by_half[..., None], np.minimum(cap_h, (up - self.margin)[..., None] + 0.25 * grow), cap_h)
         return cap_r, cap_h
 

@@ -1,5 +1,6 @@
 """TimedPlan: a formation plan (straight-line flights as polynomial pieces) plus start times, and
 its JSON file format (docs/plan-format.md)."""
+
 from __future__ import annotations
 
 import json
@@ -183,12 +184,14 @@ class TimedPlan:
     @staticmethod
     def from_json(obj: dict, source: str = "plan") -> TimedPlan:
         if not isinstance(obj, dict) or obj.get("format") != FORMAT:
-            raise InputError(f"{source}: not a windres plan (expected \"format\": \"{FORMAT}\")")
+            raise InputError(f'{source}: not a windres plan (expected "format": "{FORMAT}")')
         if obj.get("version") != VERSION:
-            raise InputError(f"{source}: unsupported plan version {obj.get('version')!r} (this windres reads {VERSION})")
+            raise InputError(
+                f"{source}: unsupported plan version {obj.get('version')!r} (this windres reads {VERSION})"
+            )
         drones = obj.get("drones")
         if not isinstance(drones, list) or not drones:
-            raise InputError(f"{source}: \"drones\" must be a non-empty list")
+            raise InputError(f'{source}: "drones" must be a non-empty list')
         _check_ids(drones, source)
         starts, goals, times, pieces, goal_index, reserved, paths = [], [], [], [], [], {}, {}
         for i, d in enumerate(drones):
@@ -200,7 +203,9 @@ class TimedPlan:
             except (KeyError, TypeError, ValueError) as exc:
                 raise InputError(f"{where}: missing or malformed start/goal/start_time ({exc})") from None
             if len(s) != 3 or len(g) != 3 or not all(map(math.isfinite, s + g + [t])) or t < 0:
-                raise InputError(f"{where}: start and goal need 3 finite coordinates and start_time must be finite and >= 0")
+                raise InputError(
+                    f"{where}: start and goal need 3 finite coordinates and start_time must be finite and >= 0"
+                )
             ps = [Piece.from_json(p, f"{where} piece {k}") for k, p in enumerate(d.get("pieces", []))]
             starts.append(s)
             goals.append(g)
@@ -213,9 +218,16 @@ class TimedPlan:
                     sample_dt, positions = float(r["dt"]), np.asarray(r["positions"], dtype=float)
                 except (KeyError, TypeError, ValueError):
                     raise InputError(f"{where}: malformed reserved_trajectory (needs dt and positions)") from None
-                if not (sample_dt > 0) or positions.ndim != 2 or positions.shape[1] != 3 or len(positions) < 2 \
-                        or not np.all(np.isfinite(positions)):
-                    raise InputError(f"{where}: reserved_trajectory needs dt > 0 and at least 2 finite (x, y, z) positions")
+                if (
+                    not (sample_dt > 0)
+                    or positions.ndim != 2
+                    or positions.shape[1] != 3
+                    or len(positions) < 2
+                    or not np.all(np.isfinite(positions))
+                ):
+                    raise InputError(
+                        f"{where}: reserved_trajectory needs dt > 0 and at least 2 finite (x, y, z) positions"
+                    )
                 reserved[i] = (sample_dt, positions)
             if "path" in d:
                 paths[i] = _path_from_json(d["path"], s, g, where)
@@ -260,16 +272,18 @@ def _check_ids(drones: list, source: str) -> None:
         if isinstance(ident, bool) or not isinstance(ident, int):
             raise InputError(f"{source}: drone at position {pos} has id {ident!r}; ids must be integers")
         if ident in seen:
-            raise InputError(f"{source}: drones at positions {seen[ident]} and {pos} both have id {ident}; "
-                             f"ids must be unique")
+            raise InputError(
+                f"{source}: drones at positions {seen[ident]} and {pos} both have id {ident}; ids must be unique"
+            )
         seen[ident] = pos
     n = len(drones)
     for ident, pos in seen.items():
         if not 0 <= ident < n:
             raise InputError(f"{source}: drone at position {pos} has id {ident}; ids must be 0..{n - 1}")
         if ident != pos:
-            raise InputError(f"{source}: drone at position {pos} has id {ident}; "
-                             f"list the drones in id order 0..{n - 1}")
+            raise InputError(
+                f"{source}: drone at position {pos} has id {ident}; list the drones in id order 0..{n - 1}"
+            )
 
 
 def _check_consistency(plan: TimedPlan, source: str) -> None:
@@ -288,8 +302,15 @@ def _path_from_json(obj, start, goal, where: str):
         holds = np.asarray(obj.get("holds", [0.0] * len(waypoints)), dtype=float)
     except (KeyError, TypeError, ValueError):
         raise InputError(f"{where}: malformed path (needs waypoints and holds)") from None
-    if waypoints.ndim != 2 or waypoints.shape[1] != 3 or len(waypoints) < 2 or holds.shape != (len(waypoints),) \
-            or not np.all(np.isfinite(waypoints)) or not np.all(np.isfinite(holds)) or np.any(holds < 0):
+    if (
+        waypoints.ndim != 2
+        or waypoints.shape[1] != 3
+        or len(waypoints) < 2
+        or holds.shape != (len(waypoints),)
+        or not np.all(np.isfinite(waypoints))
+        or not np.all(np.isfinite(holds))
+        or np.any(holds < 0)
+    ):
         raise InputError(f"{where}: path needs at least 2 finite (x, y, z) waypoints and one hold >= 0 s per waypoint")
     for name, pose, w in (("start", start, waypoints[0]), ("goal", goal, waypoints[-1])):
         if np.max(np.abs(np.asarray(pose) - w)) > 1e-6:
@@ -299,14 +320,14 @@ def _path_from_json(obj, start, goal, where: str):
 
 def _relaxed_from_json(items, n: int, source: str) -> list:
     if not isinstance(items, list):
-        raise InputError(f"{source}: \"relaxed_pairs\" must be a list")
+        raise InputError(f'{source}: "relaxed_pairs" must be a list')
     out = []
     for k, item in enumerate(items):
         try:
             i, j = (int(v) for v in item["drones"])
             reason = str(item.get("reason", ""))
         except (KeyError, TypeError, ValueError):
-            raise InputError(f"{source}: relaxed pair {k} needs \"drones\": [i, j]") from None
+            raise InputError(f'{source}: relaxed pair {k} needs "drones": [i, j]') from None
         if not (0 <= i < n and 0 <= j < n and i != j):
             raise InputError(f"{source}: relaxed pair {k} names drones {i} and {j}; the plan has drones 0..{n - 1}")
         out.append({"drones": [min(i, j), max(i, j)], "reason": reason})

@@ -1,5 +1,6 @@
 """windres.validate: can the plan be flown as written (windres.plan_checks), and do its drones keep
 their buffers apart (every drone's footprint reserved at its start time; incompatible pairs reported)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -115,9 +116,15 @@ def is_planned_flight_plan(plan: TimedPlan, profile) -> bool:
     return True
 
 
-def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | None = None,
-             exact_interval: float | None = None, limits: bool = True,
-             memory_bytes: int | None = None) -> ValidationReport:
+def validate(
+    plan: TimedPlan,
+    mode: str | None = None,
+    *,
+    sample_dt: float | None = None,
+    exact_interval: float | None = None,
+    limits: bool = True,
+    memory_bytes: int | None = None,
+) -> ValidationReport:
     """Feasibility of every drone's trajectory and partial or full compatibility of every pair of
     drones of the plan (default: the plan's mode). Valid means both.
 
@@ -135,8 +142,15 @@ def validate(plan: TimedPlan, mode: str | None = None, *, sample_dt: float | Non
     compat = _core.Compatibility.PARTIAL if mode == "auto" else compatibility(mode)
     profile = build_profile(plan.profile, "plan profile")
     findings = check_plan(plan, profile.limits if limits else None, memory_bytes=memory_bytes)
-    unchecked = ValidationReport(False, mode, feasibility=findings, limits_checked=limits, safety_checked=False,
-                                 relaxed=list(plan.relaxed) if mode == "auto" else [], method="none")
+    unchecked = ValidationReport(
+        False,
+        mode,
+        feasibility=findings,
+        limits_checked=limits,
+        safety_checked=False,
+        relaxed=list(plan.relaxed) if mode == "auto" else [],
+        method="none",
+    )
     if any(f.check == "finite" for f in findings):  # buffers of a trajectory that is nowhere cannot be placed
         return unchecked
     try:

@@ -1,4 +1,5 @@
 """Plots of plans: top view of the flights coloured by start time, and height over time."""
+
 from __future__ import annotations
 
 import numpy as np

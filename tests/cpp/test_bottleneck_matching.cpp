@@ -76,7 +76,8 @@ TEST(BottleneckMatching, EqualsTheBestPermutation) {
     }
     // The witness reaches fewer vertices than it holds along the lighter edges, and only `reached`.
     EXPECT_LT(got.reached.size(), got.witness.size()) << "trial " << trial;
-    const std::set<int> witness(got.witness.begin(), got.witness.end()), reached(got.reached.begin(), got.reached.end());
+    const std::set<int> witness(got.witness.begin(), got.witness.end()),
+        reached(got.reached.begin(), got.reached.end());
     for (std::size_t k = 0; k < e.rows.size(); ++k) {
       const int from = static_cast<int>(got.witness_is_columns ? e.cols[k] : e.rows[k]);
       const int to = static_cast<int>(got.witness_is_columns ? e.rows[k] : e.cols[k]);

@@ -9,15 +9,18 @@ using namespace windres;
 namespace {
 
 // Cylinders at two fixed centres overlap iff their z ranges meet and the axes are within r1 + r2.
-bool static_overlap(const SweptFrustum& x, const Eigen::Vector3d& cx, const SweptFrustum& y, const Eigen::Vector3d& cy) {
-  const bool z = cx.z() + x.shape.z_bottom <= cy.z() + y.shape.z_top && cy.z() + y.shape.z_bottom <= cx.z() + x.shape.z_top;
+bool static_overlap(const SweptFrustum& x, const Eigen::Vector3d& cx, const SweptFrustum& y,
+                    const Eigen::Vector3d& cy) {
+  const bool z =
+      cx.z() + x.shape.z_bottom <= cy.z() + y.shape.z_top && cy.z() + y.shape.z_bottom <= cx.z() + x.shape.z_top;
   return z && std::hypot(cx.x() - cy.x(), cx.y() - cy.y()) <= x.shape.r_top + y.shape.r_top;
 }
 
 SweptFrustum random_swept(std::mt19937_64& rng, double scale) {
   std::uniform_real_distribution<double> u(-scale, scale), r(0.05, 0.15), h(0.05, 0.2);
   const double radius = r(rng), height = h(rng);
-  return SweptFrustum{Frustum{-height / 2, height / 2, radius, radius}, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}};
+  return SweptFrustum{
+      Frustum{-height / 2, height / 2, radius, radius}, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}};
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ LegPlan join(const DroneProfile& profile, const SequentialLegs& seq, const Forma
       if (end < 0) start_times[d] = leave;
       else holds.back() = leave - end;
       end = leave + legs.durations()[k];
-      for (std::size_t i = 1; i < seq.legs[k].waypoints.size(); ++i) w.push_back(seq.legs[k].waypoints[i]), holds.push_back(0.0);
+      for (std::size_t i = 1; i < seq.legs[k].waypoints.size(); ++i)
+        w.push_back(seq.legs[k].waypoints[i]), holds.push_back(0.0);
     }
     if (w.size() > 2) f.set_path(d, WaypointPath(w, profile.limits(), holds), f.check_interval(0.02));
   }
@@ -56,7 +57,8 @@ LegPlan schedule_legs(const DroneProfile& profile, const SequentialLegs& seq, co
   const double h = f.check_interval(0.02);
   std::vector<int> last(64, -1);
   for (std::size_t k = 0; k < seq.legs.size(); ++k) {
-    if (seq.legs[k].waypoints.size() > 2) f.set_path(static_cast<int>(k), WaypointPath(seq.legs[k].waypoints, profile.limits()), h);
+    if (seq.legs[k].waypoints.size() > 2)
+      f.set_path(static_cast<int>(k), WaypointPath(seq.legs[k].waypoints, profile.limits()), h);
     int& prev = last.at(seq.legs[k].drone);
     if (prev >= 0) f.chain(prev, static_cast<int>(k));
     prev = static_cast<int>(k);
@@ -110,7 +112,8 @@ TEST(PairModes, RelaxedPairsUsePartialDelays) {
 TEST(Formation, ChainedLegsLeaveAfterArrivalAndNeverBefore) {
   const DroneProfile profile = fixtures::test_profile();
   // One drone in two legs via a parking spot, and a second drone that crosses nowhere near.
-  Formation f(profile, rows({{1, 1, 1}, {1, 2, 1}, {4, 4, 1}}), rows({{1, 2, 1}, {3, 2, 1}, {4, 3, 1}}), GridSpec(0.1, 0.1), 1);
+  Formation f(profile, rows({{1, 1, 1}, {1, 2, 1}, {4, 4, 1}}), rows({{1, 2, 1}, {3, 2, 1}, {4, 3, 1}}),
+              GridSpec(0.1, 0.1), 1);
   f.chain(0, 1);
   EXPECT_THROW(f.chain(0, 2), std::invalid_argument);  // leg 2 does not start where leg 0 ends
   const DelayMatrix d = f.delays(Compatibility::Full, 0.02);
@@ -124,8 +127,10 @@ TEST(StaticClearance, AgreesWithThePairCheckAndTheFlightLine) {
   const DroneProfile profile = fixtures::test_profile();
   const StaticClearance c(profile, 0.05, 0.1);
   const Eigen::Vector3d a(0, 1, 1), b(3, 1, 1);
-  EXPECT_TRUE(c.flight_clash(StraightLineMotion(a, b, profile.limits()), Eigen::Vector3d(1.5, 1.1, 1), Compatibility::Partial));
-  EXPECT_FALSE(c.flight_clash(StraightLineMotion(a, b, profile.limits()), Eigen::Vector3d(1.5, 1.5, 1), Compatibility::Full));
+  EXPECT_TRUE(
+      c.flight_clash(StraightLineMotion(a, b, profile.limits()), Eigen::Vector3d(1.5, 1.1, 1), Compatibility::Partial));
+  EXPECT_FALSE(
+      c.flight_clash(StraightLineMotion(a, b, profile.limits()), Eigen::Vector3d(1.5, 1.5, 1), Compatibility::Full));
   // Under the line in its wind: a clash in full mode only.
   const Eigen::Vector3d below(1.5, 1.0, 0.6);
   EXPECT_TRUE(c.flight_clash(StraightLineMotion(a, b, profile.limits()), below, Compatibility::Full));
@@ -149,7 +154,8 @@ TEST(PathSearch, GoesAroundAParkedDroneAndStaysInTheRoom) {
   for (double y = 0.0; y <= 1.0001; y += 0.2)
     for (double z = 0.0; z <= 1.0001; z += 0.3) wall.push_back({Eigen::Vector3d(2.5, y, z), Compatibility::Full});
   const Box narrow{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, 1, 1)};
-  EXPECT_FALSE(find_path(c, Eigen::Vector3d(1, 0.5, 0.5), Eigen::Vector3d(4, 0.5, 0.5), wall, narrow, PathSearchOptions{}));
+  EXPECT_FALSE(
+      find_path(c, Eigen::Vector3d(1, 0.5, 0.5), Eigen::Vector3d(4, 0.5, 0.5), wall, narrow, PathSearchOptions{}));
 }
 
 TEST(SequentialLegs, HeadOnSwapAndCycleGetASchedule) {
@@ -161,14 +167,15 @@ TEST(SequentialLegs, HeadOnSwapAndCycleGetASchedule) {
   const std::vector<Case> cases{
       {{{1, 2, 1.5}, {3, 2, 1.5}}, {{3, 2, 1.5}, {1, 2, 1.5}}},                                    // head-on swap
       {{{1, 1, 1.5}, {2, 1, 1.5}, {1.5, 1.8, 1.5}}, {{2, 1, 1.5}, {1.5, 1.8, 1.5}, {1, 1, 1.5}}},  // a 3-cycle
-      {{{1, 2, 1.5}, {2, 2, 1.5}}, {{3, 2, 1.5}, {2, 2, 1.5}}},                                    // parked on the path
+      {{{1, 2, 1.5}, {2, 2, 1.5}}, {{3, 2, 1.5}, {2, 2, 1.5}}},  // parked on the path
   };
   for (const Case& k : cases) {
     const SequentialLegs seq = sequential_legs(c, k.starts, k.goals, Compatibility::Full, kRoom);
     EXPECT_GT(seq.detoured_drones + seq.parked_drones, 0);
     // No straight-line ordering exists, yet the legs schedule, and the joined flights validate.
-    EXPECT_THROW(Formation(profile, rows(k.starts), rows(k.goals), GridSpec(0.1, 0.1), 1).schedule(Compatibility::Full, {}),
-                 std::runtime_error);
+    EXPECT_THROW(
+        Formation(profile, rows(k.starts), rows(k.goals), GridSpec(0.1, 0.1), 1).schedule(Compatibility::Full, {}),
+        std::runtime_error);
     const LegPlan plan = schedule_legs(profile, seq, Compatibility::Full, k.starts, k.goals);
     EXPECT_TRUE(plan.formation.validate(plan.start_times, Compatibility::Full, 0.02).valid);
   }

@@ -22,8 +22,8 @@ TEST(ExactFirstClash, SkippingEqualsScanningEveryInterval) {
       const long offset_a = static_cast<long>(rng() % 400), offset_b = static_cast<long>(rng() % 400);
       // Start times on the interval grid: the tracks' pieces are the same intervals, scanned in full.
       const double got = check.first_clash(a, offset_a * interval, b, offset_b * interval, mode);
-      const double want = check.first_clash(IntervalTrack(profile, a, interval), offset_a, IntervalTrack(profile, b, interval),
-                                            offset_b, mode);
+      const double want = check.first_clash(IntervalTrack(profile, a, interval), offset_a,
+                                            IntervalTrack(profile, b, interval), offset_b, mode);
       EXPECT_NEAR(got, want, 1e-9) << "trial " << trial;
       (want >= 0.0 ? clashing : clear) += 1;
     }

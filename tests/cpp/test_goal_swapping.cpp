@@ -17,14 +17,16 @@ TEST(GoalSwapping, RuleAcceptsAnObviouslyBetterSwap) {
   s << 0, 0, 1, 4.5, 0.5, 1;
   g << 4, 0.5, 1, 0.5, 0, 1;
   const Formation f(profile, s, g, GridSpec(0.1, 0.1), 1);
-  const double after = goal_swap_gain(f, 0, 1, 0.0, 0.0, g.row(0).transpose(), g.row(1).transpose(), Compatibility::Partial, 0.02);
+  const double after =
+      goal_swap_gain(f, 0, 1, 0.0, 0.0, g.row(0).transpose(), g.row(1).transpose(), Compatibility::Partial, 0.02);
   ASSERT_GT(after, 0.0);
   EXPECT_LT(after, 2.0);
   // The swapped pair is already optimal: swapping back is refused.
   Formation h(profile, s, g, GridSpec(0.1, 0.1), 1);
   h.set_goal(0, g.row(1).transpose());
   h.set_goal(1, g.row(0).transpose());
-  EXPECT_LT(goal_swap_gain(h, 0, 1, 0.0, 0.0, g.row(1).transpose(), g.row(0).transpose(), Compatibility::Partial, 0.02), 0.0);
+  EXPECT_LT(goal_swap_gain(h, 0, 1, 0.0, 0.0, g.row(1).transpose(), g.row(0).transpose(), Compatibility::Partial, 0.02),
+            0.0);
 }
 
 TEST(GoalSwapping, NeverWorseAndAlwaysValid) {

@@ -12,7 +12,9 @@ using K = ReservationKind;
 using S = ReservationStatus;
 
 namespace {
-const char* name(K k) { return k == K::Exclusive ? "exclusive" : k == K::NonExclusive ? "non-exclusive" : "wind-record"; }
+const char* name(K k) {
+  return k == K::Exclusive ? "exclusive" : k == K::NonExclusive ? "non-exclusive" : "wind-record";
+}
 }  // namespace
 
 // docs/architecture.md section 2: exclusive succeeds iff no other drone holds any reservation of the tile;
@@ -25,10 +27,10 @@ TEST(Reservation, SemanticsTable) {
     S other_drone;
   };
   const Row table[] = {
-      {K::Exclusive, K::Exclusive, S::Conflict},       {K::Exclusive, K::NonExclusive, S::Conflict},
-      {K::Exclusive, K::WindRecord, S::WindEntry},     {K::NonExclusive, K::Exclusive, S::Conflict},
-      {K::NonExclusive, K::NonExclusive, S::Ok},       {K::NonExclusive, K::WindRecord, S::Ok},
-      {K::WindRecord, K::Exclusive, S::WindEntry},     {K::WindRecord, K::NonExclusive, S::Ok},
+      {K::Exclusive, K::Exclusive, S::Conflict},   {K::Exclusive, K::NonExclusive, S::Conflict},
+      {K::Exclusive, K::WindRecord, S::WindEntry}, {K::NonExclusive, K::Exclusive, S::Conflict},
+      {K::NonExclusive, K::NonExclusive, S::Ok},   {K::NonExclusive, K::WindRecord, S::Ok},
+      {K::WindRecord, K::Exclusive, S::WindEntry}, {K::WindRecord, K::NonExclusive, S::Ok},
       {K::WindRecord, K::WindRecord, S::Ok},
   };
   const GridSpec spec(0.1, 0.1);
@@ -40,7 +42,8 @@ TEST(Reservation, SemanticsTable) {
       const int drone = same_drone ? 0 : 1;
       const ReservationResult r = grid.reserve_tile(cell, 5, drone, row.requested);
       const S expected = same_drone ? S::Ok : row.other_drone;
-      EXPECT_EQ(r.status, expected) << name(row.existing) << " then " << name(row.requested) << (same_drone ? " (same drone)" : "");
+      EXPECT_EQ(r.status, expected) << name(row.existing) << " then " << name(row.requested)
+                                    << (same_drone ? " (same drone)" : "");
       if (expected != S::Ok) {
         EXPECT_EQ(r.other, 0);
         EXPECT_EQ(r.step, 5);
@@ -134,7 +137,8 @@ TEST(SweptCylinder, ExactAgainstDenseSampling) {
 
 namespace {
 
-bool footprint_covers(const std::unordered_map<PackedCell, std::vector<StepRun>>& index, PackedCell c, std::int64_t step) {
+bool footprint_covers(const std::unordered_map<PackedCell, std::vector<StepRun>>& index, PackedCell c,
+                      std::int64_t step) {
   auto it = index.find(c);
   if (it == index.end()) return false;
   for (const auto& r : it->second)
@@ -160,7 +164,8 @@ TEST(Footprint, ConservativeUnderDenseSampling) {
     for (double dt : {0.1, 0.25}) {
       const GridSpec grid(cell, dt);
       for (int f = 0; f < 12; ++f) {
-        const StraightLineMotion m(fixtures::random_point(rng, 3, 3), fixtures::random_point(rng, 3, 3), profile.limits());
+        const StraightLineMotion m(fixtures::random_point(rng, 3, 3), fixtures::random_point(rng, 3, 3),
+                                   profile.limits());
         const Footprint fp = compute_footprint(profile, m, grid, true);
         const auto safety = index_runs(fp.safety), wind = index_runs(fp.wind);
         ASSERT_EQ(fp.flight_steps, grid.step_ceil(m.duration()));
@@ -176,7 +181,8 @@ TEST(Footprint, ConservativeUnderDenseSampling) {
             const double ang = 6.283185307 * u01(rng);
             // Safety cylinder: a point on its boundary (the worst case for coverage).
             const double z = (u01(rng) - 0.5) * profile.safety_height();
-            const Eigen::Vector3d ps = centre + Eigen::Vector3d(profile.safety_radius() * std::cos(ang), profile.safety_radius() * std::sin(ang), z);
+            const Eigen::Vector3d ps = centre + Eigen::Vector3d(profile.safety_radius() * std::cos(ang),
+                                                                profile.safety_radius() * std::sin(ang), z);
             ASSERT_TRUE(footprint_covers(safety, pack(grid.key_of(ps)), step)) << "safety point missed at t=" << t;
             // Wind shape: a point on its surface at a random height.
             const double zw = wind_shape.z_min() + (wind_shape.z_max() - wind_shape.z_min()) * u01(rng);
@@ -206,7 +212,8 @@ TEST(Footprint, HoverRunsAreOpenEnded) {
   EXPECT_TRUE(start_open);
   EXPECT_TRUE(goal_open);
   // A drone that does not move occupies its cells forever.
-  const Footprint still = compute_footprint(profile, StraightLineMotion({1, 1, 1}, {1, 1, 1}, profile.limits()), grid, false);
+  const Footprint still =
+      compute_footprint(profile, StraightLineMotion({1, 1, 1}, {1, 1, 1}, profile.limits()), grid, false);
   ASSERT_FALSE(still.safety.empty());
   for (const auto& r : still.safety) {
     EXPECT_EQ(r.first, StepRun::kBeforeStart);
@@ -233,7 +240,8 @@ TEST(Footprint, SampledFlightIsConservative) {
     const std::int64_t step = t < 0.0 ? -1 : static_cast<std::int64_t>(std::floor(t / grid.step()));
     const double u = std::clamp(t / h, 0.0, 150.0);
     const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(u), 149);
-    const Eigen::Vector3d v = (t < 0.0 || t > 3.0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d((samples[j + 1] - samples[j]) / h);
+    const Eigen::Vector3d v =
+        (t < 0.0 || t > 3.0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d((samples[j + 1] - samples[j]) / h);
     const Eigen::Vector3d p = samples[j] + (samples[j + 1] - samples[j]) * (u - j);
     const double s = profile.stopping_distance(v);
     const Eigen::Vector3d dir = v.norm() > 0 ? Eigen::Vector3d(v / v.norm()) : Eigen::Vector3d::Zero();
@@ -241,11 +249,13 @@ TEST(Footprint, SampledFlightIsConservative) {
     for (int q = 0; q < 3; ++q) {
       const Eigen::Vector3d c = p + dir * (s * u01(rng));
       const double ang = 6.283185307 * u01(rng);
-      const Eigen::Vector3d ps = c + Eigen::Vector3d(profile.safety_radius() * std::cos(ang), profile.safety_radius() * std::sin(ang),
-                                                     (u01(rng) - 0.5) * profile.safety_height());
+      const Eigen::Vector3d ps =
+          c + Eigen::Vector3d(profile.safety_radius() * std::cos(ang), profile.safety_radius() * std::sin(ang),
+                              (u01(rng) - 0.5) * profile.safety_height());
       ASSERT_TRUE(footprint_covers(safety, pack(grid.key_of(ps)), step)) << "t=" << t;
       const double zw = ws.z_min() + (ws.z_max() - ws.z_min()) * u01(rng);
-      const Eigen::Vector3d pw = c + Eigen::Vector3d(ws.radius_at(zw) * std::cos(ang), ws.radius_at(zw) * std::sin(ang), zw);
+      const Eigen::Vector3d pw =
+          c + Eigen::Vector3d(ws.radius_at(zw) * std::cos(ang), ws.radius_at(zw) * std::sin(ang), zw);
       ASSERT_TRUE(footprint_covers(wind, pack(grid.key_of(pw)), step)) << "t=" << t;
     }
   }

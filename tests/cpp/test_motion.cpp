@@ -37,7 +37,8 @@ TEST(StraightLine, ShortFlightIsTriangular) {
 TEST(StraightLine, PolynomialReproducesMotion) {
   std::mt19937_64 rng(3);
   for (int k = 0; k < 100; ++k) {
-    const StraightLineMotion m(fixtures::random_point(rng), fixtures::random_point(rng), MotionLimits{1.0, 0.5, 1.0, 0.5});
+    const StraightLineMotion m(fixtures::random_point(rng), fixtures::random_point(rng),
+                               MotionLimits{1.0, 0.5, 1.0, 0.5});
     const PolynomialTrajectory p = m.to_polynomial();
     ASSERT_NEAR(p.duration(), m.duration(), 1e-12);
     ASSERT_LE(p.pieces().size(), 3u);

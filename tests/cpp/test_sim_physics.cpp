@@ -109,7 +109,8 @@ TEST(sim_downwash, ReachBoxContainsEverythingAboveTheCutoff) {
     const double ut = -m.air_velocity(Eigen::Vector3d::Zero(), v, d).z();
     EXPECT_NEAR(ut, u, 2e-3 * (u + m.params().cutoff_speed)) << d.transpose();
     // the simulator's vertical component is the same, zero beyond the tabulated depths included
-    EXPECT_EQ(m.air_z(Eigen::Vector3d::Zero(), v, d), m.air_velocity(Eigen::Vector3d::Zero(), v, d).z()) << d.transpose();
+    EXPECT_EQ(m.air_z(Eigen::Vector3d::Zero(), v, d), m.air_velocity(Eigen::Vector3d::Zero(), v, d).z())
+        << d.transpose();
   }
 }
 
@@ -162,8 +163,7 @@ TEST(sim_physics, HoverIsStableWithoutWindAndWithNoise) {
   cfg.seed = 7;
   r = run_hold(pts, 20.0, cfg);
   double worst = 0.0;
-  for (size_t f = 0; f < r.times.size(); ++f)
-    worst = std::max(worst, std::abs(r.positions[(f * 2) * 3 + 2] - 1.0));
+  for (size_t f = 0; f < r.times.size(); ++f) worst = std::max(worst, std::abs(r.positions[(f * 2) * 3 + 2] - 1.0));
   EXPECT_GT(worst, 1e-4);  // noise acts...
   EXPECT_LT(worst, 0.05);  // ...but the hover stays bounded
 }

@@ -205,8 +205,9 @@ TEST(sim_threads, RunDoesNotDependOnTheThreadCount) {
     for (int threads : {2, 3, 4, 5}) {
       cfg.threads = threads;
       ReferenceFollower f(refs);
-      fixtures::expect_same_run(one, simulate(sc, f, cfg),
-                      std::string(mode == NeighborMode::Grid ? "grid" : "all pairs") + ", " + std::to_string(threads) + " threads");
+      fixtures::expect_same_run(
+          one, simulate(sc, f, cfg),
+          std::string(mode == NeighborMode::Grid ? "grid" : "all pairs") + ", " + std::to_string(threads) + " threads");
     }
   }
 }
@@ -249,7 +250,8 @@ class FailingController final : public Controller {
   }
   bool independent() const override { return independent_; }
   void command_one(double t, int drone, Command& out) const override {
-    if (t >= when_ && std::this_thread::get_id() != caller_) throw std::runtime_error("tracker failed on a team thread");
+    if (t >= when_ && std::this_thread::get_id() != caller_)
+      throw std::runtime_error("tracker failed on a team thread");
     out = Command{};
     out.position = hold_[drone];
   }
@@ -297,7 +299,8 @@ TEST(sim_threads, AFailingMemberEndsTheRunWithItsError) {
     for (int threads : {2, 3}) {
       cfg.threads = threads;
       FailingController c(a, 0.5, independent);
-      expect_run_error(sc, c, cfg, independent ? "tracker failed on a team thread" : "controller failed on the calling thread");
+      expect_run_error(sc, c, cfg,
+                       independent ? "tracker failed on a team thread" : "controller failed on the calling thread");
       // and the same team size runs normally afterwards
       FailingController fine(a, 1e9, independent);
       EXPECT_EQ(simulate(sc, fine, cfg).steps, 200) << threads << " threads";

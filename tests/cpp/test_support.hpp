@@ -38,7 +38,8 @@ inline DroneProfile test_profile(double wind_threshold = 1.5) {
                       synthetic_stopping(), synthetic_readings(), wind_threshold, 0.3);
 }
 
-inline Eigen::Vector3d random_point(std::mt19937_64& rng, double x = 5.0, double y = 5.0, double z_lo = 0.5, double z_hi = 3.0) {
+inline Eigen::Vector3d random_point(std::mt19937_64& rng, double x = 5.0, double y = 5.0, double z_lo = 0.5,
+                                    double z_hi = 3.0) {
   std::uniform_real_distribution<double> ux(0.0, x), uy(0.0, y), uz(z_lo, z_hi);
   return Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
 }

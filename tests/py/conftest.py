@@ -1,4 +1,5 @@
 """Shared fixtures: small planning problems and a CLI runner that captures one-line errors."""
+
 from __future__ import annotations
 
 import subprocess
@@ -16,8 +17,13 @@ def run_cli(tmp_path):
     """Run `python -m windres ...` in tmp_path; returns (exit code, stdout, stderr)."""
 
     def run(*args, timeout=300):
-        proc = subprocess.run([sys.executable, "-m", "windres", *map(str, args)], cwd=tmp_path, capture_output=True,
-                              text=True, timeout=timeout)
+        proc = subprocess.run(
+            [sys.executable, "-m", "windres", *map(str, args)],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
         return proc.returncode, proc.stdout, proc.stderr
 
     return run

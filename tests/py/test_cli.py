@@ -1,4 +1,5 @@
 """The CLI: plan/validate/demo work, and every bad input exits non-zero with one clear line."""
+
 from __future__ import annotations
 
 import json
@@ -33,7 +34,9 @@ def test_plan_then_validate(tmp_path, run_cli):
 def test_validate_reports_an_invalid_plan(tmp_path, run_cli):
     import windres
 
-    plan = windres.plan(windres.Problem([[0, 0, 1], [2, 0, 1]], [[2, 2, 1], [0, 2, 1]]), assign="identity", mode="partial")
+    plan = windres.plan(
+        windres.Problem([[0, 0, 1], [2, 0, 1]], [[2, 2, 1], [0, 2, 1]]), assign="identity", mode="partial"
+    )
     plan.start_times[:] = 0.0  # the X crossing flown at once collides
     plan.save(tmp_path / "bad.json")
     code, out, err = run_cli("validate", "bad.json", "--mode", "partial")
@@ -125,7 +128,9 @@ def test_blocking_pair_without_detours_is_one_line(tmp_path, run_cli):
     assert not (tmp_path / "plan.json").exists()
 
 
-@pytest.mark.parametrize("content,needle", [("{not json", "not valid JSON"), ('{"format": "other"}', "not a windres plan")])
+@pytest.mark.parametrize(
+    "content,needle", [("{not json", "not valid JSON"), ('{"format": "other"}', "not a windres plan")]
+)
 def test_validate_bad_file(tmp_path, run_cli, content, needle):
     (tmp_path / "p.json").write_text(content)
     code, out, err = run_cli("validate", "p.json")

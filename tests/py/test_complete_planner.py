@@ -1,5 +1,6 @@
 """The complete planner: compatibility per pair (auto mode), detours and parking where start times
 cannot help, the bottleneck assignment; every plan re-checked by the sampling validator."""
+
 from __future__ import annotations
 
 import json
@@ -88,8 +89,11 @@ def test_detoured_plan_flies_in_the_simulator_without_collision(smooth):
 def test_stacked_poses_relax_only_their_pairs_in_auto_mode_and_full_mode_refuses():
     s, g = stacked()
     problem = windres.Problem(s, g, arena=ROOM)
-    with pytest.raises(RuntimeError, match=r"full compatibility is impossible for drones 0 and 1: drone 0 hovers inside "
-                                           r"drone 1's wind buffer at the start .*use --mode auto"):
+    with pytest.raises(
+        RuntimeError,
+        match=r"full compatibility is impossible for drones 0 and 1: drone 0 hovers inside "
+        r"drone 1's wind buffer at the start .*use --mode auto",
+    ):
         windres.plan(problem, assign="identity", mode="full")
     plan = windres.plan(problem, assign="identity")
     assert [r["drones"] for r in plan.relaxed] == [[0, 1], [1, 2]]
@@ -159,7 +163,9 @@ def test_detoured_plan_survives_save_and_load(tmp_path):
     plan.save(tmp_path / "plan.json")
     again = windres.TimedPlan.load(tmp_path / "plan.json")
     assert set(again.paths) == set(plan.paths)
-    np.testing.assert_allclose(again.positions(np.arange(0, plan.makespan, 0.05)), plan.positions(np.arange(0, plan.makespan, 0.05)))
+    np.testing.assert_allclose(
+        again.positions(np.arange(0, plan.makespan, 0.05)), plan.positions(np.arange(0, plan.makespan, 0.05))
+    )
     report = windres.validate(again)
     assert report.valid and report.method == "grid"  # paths are re-reserved, not sampled
     obj = json.loads((tmp_path / "plan.json").read_text())
@@ -236,5 +242,6 @@ def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path, smooth):
     assert all(r.n_pieces_out == r.n_pieces_in for r in reports)  # no refit needed
     for i, traj in enumerate(trajectories):
         for t in np.linspace(0.0, plan.durations[i], 25):
-            np.testing.assert_allclose(poly4d.evaluate(traj.pieces, t)[:3],
-                                       plan.positions([plan.start_times[i] + t])[0, i], atol=1e-9)
+            np.testing.assert_allclose(
+                poly4d.evaluate(traj.pieces, t)[:3], plan.positions([plan.start_times[i] + t])[0, i], atol=1e-9
+            )

@@ -167,7 +167,11 @@ def _assert_same_signatures(where: str, function, stub_nodes: list) -> None:
 def test_a_parameter_list_is_read_as_pybind11_writes_it():
     line = 'f(self: X, a: typing.Annotated[A, "[3, 1]"], b: dict[int, int] = {}, *args, **kwargs) -> list[int, int]'
     assert _parameters_of_signature(line) == (
-        ("self", False), ("a", False), ("b", True), ("*args", False), ("**kwargs", False)
+        ("self", False),
+        ("a", False),
+        ("b", True),
+        ("*args", False),
+        ("**kwargs", False),
     )
 
 
@@ -192,7 +196,11 @@ def test_a_method_missing_from_the_stub_is_caught(tmp_path, monkeypatch):
 
 
 def test_a_parameter_changed_in_the_stub_is_caught(tmp_path, monkeypatch):
-    _edited_stub(tmp_path, monkeypatch, 'grid: GridSpec, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None',
-                 'grid: GridSpec, threads: typing.SupportsInt | typing.SupportsIndex) -> None')
+    _edited_stub(
+        tmp_path,
+        monkeypatch,
+        "grid: GridSpec, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None",
+        "grid: GridSpec, threads: typing.SupportsInt | typing.SupportsIndex) -> None",
+    )
     with pytest.raises(AssertionError, match="Formation.__init__: parameters"):
         test_each_class_has_its_members_in_the_stub("Formation")

@@ -1,5 +1,6 @@
 """CLI behaviour of the Crazyflie verbs that needs no drone: bad input is one line and exit 2, refused
 before any radio traffic; the event log format."""
+
 from __future__ import annotations
 
 import io
@@ -21,9 +22,13 @@ def _plan(tmp_path, n_pieces=2, n=2):
         c[0, 0], c[2, 0] = i, 1.0
         return c
 
-    plan = TimedPlan(np.array([[i, 0, 1.0] for i in range(n)]), np.array([[i, 0, 1.0] for i in range(n)]), np.zeros(n),
-                     [[Piece(0.5, hover(i)) for _ in range(n_pieces)] for i in range(n)],
-                     profile=profile_dict("crazyflie21"))
+    plan = TimedPlan(
+        np.array([[i, 0, 1.0] for i in range(n)]),
+        np.array([[i, 0, 1.0] for i in range(n)]),
+        np.zeros(n),
+        [[Piece(0.5, hover(i)) for _ in range(n_pieces)] for i in range(n)],
+        profile=profile_dict("crazyflie21"),
+    )
     plan.save(tmp_path / "plan.json")
     return tmp_path / "plan.json"
 
@@ -51,11 +56,14 @@ def test_fly_refuses_a_plan_too_big_before_connecting(tmp_path, capsys):
     assert not log.exists() or "connecting" not in log.read_text()
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--takeoff-time", "0"], "--takeoff-time must be > 0"),
-    (["--log-period-ms", "5"], "--log-period-ms must be within 10..2550"),
-    (["--start-delay", "-1"], "--start-delay and --settle-time must be >= 0"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--takeoff-time", "0"], "--takeoff-time must be > 0"),
+        (["--log-period-ms", "5"], "--log-period-ms must be within 10..2550"),
+        (["--start-delay", "-1"], "--start-delay and --settle-time must be >= 0"),
+    ],
+)
 def test_fly_rejects_bad_options(tmp_path, capsys, args, message):
     plan = _plan(tmp_path)
     (tmp_path / "s.yaml").write_text("drones:\n  0: udp://127.0.0.1:9\n  1: udp://127.0.0.1:10\n")

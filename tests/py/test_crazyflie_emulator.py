@@ -1,5 +1,6 @@
 """The CRTP emulator against the real cflib stack (UDP link on 127.0.0.1). Each test runs under a
 watchdog: a hang raises instead of blocking the suite."""
+
 from __future__ import annotations
 
 import signal
@@ -30,6 +31,7 @@ cflib.crtp.init_drivers()
 @pytest.fixture(autouse=True)
 def watchdog():
     """Fail a test that runs over 30 s (SIGALRM interrupts the blocking wait in the main thread)."""
+
     def expired(signum, frame):
         raise TimeoutError("watchdog: test took over 30 s")
 
@@ -143,8 +145,9 @@ def test_trajectory_upload_and_high_level_flight(emu):
         c[2, 0] = 0.4
         pieces = [Piece(0.4, c), Piece(0.2, np.vstack([[0.9] + [0] * 7, [-0.5] + [0] * 7, [0.4] + [0] * 7, [0] * 8]))]
         mem = cf.mem.get_mems(MemoryElement.TYPE_TRAJ)[0]
-        mem.trajectory = [Poly4D(p.duration, *(Poly4D.Poly(list(map(float, p.coeffs[a]))) for a in range(4)))
-                          for p in pieces]
+        mem.trajectory = [
+            Poly4D(p.duration, *(Poly4D.Poly(list(map(float, p.coeffs[a]))) for a in range(4))) for p in pieces
+        ]
         assert mem.write_data_sync()
         # cflib's packing and ours agree byte for byte, and the emulator stored exactly that
         assert d.memory()[:264] == b"".join(p.pack() for p in mem.trajectory) == poly4d.pack_pieces(pieces)
@@ -240,9 +243,29 @@ def test_windres_emulate_serves_n_drones(tmp_path):
     base = random.randint(30000, 60000)
     swarm_file, record = tmp_path / "swarm.yaml", tmp_path / "record.json"
     proc = subprocess.Popen(
-        [sys.executable, "-X", "faulthandler", "-c", "import sys; from windres.cli import main; sys.exit(main(sys.argv[1:]))", "emulate",
-         "--drones", "3", "--base-port", str(base), "--swarm-out", str(swarm_file), "--duration", "4",
-         "--record", str(record)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        [
+            sys.executable,
+            "-X",
+            "faulthandler",
+            "-c",
+            "import sys; from windres.cli import main; sys.exit(main(sys.argv[1:]))",
+            "emulate",
+            "--drones",
+            "3",
+            "--base-port",
+            str(base),
+            "--swarm-out",
+            str(swarm_file),
+            "--duration",
+            "4",
+            "--record",
+            str(record),
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         _when(lambda: swarm_file.exists() or proc.poll() is not None, 15, "swarm file")
         uris = load_swarm(swarm_file).uris
@@ -269,9 +292,11 @@ def test_malformed_packets_are_ignored_and_recorded(emu):
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     s.settimeout(2)
     addr = (emu.drones[0].host, emu.drones[0].port)
-    for junk in (bytes([crtp.header(crtp.SETPOINT_HL, 0), 7, 0]),  # truncated takeoff
-                 bytes([crtp.header(crtp.MEM, 2), 0]),  # write without an address
-                 bytes([crtp.header(crtp.PARAM, 2), 0xFF, 0xFF, 1])):  # unknown param id
+    for junk in (
+        bytes([crtp.header(crtp.SETPOINT_HL, 0), 7, 0]),  # truncated takeoff
+        bytes([crtp.header(crtp.MEM, 2), 0]),  # write without an address
+        bytes([crtp.header(crtp.PARAM, 2), 0xFF, 0xFF, 1]),
+    ):  # unknown param id
         s.sendto(junk, addr)
     s.sendto(bytes([crtp.header(crtp.LINKCTRL, 0), 42]), addr)
     assert s.recv(64) == bytes([crtp.header(crtp.LINKCTRL, 0), 42])  # still answering

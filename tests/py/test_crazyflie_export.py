@@ -1,5 +1,6 @@
 """`windres export` / `windres import`: Crazyswarm CSV and Poly4D files, lossless round trip, and
 clear one-line errors for bad files."""
+
 from __future__ import annotations
 
 import json
@@ -62,7 +63,10 @@ def test_hand_written_crazyswarm_csv_imports(tmp_path):
     row = ["2.0", "0", "0", "0.75", "-0.25", "0", "0", "0", "0"] + ["0.5"] + ["0"] * 7 + ["1"] + ["0"] * 7 + ["0"] * 8
     (d / "cf10.csv").write_text(
         "# hand-written test trajectory\n# columns: duration, x^0..x^7, y^0..y^7, z^0..z^7, yaw^0..yaw^7\n"
-        + header + "\n" + ", ".join(row) + "\n\n"
+        + header
+        + "\n"
+        + ", ".join(row)
+        + "\n\n"
     )
     (d / "cf2.csv").write_text(header + "\n" + ",".join(row) + "\n")
     plan = import_dir(d, {"cf10.csv": 1.5})
@@ -78,7 +82,10 @@ def test_hand_written_crazyswarm_csv_imports(tmp_path):
     "body, message",
     [
         ("duration,x^0\n1,2\n", "row 1: header must be 33 columns"),
-        ("1.0," + ",".join(["0"] * 31) + "\n", "row 1: expected 33 columns (duration, 8 coefficients each for x, y, z, yaw), got 32"),
+        (
+            "1.0," + ",".join(["0"] * 31) + "\n",
+            "row 1: expected 33 columns (duration, 8 coefficients each for x, y, z, yaw), got 32",
+        ),
         ("# c\n1.0," + ",".join(["0"] * 30) + ",abc,0\n", "row 2, column yaw^6: 'abc' is not a number"),
         ("-1.0," + ",".join(["0"] * 32) + "\n", "row 1: duration -1.0 is negative"),
         ("# only a comment\n", "no trajectory pieces"),
@@ -142,8 +149,13 @@ def test_export_refuses_a_plan_too_big_for_the_memory(tmp_path, capsys):
 
     c = np.zeros((4, 8))
     c[2, 0] = 1.0  # 40 pieces of hover at 1 m
-    plan = TimedPlan(np.array([[0.0, 0.0, 1.0]]), np.array([[0.0, 0.0, 1.0]]), np.zeros(1),
-                     [[Piece(0.1, c) for _ in range(40)]], profile=profile_dict("crazyflie21"))
+    plan = TimedPlan(
+        np.array([[0.0, 0.0, 1.0]]),
+        np.array([[0.0, 0.0, 1.0]]),
+        np.zeros(1),
+        [[Piece(0.1, c) for _ in range(40)]],
+        profile=profile_dict("crazyflie21"),
+    )
     plan.save(tmp_path / "big.json")
     assert main(["export", str(tmp_path / "big.json"), str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
@@ -190,7 +202,9 @@ def test_csv_text_round_trip_is_exact_for_any_finite_values():
     from hypothesis import strategies as st
 
     finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
-    piece = st.tuples(st.floats(min_value=0, max_value=1e6, allow_nan=False), st.lists(finite, min_size=32, max_size=32))
+    piece = st.tuples(
+        st.floats(min_value=0, max_value=1e6, allow_nan=False), st.lists(finite, min_size=32, max_size=32)
+    )
 
     @settings(max_examples=60, deadline=None)
     @given(st.lists(piece, min_size=1, max_size=4))

@@ -1,4 +1,5 @@
 """Poly4D packing, the trajectory-memory budget, embedded holds and refitting."""
+
 from __future__ import annotations
 
 import struct

@@ -1,4 +1,5 @@
 """The swarm file of `windres fly` and the safety rules (pure logic, no radios)."""
+
 from __future__ import annotations
 
 from pathlib import Path

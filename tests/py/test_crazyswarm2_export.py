@@ -1,6 +1,7 @@
 """`windres export --format crazyswarm2`: crazyflies.yaml (fileversion 3), per-drone CSVs, show.yaml
 with group masks, and a launch script that, run against a stand-in crazyflie_py, starts every
 trajectory at its planned time."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -199,8 +200,12 @@ def test_refusals_are_one_line_and_keep_user_files(tmp_path, planned, capsys):
 
 def test_too_many_drones_for_default_addresses_need_a_swarm_file(tmp_path):
     n = 256
-    plan = TimedPlan(np.arange(n * 3, dtype=float).reshape(n, 3), np.arange(n * 3, dtype=float).reshape(n, 3),
-                     np.zeros(n), [[] for _ in range(n)])
+    plan = TimedPlan(
+        np.arange(n * 3, dtype=float).reshape(n, 3),
+        np.arange(n * 3, dtype=float).reshape(n, 3),
+        np.zeros(n),
+        [[] for _ in range(n)],
+    )
     with pytest.raises(InputError, match="--swarm"):
         export_crazyswarm2(plan, tmp_path / "o")
     assert not (tmp_path / "o").exists()

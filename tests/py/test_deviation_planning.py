@@ -1,5 +1,6 @@
 """Planning with predicted deviations: drones entering a wind buffer are reserved along their
 predicted (deviated) flights, and the schedule accounts for where the wind pushes them."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -44,7 +45,9 @@ def test_deviated_drone_is_reserved_along_its_predicted_flight():
     problem = crossing_under()
     nominal = windres.plan(problem, assign="identity", mode="partial")
     assert any(v.drones == (0, 1) for v in windres.validate(nominal, "partial").wind_entries)
-    deviated = windres.plan(problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3))
+    deviated = windres.plan(
+        problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3)
+    )
     assert 0 in deviated.reserved
     sample_dt, flight = deviated.reserved[0]
     nominal_flight = deviated.positions(deviated.start_times[0] + np.arange(len(flight)) * sample_dt)[:, 0, :]
@@ -57,10 +60,20 @@ def test_deviated_drone_is_reserved_along_its_predicted_flight():
 def test_sinking_drone_is_kept_out_of_the_lower_drones_way():
     problem = crossing_under()
     nominal = windres.plan(problem, assign="identity", mode="partial")
-    deviated = windres.plan(problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3))
+    deviated = windres.plan(
+        problem, assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3)
+    )
     # Flown along the sunk path with the nominal schedule, drone 0 would hit drone 2 ...
-    check = windres.TimedPlan(nominal.starts, nominal.goals, nominal.start_times, nominal.pieces, profile=nominal.profile,
-                              grid=nominal.grid, mode="partial", reserved=deviated.reserved)
+    check = windres.TimedPlan(
+        nominal.starts,
+        nominal.goals,
+        nominal.start_times,
+        nominal.pieces,
+        profile=nominal.profile,
+        grid=nominal.grid,
+        mode="partial",
+        reserved=deviated.reserved,
+    )
     assert not windres.validate(check, "partial").valid
     # ... the deviation-aware schedule separates them in time.
     assert windres.validate(deviated, "partial").valid
@@ -68,7 +81,9 @@ def test_sinking_drone_is_kept_out_of_the_lower_drones_way():
 
 
 def test_reserved_trajectories_survive_save_and_load(tmp_path):
-    deviated = windres.plan(crossing_under(), assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3))
+    deviated = windres.plan(
+        crossing_under(), assign="identity", mode="partial", predict=True, predictor=SinkingPredictor(0, 0.3)
+    )
     deviated.save(tmp_path / "p.json")
     back = windres.TimedPlan.load(tmp_path / "p.json")
     assert set(back.reserved) == set(deviated.reserved)

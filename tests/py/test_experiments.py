@@ -1,4 +1,5 @@
 """windres experiment: scenarios, methods in the simulator, aggregation, the CLI verb."""
+
 import math
 
 import numpy as np
@@ -89,6 +90,7 @@ def test_parallel_workers_give_the_same_rows(tiny):
 
 def test_ray_tasks_give_the_same_rows(tiny):
     import ray
+
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         rows = run_experiment(1, drones=[4], trials=2, seed=0, progress=False, use_ray=True)
@@ -132,18 +134,40 @@ def test_partial_mode_with_the_deviation_predictor():
 
 def _row(n, trial, method, makespan, collisions=0, deadlock=False):
     reached = math.isfinite(makespan)
-    return {"experiment": 1, "n": n, "trial": trial, "scenario_seed": trial, "method": method, "label": method,
-            "planned": method == "wr", "plan_error": "", "plan_makespan": makespan - 0.1 if method == "wr" else math.nan,
-            "makespan": makespan, "reached": reached, "deadlock": deadlock, "timed_out": False,
-            "collisions": collisions, "min_separation": 0.3, "wind_time": 1.0, "plan_seconds": 0.5,
-            "sim_seconds": 0.1, "swaps_kept": math.nan, "success": reached and collisions == 0}
+    return {
+        "experiment": 1,
+        "n": n,
+        "trial": trial,
+        "scenario_seed": trial,
+        "method": method,
+        "label": method,
+        "planned": method == "wr",
+        "plan_error": "",
+        "plan_makespan": makespan - 0.1 if method == "wr" else math.nan,
+        "makespan": makespan,
+        "reached": reached,
+        "deadlock": deadlock,
+        "timed_out": False,
+        "collisions": collisions,
+        "min_separation": 0.3,
+        "wind_time": 1.0,
+        "plan_seconds": 0.5,
+        "sim_seconds": 0.1,
+        "swaps_kept": math.nan,
+        "success": reached and collisions == 0,
+    }
 
 
 def test_aggregation_of_a_hand_made_table(tmp_path):
     rows = [
-        _row(5, 0, "wr", 4.0), _row(5, 1, "wr", 6.0), _row(5, 2, "wr", 8.0),
-        _row(5, 0, "im", 5.0, collisions=2), _row(5, 1, "im", math.nan, deadlock=True), _row(5, 2, "im", 9.0),
-        _row(10, 0, "wr", 7.0), _row(10, 0, "im", math.nan, deadlock=True),
+        _row(5, 0, "wr", 4.0),
+        _row(5, 1, "wr", 6.0),
+        _row(5, 2, "wr", 8.0),
+        _row(5, 0, "im", 5.0, collisions=2),
+        _row(5, 1, "im", math.nan, deadlock=True),
+        _row(5, 2, "im", 9.0),
+        _row(10, 0, "wr", 7.0),
+        _row(10, 0, "im", math.nan, deadlock=True),
     ]
     path = tmp_path / "results.csv"
     write_results(path, rows)
@@ -172,8 +196,25 @@ def test_aggregation_of_a_hand_made_table(tmp_path):
 def test_cli_writes_results_summary_and_figure(tmp_path, capsys):
     pytest.importorskip("matplotlib")
     out = tmp_path / "run"
-    assert main(["experiment", "--experiment", "2", "--drones", "3", "--trials", "1", "--workers", "1",
-                 "--no-progress", "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "experiment",
+                "--experiment",
+                "2",
+                "--drones",
+                "3",
+                "--trials",
+                "1",
+                "--workers",
+                "1",
+                "--no-progress",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert "Experiment 2" in text and "wr-ewf-gw" in text and "apf" in text
     lines = (out / "results.csv").read_text().splitlines()
@@ -185,17 +226,20 @@ def test_cli_writes_results_summary_and_figure(tmp_path, capsys):
     assert "not empty; pass --force" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--experiment", "3"], "experiment must be 1 or 2"),
-    (["--drones", "5,x"], "drones must be comma-separated integers"),
-    (["--drones", "1"], "between 2 and"),
-    (["--trials", "0"], "--trials must be an integer >= 1"),
-    (["--workers", "two"], "--workers must be an integer >= 1"),
-    (["--seed", "-1"], "--seed must be an integer >= 0"),
-    (["--methods", "wr,rrt"], "methods must be a comma-separated list"),
-    (["--poses", "tight"], "--poses must be one of spaced, clear"),
-    (["--experiment", "2", "--drones", "400"], "cannot hold 400 drones"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--experiment", "3"], "experiment must be 1 or 2"),
+        (["--drones", "5,x"], "drones must be comma-separated integers"),
+        (["--drones", "1"], "between 2 and"),
+        (["--trials", "0"], "--trials must be an integer >= 1"),
+        (["--workers", "two"], "--workers must be an integer >= 1"),
+        (["--seed", "-1"], "--seed must be an integer >= 0"),
+        (["--methods", "wr,rrt"], "methods must be a comma-separated list"),
+        (["--poses", "tight"], "--poses must be one of spaced, clear"),
+        (["--experiment", "2", "--drones", "400"], "cannot hold 400 drones"),
+    ],
+)
 def test_bad_options_are_refused_in_one_line(tmp_path, capsys, args, message):
     assert main(["experiment", *args, "--no-progress", "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err

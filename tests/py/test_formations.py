@@ -1,5 +1,6 @@
 """Show formations: each shape has the drones asked for, every pair at least the spacing apart, the
 shape it names; 16,000 drones are quick; the CLI writes a CSV the planner reads; bad input refused."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -37,6 +38,7 @@ def write_disc_png(path, filled_fraction=0.8, transparent=False):
 
 # --- the existing generators keep their behaviour -------------------------------------------------
 
+
 def test_ground_grid_layout_is_unchanged():
     grid = formations.ground_grid(5, spacing=0.5, z=0.3, origin=(1.0, 2.0))
     expected = [[1.0, 2.0, 0.3], [1.5, 2.0, 0.3], [2.0, 2.0, 0.3], [1.0, 2.5, 0.3], [1.5, 2.5, 0.3]]
@@ -49,6 +51,7 @@ def test_ring_with_a_radius_is_unchanged():
 
 
 # --- shapes ----------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("n", [1, 2, 7, 300, 2000])
 def test_sphere_has_n_drones_on_its_radius_and_the_spacing(n):
@@ -146,8 +149,9 @@ def test_text_too_small_for_n_is_refused():
         formations.text("HI", spacing=1.0, n=500, height=3.0)
 
 
-@pytest.mark.parametrize("text,needle", [("", "the text is empty"), ("   ", "the text is empty"),
-                                         ("caf\u00e9", "lacks: '\u00e9'")])
+@pytest.mark.parametrize(
+    "text,needle", [("", "the text is empty"), ("   ", "the text is empty"), ("caf\u00e9", "lacks: '\u00e9'")]
+)
 def test_text_refuses_what_the_font_cannot_draw(text, needle):
     with pytest.raises(InputError, match=needle):
         formations.text(text)
@@ -193,22 +197,26 @@ def test_png_refusals(tmp_path):
         formations.image(path, spacing=1.0, n=1000, size=10.0)
 
 
-@pytest.mark.parametrize("call,needle", [
-    (lambda: formations.sphere(0), "between 1 and 100,000, got 0"),
-    (lambda: formations.sphere(2.5), "whole number"),
-    (lambda: formations.sphere(10, spacing=0.0), "spacing must be a positive"),
-    (lambda: formations.sphere(10, spacing=float("nan")), "spacing must be a positive"),
-    (lambda: formations.sphere(10, centre=(0, 0)), "three finite numbers"),
-    (lambda: formations.ground_grid(10, spacing=-1.0), "spacing must be a positive"),
-    (lambda: formations.sphere(spacing=0.01, radius=1000.0), "more than 100,000 drones"),
-    (lambda: formations.text("A", spacing=0.001, height=100.0), "more than 100,000"),
-])
+@pytest.mark.parametrize(
+    "call,needle",
+    [
+        (lambda: formations.sphere(0), "between 1 and 100,000, got 0"),
+        (lambda: formations.sphere(2.5), "whole number"),
+        (lambda: formations.sphere(10, spacing=0.0), "spacing must be a positive"),
+        (lambda: formations.sphere(10, spacing=float("nan")), "spacing must be a positive"),
+        (lambda: formations.sphere(10, centre=(0, 0)), "three finite numbers"),
+        (lambda: formations.ground_grid(10, spacing=-1.0), "spacing must be a positive"),
+        (lambda: formations.sphere(spacing=0.01, radius=1000.0), "more than 100,000 drones"),
+        (lambda: formations.text("A", spacing=0.001, height=100.0), "more than 100,000"),
+    ],
+)
 def test_bad_parameters_are_refused(call, needle):
     with pytest.raises(InputError, match=needle):
         call()
 
 
 # --- scale -----------------------------------------------------------------------------------------
+
 
 def test_16000_drones_sphere_and_ground_grid():
     grid = formations.ground_grid(16000, spacing=1.0)
@@ -230,9 +238,11 @@ def test_the_spacing_check_finds_a_close_pair():
 
 # --- CLI -------------------------------------------------------------------------------------------
 
+
 def test_cli_sphere_round_trip(tmp_path, run_cli):
-    code, out, err = run_cli("formation", "sphere", "-n", "500", "--spacing", "0.7", "--centre", "1,2,20",
-                             "-o", "s.csv")
+    code, out, err = run_cli(
+        "formation", "sphere", "-n", "500", "--spacing", "0.7", "--centre", "1,2,20", "-o", "s.csv"
+    )
     assert code == 0, err
     assert "500 drones" in out
     pts = read_positions_csv(tmp_path / "s.csv")
@@ -275,20 +285,23 @@ def test_cli_never_overwrites_without_force(tmp_path, run_cli):
     assert read_positions_csv(tmp_path / "p.csv").shape == (10, 3)
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["grid"], "a grid formation needs -n"),
-    (["image", "-n", "5"], "an image formation needs --image"),
-    (["text", "--text", "A", "--radius", "3"], "--radius does not apply to the text formation"),
-    (["sphere", "-n", "5", "--size", "3"], "--size does not apply to the sphere formation"),
-    (["sphere", "-n", "100", "--radius", "1"], "cannot hold 100 drones"),
-    (["sphere", "-n", "5", "--centre", "1,2"], "--centre must be three finite numbers"),
-    (["sphere", "-n", "5", "--centre", "a,b,c"], "--centre must be three numbers"),
-    (["text", "--text", "HI", "-n", "500", "--size", "3"], "holds at most"),
-    (["text", "--text", "\u00e9"], "the built-in font lacks"),
-    (["image", "--image", "none.png", "-n", "3"], "none.png: file not found"),
-    (["grid", "-n", "0"], "between 1 and 100,000"),
-    (["ring", "-n", "5", "--spacing", "-1"], "spacing must be a positive"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["grid"], "a grid formation needs -n"),
+        (["image", "-n", "5"], "an image formation needs --image"),
+        (["text", "--text", "A", "--radius", "3"], "--radius does not apply to the text formation"),
+        (["sphere", "-n", "5", "--size", "3"], "--size does not apply to the sphere formation"),
+        (["sphere", "-n", "100", "--radius", "1"], "cannot hold 100 drones"),
+        (["sphere", "-n", "5", "--centre", "1,2"], "--centre must be three finite numbers"),
+        (["sphere", "-n", "5", "--centre", "a,b,c"], "--centre must be three numbers"),
+        (["text", "--text", "HI", "-n", "500", "--size", "3"], "holds at most"),
+        (["text", "--text", "\u00e9"], "the built-in font lacks"),
+        (["image", "--image", "none.png", "-n", "3"], "none.png: file not found"),
+        (["grid", "-n", "0"], "between 1 and 100,000"),
+        (["ring", "-n", "5", "--spacing", "-1"], "spacing must be a positive"),
+    ],
+)
 def test_cli_refusals_are_one_line_and_write_nothing(tmp_path, run_cli, args, needle):
     code, out, err = run_cli("formation", *args, "-o", "x.csv")
     assert code == 2

@@ -1,4 +1,5 @@
 """Property-based: random scenarios give plans whose buffers stay apart in continuous time."""
+
 from __future__ import annotations
 
 import numpy as np

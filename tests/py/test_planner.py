@@ -1,4 +1,5 @@
 """windres.plan / validate: real outcomes on real scenarios."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -38,7 +39,9 @@ def test_demo_plan_is_valid_and_not_trivial():
     assert plan.makespan >= plan.extra["planner"]["lower_bound"] - 1e-9
     assert np.count_nonzero(plan.start_times) >= 3
     assert not sampled_safety_overlaps(plan, step=0.002)
-    sync = windres.TimedPlan(plan.starts, plan.goals, np.zeros(plan.n), plan.pieces, profile=plan.profile, grid=plan.grid)
+    sync = windres.TimedPlan(
+        plan.starts, plan.goals, np.zeros(plan.n), plan.pieces, profile=plan.profile, grid=plan.grid
+    )
     assert sampled_safety_overlaps(sync, step=0.01), "the demo must be a scenario where a synchronised start collides"
 
 
@@ -66,7 +69,9 @@ def test_synchronous_crossing_collides_and_windres_fixes_it():
     starts, goals = np.array(starts), np.array(goals)
     problem = windres.Problem(starts, goals)
     plan = windres.plan(problem, assign="identity", mode="partial")
-    sync = windres.TimedPlan(plan.starts, plan.goals, np.zeros(problem.n), plan.pieces, profile=plan.profile, grid=plan.grid)
+    sync = windres.TimedPlan(
+        plan.starts, plan.goals, np.zeros(problem.n), plan.pieces, profile=plan.profile, grid=plan.grid
+    )
     assert sampled_safety_overlaps(sync, step=0.01), "the test scenario must really collide when synchronised"
     assert not windres.validate(sync, "partial").valid
     assert windres.validate(plan, "partial").valid
@@ -113,7 +118,10 @@ def test_full_mode_is_never_faster_than_partial():
     s, g, arena = demo_scenario()
     p = windres.Problem(s, g, arena=arena)
     # For one assignment (the demo's roles) full compatibility only adds constraints.
-    assert windres.plan(p, mode="full", assign="identity").makespan >= windres.plan(p, mode="partial", assign="identity").makespan - 1e-9
+    assert (
+        windres.plan(p, mode="full", assign="identity").makespan
+        >= windres.plan(p, mode="partial", assign="identity").makespan - 1e-9
+    )
 
 
 def test_save_load_round_trip(tmp_path):

@@ -1,4 +1,5 @@
 """Deviation dataset: generator (determinism, parallel path, Ray), format, wind-field membership."""
+
 from __future__ import annotations
 
 import sys

@@ -1,6 +1,7 @@
 """The downwash response model: its jet is the simulator's, it responds to changes of the air
 only, ridge regression recovers a response it was given, it saves and exports like the LSTM, and
 its cross-validation keeps every test flight out of the fit."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -78,8 +79,10 @@ def test_a_steady_jet_is_no_deviation():
 def test_ridge_regression_recovers_a_given_response():
     truth = DownwashResponseModel(**jet_constants())
     rng = np.random.default_rng(3)
-    truth.set_weights(np.r_[-0.004 * np.exp(-np.arange(truth.num_z_features()) / 5.0), 0.001],
-                      np.r_[0.02 * rng.standard_normal(truth.num_xy_features()), 0.0])
+    truth.set_weights(
+        np.r_[-0.004 * np.exp(-np.arange(truth.num_z_features()) / 5.0), 0.001],
+        np.r_[0.02 * rng.standard_normal(truth.num_xy_features()), 0.0],
+    )
     w = crossings()
     with torch.no_grad():
         w.future = truth(torch.from_numpy(w.observed), torch.from_numpy(w.intended), None).numpy()
@@ -104,8 +107,10 @@ def test_saved_like_the_lstm(tmp_path, monkeypatch):
     # the archive takes a minute to export; the shipped one is compared with its .pt in test_predict_shipped
     monkeypatch.setattr(export, "supports_export", lambda: False)
     model = DownwashResponseModel(**jet_constants())
-    model.set_weights(np.r_[np.linspace(-0.01, 0.0, model.num_z_features()), 0.0],
-                      np.r_[np.linspace(0.0, 0.01, model.num_xy_features()), 0.0])
+    model.set_weights(
+        np.r_[np.linspace(-0.01, 0.0, model.num_z_features()), 0.0],
+        np.r_[np.linspace(0.0, 0.01, model.num_xy_features()), 0.0],
+    )
     export_model(model, tmp_path / "r.pt", {"train_drones": 10})
     w = crossings(S=1)
     obs, itd = w.observed[0].astype(float), w.intended[0].astype(float)

@@ -1,5 +1,6 @@
 """The Social-attention LSTM: TorchScript and torch.export export, baselines at initialisation,
 equivariance, masking, and model averaging (order invariance, batched = per subset)."""
+
 from __future__ import annotations
 
 import json
@@ -23,8 +24,9 @@ torch.set_num_threads(1)
 
 def tiny(uses_intended=True, seed=0, randomize_out=True, horizon=8):
     torch.manual_seed(seed)
-    m = SocialAttentionLSTM(hidden=8, embed=8, pair=8, attn=8, observe_steps=4, horizon_steps=horizon,
-                            uses_intended=uses_intended)
+    m = SocialAttentionLSTM(
+        hidden=8, embed=8, pair=8, attn=8, observe_steps=4, horizon_steps=horizon, uses_intended=uses_intended
+    )
     if randomize_out:  # the output layer starts at zero; make the network do something
         with torch.no_grad():
             m.out.weight.normal_(0, 0.5)
@@ -85,8 +87,20 @@ def test_scripted_model_equals_eager_and_loads_without_training_code(tmp_path, e
         "assert not any(k.startswith('windres') for k in sys.modules), 'windres was imported'\n"
     )
     # a fresh interpreter that cannot import windres (no PYTHONPATH): only torch and the file
-    subprocess.run([sys.executable, "-I", "-c", code, str(path), str(tmp_path / "obs.npy"), str(tmp_path / "itd.npy"),
-                    str(tmp_path / "out.npy")], check=True, cwd=tmp_path)
+    subprocess.run(
+        [
+            sys.executable,
+            "-I",
+            "-c",
+            code,
+            str(path),
+            str(tmp_path / "obs.npy"),
+            str(tmp_path / "itd.npy"),
+            str(tmp_path / "out.npy"),
+        ],
+        check=True,
+        cwd=tmp_path,
+    )
     assert np.allclose(np.load(tmp_path / "out.npy"), eager, atol=1e-6)
 
 

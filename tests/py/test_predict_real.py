@@ -1,4 +1,5 @@
 """The real Neural-Swarm flights as a deviation dataset (the trimmed copy shipped in windres/data)."""
+
 from __future__ import annotations
 
 import subprocess

@@ -1,5 +1,6 @@
 """Fine-tuning on real flights: folds are whole flights, no test flight is trained on, and the
 fine-tuned model learns what the flights show."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,8 +35,9 @@ def real_like(windows_per_flight=3, n=2, seconds=1.5, dt=0.01, sink=0.05) -> Dev
     flown = ref.copy()
     flown[..., 2] -= sink * np.clip(t - 0.5, 0, None)[None, :, None]
     names = [f"{f}@{2.0 * k:.2f}s" for f in FLIGHTS for k in range(windows_per_flight)]
-    return DeviationDataset(flown, ref, np.ones((S, n), bool), dt, np.ones((S, n), bool), "neural-swarm",
-                            {"windows": names})
+    return DeviationDataset(
+        flown, ref, np.ones((S, n), bool), dt, np.ones((S, n), bool), "neural-swarm", {"windows": names}
+    )
 
 
 def base():
@@ -82,5 +84,8 @@ def test_the_model_for_every_flight_keeps_one_flight_for_the_epoch():
     assert history["validation_flight"] in FLIGHTS and len(history["val_ade"]) == 2
     assert any(not torch.equal(a, b) for a, b in zip(tuned.state_dict().values(), model.state_dict().values()))
     with pytest.raises(InputError, match="does not name its windows"):
-        flight_of_windows(DeviationDataset(np.zeros((1, 151, 2, 3)), np.zeros((1, 151, 2, 3)), np.ones((1, 2), bool),
-                                           0.01, None, "sim", {}))
+        flight_of_windows(
+            DeviationDataset(
+                np.zeros((1, 151, 2, 3)), np.zeros((1, 151, 2, 3)), np.ones((1, 2), bool), 0.01, None, "sim", {}
+            )
+        )

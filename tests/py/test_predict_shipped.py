@@ -1,5 +1,6 @@
 """The shipped models: they load with torch only, are small, carry their metadata, and beat the
 nominal-line baseline on a small fixed simulated set."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,8 +14,15 @@ from windres.predict import DeviationPredictor  # noqa: E402
 from windres.predict.evaluation import evaluate  # noqa: E402
 from windres.predict.export import supports_export  # noqa: E402
 from windres.predict.generate import GeneratorConfig, generate_dataset  # noqa: E402
-from windres.predict.predictor import (DEFAULT_MODEL, MIXED_MODEL, OBSERVED_ONLY_MODEL,  # noqa: E402
-                                       REAL_LSTM_MODEL, REAL_MODEL, SIM_MODEL, models_dir)
+from windres.predict.predictor import (  # noqa: E402
+    DEFAULT_MODEL,
+    MIXED_MODEL,
+    OBSERVED_ONLY_MODEL,
+    REAL_LSTM_MODEL,
+    REAL_MODEL,
+    SIM_MODEL,
+    models_dir,
+)
 
 torch.set_num_threads(2)
 
@@ -103,7 +111,9 @@ def test_shipped_model_equals_the_eager_model_rebuilt_from_its_weights(fixed_set
 
 
 def test_mixed_model_beats_the_nominal_line_on_rest_to_rest_flights():
-    flights = generate_dataset(GeneratorConfig(sequences=12, seed=778, motion="rest-to-rest"), workers=1, progress=False)
+    flights = generate_dataset(
+        GeneratorConfig(sequences=12, seed=778, motion="rest-to-rest"), workers=1, progress=False
+    )
     pred = DeviationPredictor.load_default(motion="mixed")
     r = evaluate(pred.module, pred.metadata["model"], flights)
     assert r["model"]["in_wind"]["ade"] < 0.7 * r["nominal line"]["in_wind"]["ade"]
@@ -166,8 +176,9 @@ def test_the_default_model_beats_the_nominal_line_on_held_out_real_flights():
     assert total[RESPONSE_LABEL]["in_wind"]["drones"] == 51
     assert improvement(total, RESPONSE_LABEL) > 0.28
     assert total[RESPONSE_LABEL]["all"]["ade"] < 0.8 * total["nominal line"]["all"]["ade"]
-    assert improvement(total, RESPONSE_LABEL) == pytest.approx(meta["metrics"]["real_flights_cross_validation"]
-                                                               ["in_wind_ade_reduction"], abs=1e-4)
+    assert improvement(total, RESPONSE_LABEL) == pytest.approx(
+        meta["metrics"]["real_flights_cross_validation"]["in_wind_ade_reduction"], abs=1e-4
+    )
 
 
 def test_the_lstm_fine_tuned_on_real_flights_split_by_flight():

@@ -1,4 +1,5 @@
 """Training (determinism, learning, loss curve) and the `windres train` / `evaluate-predictor` verbs."""
+
 from __future__ import annotations
 
 import json
@@ -23,8 +24,9 @@ def synthetic(sequences=12, n=3, seconds=1.5, dt=0.01, seed=0, sink=0.04) -> Dev
     ref = p0 + v * t[None, :, None, None]
     flown = ref.copy()
     flown[..., 2] -= sink * np.clip(t - 0.5, 0, None)[None, :, None]
-    return DeviationDataset(flown, ref, np.ones((sequences, n), bool), dt,
-                            np.ones((sequences, n), bool), "sim", {"synthetic": True})
+    return DeviationDataset(
+        flown, ref, np.ones((sequences, n), bool), dt, np.ones((sequences, n), bool), "sim", {"synthetic": True}
+    )
 
 
 def cfg(**kw):
@@ -69,8 +71,21 @@ def test_train_and_evaluate_verbs(tmp_path, capsys):
     assert cli(argv + ["--force"]) == 0
     # evaluate the new model on the same file as its "held-out" set
     capsys.readouterr()
-    assert cli(["evaluate-predictor", "--model", str(out), "--test-data", str(data), "--no-real",
-                "--json", str(tmp_path / "r.json")]) == 0
+    assert (
+        cli(
+            [
+                "evaluate-predictor",
+                "--model",
+                str(out),
+                "--test-data",
+                str(data),
+                "--no-real",
+                "--json",
+                str(tmp_path / "r.json"),
+            ]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert "nominal line" in text and "constant velocity" in text and "model (intended path)" in text
     r = json.loads((tmp_path / "r.json").read_text())["sim_held_out"]["results"]

@@ -1,4 +1,5 @@
 """windres plan shows its stages on a terminal, and nothing otherwise or with --quiet."""
+
 import fcntl
 import os
 import pty

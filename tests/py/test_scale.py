@@ -1,4 +1,5 @@
 """Scale: the sparse bottleneck assignment against the dense optimum, and the adapted grid."""
+
 import numpy as np
 import pytest
 
@@ -90,7 +91,10 @@ def test_core_bottleneck_matching_against_the_dense_threshold():
 def test_grid_adapts_to_the_spacing_and_keeps_what_the_user_gives():
     limits = windres.load_profile("crazyflie21").limits
     close = ground_grid(16, spacing=0.35)
-    assert (resolve(close, close + 1.0, limits, None, None).cell, resolve(close, close, limits, None, None).dt) == (0.1, 0.1)
+    assert (resolve(close, close + 1.0, limits, None, None).cell, resolve(close, close, limits, None, None).dt) == (
+        0.1,
+        0.1,
+    )
     show = ground_grid(16, spacing=1.0)
     r = resolve(show, show + [0, 0, 2], limits, None, None)
     assert (r.cell, r.dt, r.adapted) == (0.2, 0.2, True)

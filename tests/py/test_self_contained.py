@@ -1,6 +1,7 @@
 """The repository and the installed package name nothing outside themselves: no founding design
 file that users do not have, no data folder next to the checkout (docs/architecture.md replaces
 the first, python/windres/data the second)."""
+
 from __future__ import annotations
 
 import os

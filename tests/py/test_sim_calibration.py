@@ -1,4 +1,5 @@
 """The downwash model reproduces the real Crazyflie sink of the Neural-Swarm swap flight."""
+
 import numpy as np
 import pytest
 

@@ -1,4 +1,5 @@
 """windres simulate: plan and baseline modes, outputs, one-line errors."""
+
 import json
 
 import numpy as np
@@ -30,7 +31,9 @@ def test_deadlock_is_reported_and_fails_only_with_strict(tmp_path, capsys):
     g = write(tmp_path / "g.csv", [[2, 0, 1], [0, 0, 1]])
     assert main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r.csv"), "--wind", "off"]) == 0
     assert "DEADLOCK" in capsys.readouterr().out
-    assert main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r2.csv"), "--wind", "off", "--strict"]) == 1
+    assert (
+        main(["simulate", "--controller", "im", s, g, "-o", str(tmp_path / "r2.csv"), "--wind", "off", "--strict"]) == 1
+    )
     meta = json.loads((tmp_path / "r2.json").read_text())
     assert meta["deadlock"] and not meta["reached"]
 

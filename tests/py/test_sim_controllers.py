@@ -1,4 +1,5 @@
 """Plan follower and the reactive baselines through windres.sim.simulate."""
+
 import copy
 
 import numpy as np
@@ -103,13 +104,28 @@ def test_scripted_drone_replays_and_pushes_a_baseline_drone():
     path = np.stack([-1.0 + t * (2.0 / 3.0), 0 * t, 1.3 + 0 * t], axis=1)
     starts = np.array([[0, 0, 1.0], path[0]])
     goals = np.array([[0, 0, 1.0], path[-1]])
-    res = sim.simulate(starts, goals, controller="apf", scripted={1: path}, options={"k_repulse": 0.0},
-                       max_time=3.0, stop_when_done=False)
+    res = sim.simulate(
+        starts,
+        goals,
+        controller="apf",
+        scripted={1: path},
+        options={"k_repulse": 0.0},
+        max_time=3.0,
+        stop_when_done=False,
+    )
     k = min(len(res.times), len(path))
     assert np.abs(res.positions[:k, 1] - path[:k]).max() < 1e-9
     assert 1.0 - res.positions[:, 0, 2].min() > 0.01
-    calm = sim.simulate(starts, goals, controller="apf", scripted={1: path}, options={"k_repulse": 0.0}, wind=False,
-                        max_time=3.0, stop_when_done=False)
+    calm = sim.simulate(
+        starts,
+        goals,
+        controller="apf",
+        scripted={1: path},
+        options={"k_repulse": 0.0},
+        wind=False,
+        max_time=3.0,
+        stop_when_done=False,
+    )
     assert abs(1.0 - calm.positions[:, 0, 2].min()) < 1e-9
 
 

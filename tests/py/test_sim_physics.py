@@ -1,5 +1,6 @@
 """Physics of the simulator through the Python API: hover, limits, downwash direction,
 fly_references contract, hover_wind_speeds."""
+
 import numpy as np
 import pytest
 
@@ -102,8 +103,10 @@ def test_neighbour_skin_changes_the_rebuilds_not_the_run():
     rng = np.random.default_rng(8)
     starts = np.column_stack([rng.uniform(0, 3, 60), rng.uniform(0, 3, 60), rng.uniform(0.5, 2.0, 60)])
     goals = starts[rng.permutation(60)]
-    runs = {skin: sim.simulate(starts, goals, controller="apf", max_time=3.0, neighbors="grid", neighbor_skin=skin)
-            for skin in (0.0, 0.1, 0.4)}
+    runs = {
+        skin: sim.simulate(starts, goals, controller="apf", max_time=3.0, neighbors="grid", neighbor_skin=skin)
+        for skin in (0.0, 0.1, 0.4)
+    }
     for skin in (0.1, 0.4):
         np.testing.assert_array_equal(runs[skin].positions, runs[0.0].positions)
         np.testing.assert_array_equal(runs[skin].wind_time, runs[0.0].wind_time)

@@ -1,5 +1,6 @@
 """Threads in the simulator through the Python API: the same run for every thread count (with the
 profile's wind shape, so the wind-buffer metric too), and bad thread counts refused by name."""
+
 import copy
 
 import numpy as np
@@ -20,8 +21,10 @@ def crossing_swarm(n=80, seed=5):
 @pytest.mark.parametrize("controller", ["apf", "im"])
 def test_run_is_the_same_for_every_thread_count(controller):
     starts, goals = crossing_swarm()
-    runs = [sim.simulate(starts, goals, controller=controller, max_time=4.0, noise_std=0.1, seed=2, threads=t)
-            for t in (1, 2, 3)]
+    runs = [
+        sim.simulate(starts, goals, controller=controller, max_time=4.0, noise_std=0.1, seed=2, threads=t)
+        for t in (1, 2, 3)
+    ]
     assert runs[0].wind_time.sum() > 0  # drones did fly through each other's wind buffers
     for other in runs[1:]:
         np.testing.assert_array_equal(other.positions, runs[0].positions)

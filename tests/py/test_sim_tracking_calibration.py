@@ -1,5 +1,6 @@
 """Tracking calibration: the second-order response and its fit, the simulated drone along its
 reconstructed reference with the others replayed, and folds by flight."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,7 +24,7 @@ def goto_references(S=6, n=2, seconds=5.0, seed=0) -> np.ndarray:
         for i in range(n):
             start, dur = rng.uniform(0.5, 1.0), rng.uniform(2.0, 3.0)
             u = np.clip((t - start) / dur, 0, 1)
-            prog = u ** 4 * (35 - 84 * u + 70 * u ** 2 - 20 * u ** 3)
+            prog = u**4 * (35 - 84 * u + 70 * u**2 - 20 * u**3)
             a = rng.uniform(0, 2 * np.pi)
             p0 = np.array([2.0 * i, 0.0, 0.5 + 0.5 * i])
             refs[s, :, i] = p0 + rng.uniform(0.3, 0.5) * prog[:, None] * [np.cos(a), np.sin(a), 0.0]
@@ -35,8 +36,15 @@ def flown_by_second_order(refs: np.ndarray, params) -> DeviationDataset:
     ref = np.moveaxis(refs, 0, 1).reshape(T, S * n, 3)
     flown = tc.second_order(ref, ref[0], DT, *params).reshape(T, S, n, 3)
     names = [f"f/{k % 3:02d}@{k:.2f}s" for k in range(S)]
-    return DeviationDataset(np.moveaxis(flown, 0, 1), refs, np.ones((S, n), bool), DT, np.zeros((S, n), bool),
-                            "neural-swarm", {"windows": names})
+    return DeviationDataset(
+        np.moveaxis(flown, 0, 1),
+        refs,
+        np.ones((S, n), bool),
+        DT,
+        np.zeros((S, n), bool),
+        "neural-swarm",
+        {"windows": names},
+    )
 
 
 def test_full_feed_forward_tracks_and_partial_feed_forward_lags():

@@ -1,6 +1,7 @@
 """Skybrush .skyc export and import: exact Bezier conversion of low-degree pieces, cubic splitting
 of high-degree ones within 1 mm, hand-written shows (curved segments, takeoffTime, referenced
 trajectories) checked for downwash, and one-line errors that write nothing."""
+
 from __future__ import annotations
 
 import json
@@ -54,8 +55,13 @@ def _smooth_degree7_plan():
         pieces.append(ps)
         starts.append(ps[0].coeffs[:3, 0])
         goals.append(at)
-    return TimedPlan(np.array(starts), np.array(goals), np.array([0.0, 0.75]), pieces,
-                     profile={"limits": {"v_horizontal": 1.0, "v_vertical": 0.5}, "safety": {"radius": 0.1}})
+    return TimedPlan(
+        np.array(starts),
+        np.array(goals),
+        np.array([0.0, 0.75]),
+        pieces,
+        profile={"limits": {"v_horizontal": 1.0, "v_vertical": 0.5}, "safety": {"radius": 0.1}},
+    )
 
 
 def _dense(plan, other):
@@ -72,9 +78,15 @@ def _write_show(path, show, members=None):
 
 
 def _show(*trajectories):
-    return {"version": 1, "environment": {"type": "indoor"},
-            "swarm": {"drones": [{"type": "generic", "settings": {"name": f"d{i}", "trajectory": t}}
-                                 for i, t in enumerate(trajectories)]}}
+    return {
+        "version": 1,
+        "environment": {"type": "indoor"},
+        "swarm": {
+            "drones": [
+                {"type": "generic", "settings": {"name": f"d{i}", "trajectory": t}} for i, t in enumerate(trajectories)
+            ]
+        },
+    }
 
 
 # ---- conversion ---------------------------------------------------------------------------------
@@ -94,8 +106,9 @@ def test_quadratic_piece_is_one_exact_quadratic_segment():
     segs = piece_to_bezier(Piece(2.0, c))
     assert len(segs) == 1 and segs[0].degree == 2
     tau = np.linspace(0, 2, 33)
-    np.testing.assert_allclose(_bernstein(segs[0].points, tau / 2), np.polynomial.polynomial.polyval(tau, c[:3].T).T,
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        _bernstein(segs[0].points, tau / 2), np.polynomial.polynomial.polyval(tau, c[:3].T).T, atol=1e-12
+    )
 
 
 def test_degree7_pieces_split_into_cubics_within_a_millimetre():
@@ -107,8 +120,9 @@ def test_degree7_pieces_split_into_cubics_within_a_millimetre():
         exact = np.polynomial.polynomial.polyval(tau, piece.coeffs[:3].T).T
         bounds = np.cumsum([0.0] + [s.duration for s in segs])
         k = np.minimum(np.searchsorted(bounds, tau, side="right") - 1, len(segs) - 1)
-        approx = np.array([_bernstein(segs[j].points, np.array([(t - bounds[j]) / segs[j].duration]))[0]
-                           for t, j in zip(tau, k)])
+        approx = np.array(
+            [_bernstein(segs[j].points, np.array([(t - bounds[j]) / segs[j].duration]))[0] for t, j in zip(tau, k)]
+        )
         assert np.max(np.linalg.norm(approx - exact, axis=1)) < MM
 
 
@@ -163,12 +177,16 @@ def test_hand_written_curved_show_imports_exactly_and_validation_reports_its_dow
     # drone 0 hovers at 1.6 m; drone 1 takes off at show time 2 s and, along a cubic then a quadratic
     # curve, passes 0.3 m under it: inside its wind buffer, clear of its safety buffer.
     above = {"version": 1, "points": [[0, [0.0, 0.0, 1.6], []], [10, [0.0, 0.0, 1.6], []]]}
-    curved = {"version": 1, "takeoffTime": 2.0, "points": [
-        [0, [-1.5, 0.0, 1.0]],
-        [1, [-1.5, 0.0, 1.0], []],
-        [4, [0.0, 0.0, 1.3], [[-1.0, 0.4, 1.0], [-0.5, 0.0, 1.3]]],
-        [7, [1.5, 0.0, 1.0], [[1.2, -0.3, 1.3]]],
-    ]}
+    curved = {
+        "version": 1,
+        "takeoffTime": 2.0,
+        "points": [
+            [0, [-1.5, 0.0, 1.0]],
+            [1, [-1.5, 0.0, 1.0], []],
+            [4, [0.0, 0.0, 1.3], [[-1.0, 0.4, 1.0], [-0.5, 0.0, 1.3]]],
+            [7, [1.5, 0.0, 1.0], [[1.2, -0.3, 1.3]]],
+        ],
+    }
     show = _show(above, {"$ref": "drones/d1.json"})
     path = _write_show(tmp_path / "hand.skyc", show, {"drones/d1.json": curved})
     assert main(["import", str(path), "-o", str(tmp_path / "hand.json")]) == 0
@@ -202,20 +220,28 @@ def _one_line_error(capsys, args, expected):
     assert err.count("\n") == 1 and expected in err, err
 
 
-@pytest.mark.parametrize("content, expected", [
-    ("not a zip", "not a ZIP archive"),
-    (None, "no show.json"),
-    ("{oops", "show.json is not valid JSON"),
-    (json.dumps({"version": 2, "swarm": {"drones": []}}), "unsupported show version 2"),
-    (json.dumps({"version": 1, "swarm": {"drones": []}}), "has no drones"),
-    (json.dumps(_show({"version": 1, "points": [[0, [0, 0, 1]], [1, [1, 0, 1], [[0, 0, 0]] * 3]]})),
-     "3 control points is not supported"),
-    (json.dumps(_show({"version": 1, "points": [[0, [0, 0, 1]], [1, [1, 0, 1]], [1, [5, 0, 1]]]})), "jumps 4.000 m"),
-    (json.dumps(_show({"version": 1, "points": [[2, [0, 0, 1]], [1, [1, 0, 1]]]})), "before the previous point"),
-    (json.dumps(_show({"$ref": "missing.json"})), "not in the archive"),
-    (json.dumps(_show({"version": 1, "points": [[0, [0, "a", 1]]]})), "is not a finite number"),
-    (json.dumps(_show({"version": 1, "takeoffTime": -5, "points": [[0, [0, 0, 1]]]})), "windres needs times >= 0"),
-])
+@pytest.mark.parametrize(
+    "content, expected",
+    [
+        ("not a zip", "not a ZIP archive"),
+        (None, "no show.json"),
+        ("{oops", "show.json is not valid JSON"),
+        (json.dumps({"version": 2, "swarm": {"drones": []}}), "unsupported show version 2"),
+        (json.dumps({"version": 1, "swarm": {"drones": []}}), "has no drones"),
+        (
+            json.dumps(_show({"version": 1, "points": [[0, [0, 0, 1]], [1, [1, 0, 1], [[0, 0, 0]] * 3]]})),
+            "3 control points is not supported",
+        ),
+        (
+            json.dumps(_show({"version": 1, "points": [[0, [0, 0, 1]], [1, [1, 0, 1]], [1, [5, 0, 1]]]})),
+            "jumps 4.000 m",
+        ),
+        (json.dumps(_show({"version": 1, "points": [[2, [0, 0, 1]], [1, [1, 0, 1]]]})), "before the previous point"),
+        (json.dumps(_show({"$ref": "missing.json"})), "not in the archive"),
+        (json.dumps(_show({"version": 1, "points": [[0, [0, "a", 1]]]})), "is not a finite number"),
+        (json.dumps(_show({"version": 1, "takeoffTime": -5, "points": [[0, [0, 0, 1]]]})), "windres needs times >= 0"),
+    ],
+)
 def test_bad_shows_get_one_line_and_nothing_is_written(tmp_path, capsys, content, expected):
     path = tmp_path / "bad.skyc"
     if content == "not a zip":
@@ -244,8 +270,11 @@ def test_export_refuses_to_overwrite_and_varying_yaw(tmp_path, capsys):
 def test_import_refuses_crazyswarm_options_and_existing_output(tmp_path, capsys):
     _, path = _planned(tmp_path)
     export_skyc(TimedPlan.load(path), tmp_path / "s.skyc")
-    _one_line_error(capsys, ["import", str(tmp_path / "s.skyc"), "-o", str(tmp_path / "o.json"), "--start-time", "a=1"],
-                    "--start-time applies")
+    _one_line_error(
+        capsys,
+        ["import", str(tmp_path / "s.skyc"), "-o", str(tmp_path / "o.json"), "--start-time", "a=1"],
+        "--start-time applies",
+    )
     (tmp_path / "o.json").write_text("keep")
     _one_line_error(capsys, ["import", str(tmp_path / "s.skyc"), "-o", str(tmp_path / "o.json")], "already exists")
     assert (tmp_path / "o.json").read_text() == "keep"

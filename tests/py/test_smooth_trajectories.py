@@ -1,6 +1,7 @@
 """Smooth trajectories by sequential convex programming: the separation model covers the buffers,
 solutions keep the profile's limits and end at rest on their goals, and an impossible horizon is
 reported as such."""
+
 from __future__ import annotations
 
 import numpy as np

@@ -1,6 +1,7 @@
 """Validation refuses what cannot be flown as written: each case of a hand-edited 20-drone plan is
 refused with its own message, by windres.validate, on load, through `windres validate` (exit 1 or 2,
 one line for errors) and by `export` / `fly` (nothing written, nothing sent)."""
+
 from __future__ import annotations
 
 import copy
@@ -42,7 +43,7 @@ def _moving(plan) -> int:
 def _time_scaled(pieces, factor):
     """The same path flown `factor` times as long (coefficient k scales by factor^-k)."""
     powers = np.arange(8)
-    return [Piece(p.duration * factor, p.coeffs / factor ** powers) for p in pieces]
+    return [Piece(p.duration * factor, p.coeffs / factor**powers) for p in pieces]
 
 
 # ---- the issue's cases, one message each -----------------------------------------------------
@@ -93,8 +94,9 @@ def test_each_case_is_refused_by_validate_with_its_own_message(plan, mutate, mes
     assert not report.valid
     assert any(message in str(f) and f.drone == i for f in report.feasibility), report.feasibility
     others = [c[1] for c in CASES if c[1] != message]
-    assert not any(m in str(f) for f in report.feasibility for m in others if m != "exceeds the profile's"), \
+    assert not any(m in str(f) for f in report.feasibility for m in others if m != "exceeds the profile's"), (
         "each case has its own message"
+    )
 
 
 def test_the_time_scaled_drone_is_reported_with_where_and_by_how_much(plan):
@@ -125,14 +127,19 @@ def _json_with(plan, tmp_path, edit):
     return str(path)
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda o: o["drones"][3].update(id=2), "drones at positions 2 and 3 both have id 2; ids must be unique"),
-    (lambda o: o["drones"][3].update(id=20), "drone at position 3 has id 20; ids must be 0..19"),
-    (lambda o: (o["drones"][3].update(id=4), o["drones"][4].update(id=3)), "list the drones in id order 0..19"),
-    (lambda o: o["drones"][5].update(pieces=[]), "drone 5: its goal is"),
-    (lambda o: o["drones"][5]["pieces"][0]["x"].__setitem__(0, o["drones"][5]["start"][0] + 0.03),
-     "drone 5 piece 0: begins at"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda o: o["drones"][3].update(id=2), "drones at positions 2 and 3 both have id 2; ids must be unique"),
+        (lambda o: o["drones"][3].update(id=20), "drone at position 3 has id 20; ids must be 0..19"),
+        (lambda o: (o["drones"][3].update(id=4), o["drones"][4].update(id=3)), "list the drones in id order 0..19"),
+        (lambda o: o["drones"][5].update(pieces=[]), "drone 5: its goal is"),
+        (
+            lambda o: o["drones"][5]["pieces"][0]["x"].__setitem__(0, o["drones"][5]["start"][0] + 0.03),
+            "drone 5 piece 0: begins at",
+        ),
+    ],
+)
 def test_load_refuses_an_inconsistent_file_in_one_line(plan, tmp_path, capsys, edit, message):
     path = _json_with(plan, tmp_path, edit)
     with pytest.raises(InputError, match="edited.json"):

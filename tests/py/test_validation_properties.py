@@ -1,6 +1,7 @@
 """Property: a mutated plan (pieces dropped, time-scaled, shifted or perturbed, ids duplicated,
 coefficients overflowing or NaN) is never VALID where an independent sampling check, written here,
 finds it cannot be flown as written; the plans the planner makes always pass."""
+
 from __future__ import annotations
 
 import copy
@@ -89,8 +90,12 @@ def _oracle_drone(plan, i, pieces, coeffs, limits) -> list[str]:
             out.append("velocity jump")
         prev_pos, prev_vel = x[-1], v[-1]
         bound = (1 + LIMIT_TOL) * (1 + SAMPLING_MARGIN)
-        for name, values in (("v_horizontal", np.hypot(v[:, 0], v[:, 1])), ("v_vertical", np.abs(v[:, 2])),
-                             ("a_horizontal", np.hypot(a[:, 0], a[:, 1])), ("a_vertical", np.abs(a[:, 2]))):
+        for name, values in (
+            ("v_horizontal", np.hypot(v[:, 0], v[:, 1])),
+            ("v_vertical", np.abs(v[:, 2])),
+            ("a_horizontal", np.hypot(a[:, 0], a[:, 1])),
+            ("a_vertical", np.abs(a[:, 2])),
+        ):
             if values.max() > getattr(limits, name) * bound:
                 out.append(name)
         if plan.arena is not None:
@@ -108,7 +113,7 @@ def _oracle_drone(plan, i, pieces, coeffs, limits) -> list[str]:
 def _time_scale(plan, i, factor):
     powers = np.arange(8)
     for p in plan.pieces[i]:
-        p.coeffs = p.coeffs / factor ** powers
+        p.coeffs = p.coeffs / factor**powers
         p.duration *= factor
 
 
@@ -126,12 +131,22 @@ def _straight_pieces(a, b, speed):
 
 @st.composite
 def mutations(draw):
-    kind = draw(st.sampled_from(["drop_all", "drop_one", "scale", "shift", "perturb", "straight", "duplicate_id",
-                                 "overflow", "nan", "none"]))
-    return dict(kind=kind, drone=draw(st.integers(0, 5)), piece=draw(st.integers(0, 30)), axis=draw(st.integers(0, 2)),
-                power=draw(st.integers(0, 7)), factor=draw(st.floats(0.1, 2.0)),
-                delta=draw(st.floats(-1.0, 1.0)) * 10.0 ** draw(st.integers(-5, 0)),
-                other=draw(st.integers(0, 5)), sign=draw(st.sampled_from([1.0, -1.0])))
+    kind = draw(
+        st.sampled_from(
+            ["drop_all", "drop_one", "scale", "shift", "perturb", "straight", "duplicate_id", "overflow", "nan", "none"]
+        )
+    )
+    return dict(
+        kind=kind,
+        drone=draw(st.integers(0, 5)),
+        piece=draw(st.integers(0, 30)),
+        axis=draw(st.integers(0, 2)),
+        power=draw(st.integers(0, 7)),
+        factor=draw(st.floats(0.1, 2.0)),
+        delta=draw(st.floats(-1.0, 1.0)) * 10.0 ** draw(st.integers(-5, 0)),
+        other=draw(st.integers(0, 5)),
+        sign=draw(st.sampled_from([1.0, -1.0])),
+    )
 
 
 def _mutate(plan: TimedPlan, m: dict):

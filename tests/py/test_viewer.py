@@ -1,6 +1,7 @@
 """`windres view`: the self-contained 3D page of a plan or a simulator run, rendered in headless
 Chromium (not blank; the drones are drawn at different places at two slider times), and the
 scene it shows (states, wind entries, closest approaches, deviations from the plan)."""
+
 from __future__ import annotations
 
 import shutil
@@ -33,10 +34,23 @@ def planned(tmp_path_factory):
 
 
 def _screenshot(page, frame, out):
-    subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                    "--hide-scrollbars", f"--window-size={WINDOW[0]},{WINDOW[1]}", "--virtual-time-budget=20000",
-                    f"--screenshot={out}", f"file://{page}#frame={frame}"],
-                   check=True, capture_output=True, timeout=180)
+    subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--hide-scrollbars",
+            f"--window-size={WINDOW[0]},{WINDOW[1]}",
+            "--virtual-time-budget=20000",
+            f"--screenshot={out}",
+            f"file://{page}#frame={frame}",
+        ],
+        check=True,
+        capture_output=True,
+        timeout=180,
+    )
     import matplotlib.image
 
     return matplotlib.image.imread(out)[:, :, :3]
@@ -80,8 +94,11 @@ def test_plan_scene_states_frames_and_approaches(planned):
     assert len(scene.times) == 50 and scene.positions.shape == (50, plan.n, 3)
     delayed = int(np.argmax(plan.start_times))
     for k, t in enumerate(scene.times):
-        expected = WAITING if t < plan.start_times[delayed] else (
-            FLYING if t < plan.start_times[delayed] + plan.durations[delayed] else ARRIVED)
+        expected = (
+            WAITING
+            if t < plan.start_times[delayed]
+            else (FLYING if t < plan.start_times[delayed] + plan.durations[delayed] else ARRIVED)
+        )
         assert scene.states[k, delayed] == expected
     assert np.all(scene.states[:, 4] == ARRIVED)  # never moves
     t = np.linspace(0, plan.makespan, 2001)
@@ -95,8 +112,13 @@ def test_plan_scene_states_frames_and_approaches(planned):
 def test_wind_entries_are_marked(tmp_path):
     # one drone passes 0.3 m under a hovering one: validation reports a wind entry, the page marks it
     pieces = [[], [windres.Piece(4.0, np.array([[-1.0, 0.5, 0, 0, 0, 0, 0, 0], [0] * 8, [1.3] + [0] * 7, [0] * 8]))]]
-    plan = windres.TimedPlan(np.array([[0, 0, 1.6], [-1, 0, 1.3]]), np.array([[0, 0, 1.6], [1, 0, 1.3]]),
-                             np.zeros(2), pieces, profile=profile_dict("crazyflie21"))
+    plan = windres.TimedPlan(
+        np.array([[0, 0, 1.6], [-1, 0, 1.3]]),
+        np.array([[0, 0, 1.6], [1, 0, 1.3]]),
+        np.zeros(2),
+        pieces,
+        profile=profile_dict("crazyflie21"),
+    )
     scene = scene_from_plan(plan)
     assert scene.markers and {m.kind for m in scene.markers} == {"wind"}
     assert abs(scene.markers[0].place[0]) < 0.5
@@ -116,11 +138,14 @@ def test_run_scene_measures_deviation_from_the_plan(tmp_path, planned):
     assert alone.deviation is None and alone.states[0, 0] == WAITING and alone.states[-1, 0] == ARRIVED
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("a,b\n1,2\n", "expected a windres simulate CSV"),
-    ("t,drone,x,y,z,vx,vy,vz\n0,0,0,0,1,0,0,0\n0,1,1,0,1,0,0,0\n0.01,0,0,0,1,0,0,0\n", "one per drone"),
-    ("t,drone,x,y,z,vx,vy,vz\n0,0,0,0,1,0,0,0\n0,0,0,0,x,0,0,0\n", "not a windres simulate CSV"),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("a,b\n1,2\n", "expected a windres simulate CSV"),
+        ("t,drone,x,y,z,vx,vy,vz\n0,0,0,0,1,0,0,0\n0,1,1,0,1,0,0,0\n0.01,0,0,0,1,0,0,0\n", "one per drone"),
+        ("t,drone,x,y,z,vx,vy,vz\n0,0,0,0,1,0,0,0\n0,0,0,0,x,0,0,0\n", "not a windres simulate CSV"),
+    ],
+)
 def test_bad_run_csv_is_one_line(tmp_path, capsys, text, expected):
     (tmp_path / "run.csv").write_text(text)
     assert main(["view", str(tmp_path / "run.csv"), "-o", str(tmp_path / "v.html")]) == 2

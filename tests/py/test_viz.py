@@ -1,4 +1,5 @@
 """The PNG plot of a plan."""
+
 import numpy as np
 
 import windres

@@ -10,16 +10,19 @@ namespace py = pybind11;
 namespace windres::bindings {
 
 void bind_geometry(py::module_& m) {
-  py::class_<Frustum>(m, "Frustum", "Vertical frustum relative to the drone centre (z up); a cylinder when r_top == r_bottom")
-      .def(py::init([](double z_bottom, double z_top, double r_bottom, double r_top) { return Frustum{z_bottom, z_top, r_bottom, r_top}; }),
+  py::class_<Frustum>(m, "Frustum",
+                      "Vertical frustum relative to the drone centre (z up); a cylinder when r_top == r_bottom")
+      .def(py::init([](double z_bottom, double z_top, double r_bottom, double r_top) {
+             return Frustum{z_bottom, z_top, r_bottom, r_top};
+           }),
            py::arg("z_bottom"), py::arg("z_top"), py::arg("r_bottom"), py::arg("r_top"))
       .def_readonly("z_bottom", &Frustum::z_bottom)
       .def_readonly("z_top", &Frustum::z_top)
       .def_readonly("r_bottom", &Frustum::r_bottom)
       .def_readonly("r_top", &Frustum::r_top)
       .def("__repr__", [](const Frustum& f) {
-        return "Frustum(z=[" + std::to_string(f.z_bottom) + ", " + std::to_string(f.z_top) + "], r_bottom=" +
-               std::to_string(f.r_bottom) + ", r_top=" + std::to_string(f.r_top) + ")";
+        return "Frustum(z=[" + std::to_string(f.z_bottom) + ", " + std::to_string(f.z_top) +
+               "], r_bottom=" + std::to_string(f.r_bottom) + ", r_top=" + std::to_string(f.r_top) + ")";
       });
 
   py::class_<VerticalSolid>(m, "VerticalSolid", "Union of vertical frusta on the drone's axis (safety or wind shape)")
@@ -34,7 +37,8 @@ void bind_geometry(py::module_& m) {
       .def_property_readonly("max_radius", &VerticalSolid::max_radius)
       .def_property_readonly("volume", &VerticalSolid::volume);
 
-  py::class_<StoppingDistanceTable>(m, "StoppingDistanceTable", "Measured stopping distance s(speed, elevation), paper Fig. 3")
+  py::class_<StoppingDistanceTable>(m, "StoppingDistanceTable",
+                                    "Measured stopping distance s(speed, elevation), paper Fig. 3")
       .def(py::init<std::vector<double>, std::vector<double>, std::vector<std::vector<double>>>(), py::arg("speeds"),
            py::arg("elevations"), py::arg("distances"))
       .def("__call__", &StoppingDistanceTable::operator(), py::arg("speed"), py::arg("elevation"))
@@ -42,13 +46,15 @@ void bind_geometry(py::module_& m) {
       .def_property_readonly("elevations", &StoppingDistanceTable::elevations)
       .def_property_readonly("distances", &StoppingDistanceTable::distances);
 
-  py::class_<WindReadings>(m, "WindReadings", "Max wind speeds on an (height, radius) grid around a hovering drone, paper Fig. 4")
-      .def(py::init([](std::vector<double> heights, std::vector<double> radii, std::vector<std::vector<double>> speeds) {
-             WindReadings w{std::move(heights), std::move(radii), std::move(speeds)};
-             w.check();
-             return w;
-           }),
-           py::arg("heights"), py::arg("radii"), py::arg("speeds"))
+  py::class_<WindReadings>(m, "WindReadings",
+                           "Max wind speeds on an (height, radius) grid around a hovering drone, paper Fig. 4")
+      .def(
+          py::init([](std::vector<double> heights, std::vector<double> radii, std::vector<std::vector<double>> speeds) {
+            WindReadings w{std::move(heights), std::move(radii), std::move(speeds)};
+            w.check();
+            return w;
+          }),
+          py::arg("heights"), py::arg("radii"), py::arg("speeds"))
       .def_readonly("heights", &WindReadings::heights)
       .def_readonly("radii", &WindReadings::radii)
       .def_readonly("speeds", &WindReadings::speeds);
@@ -80,7 +86,8 @@ void bind_geometry(py::module_& m) {
       .def_readonly("rotor_radius", &RotorGeometry::rotor_radius)
       .def_readonly("arm_length", &RotorGeometry::arm_length);
 
-  py::class_<DroneProfile>(m, "DroneProfile", "A drone type: size, limits, stopping distances, wind field and buffers (paper Sec. IV)")
+  py::class_<DroneProfile>(m, "DroneProfile",
+                           "A drone type: size, limits, stopping distances, wind field and buffers (paper Sec. IV)")
       .def(py::init<std::string, double, double, double, double, MotionLimits, RotorGeometry, StoppingDistanceTable,
                     WindReadings, double, double>(),
            py::arg("name"), py::arg("body_radius"), py::arg("body_height"), py::arg("safety_radius"),

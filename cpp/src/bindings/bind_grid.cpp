@@ -21,7 +21,8 @@ void bind_reservation_grid(py::module_& m, const char* name) {
       .def(py::init<const GridSpec&>(), py::arg("grid"))
       .def(
           "reserve",
-          [](Grid& g, const Eigen::Vector3d& point, std::int64_t first, std::int64_t last, int drone, ReservationKind kind) {
+          [](Grid& g, const Eigen::Vector3d& point, std::int64_t first, std::int64_t last, int drone,
+             ReservationKind kind) {
             if (last < first) throw std::invalid_argument("reserve: last step must be >= first step");
             return g.reserve(g.grid().key_of(point), first, last, drone, kind);
           },
@@ -57,14 +58,21 @@ void bind_grid(py::module_& m) {
       .def(py::init<double, double>(), py::arg("cell"), py::arg("dt"))
       .def_property_readonly("cell", &GridSpec::cell_size)
       .def_property_readonly("dt", &GridSpec::step)
-      .def("cell_center", [](const GridSpec& g, const Eigen::Vector3d& p) { return g.cell_center(g.key_of(p)); }, py::arg("point"))
-      .def("key", [](const GridSpec& g, const Eigen::Vector3d& p) {
-        const auto k = g.key_of(p);
-        return std::array<unsigned, 3>{k[0], k[1], k[2]};
-      }, py::arg("point"), "OctoMap key (OcTreeKey) of the cell containing point");
+      .def(
+          "cell_center", [](const GridSpec& g, const Eigen::Vector3d& p) { return g.cell_center(g.key_of(p)); },
+          py::arg("point"))
+      .def(
+          "key",
+          [](const GridSpec& g, const Eigen::Vector3d& p) {
+            const auto k = g.key_of(p);
+            return std::array<unsigned, 3>{k[0], k[1], k[2]};
+          },
+          py::arg("point"), "OctoMap key (OcTreeKey) of the cell containing point");
 
   py::enum_<BufferKind>(m, "BufferKind").value("SAFETY", BufferKind::Safety).value("WIND", BufferKind::Wind);
-  py::enum_<Compatibility>(m, "Compatibility").value("PARTIAL", Compatibility::Partial).value("FULL", Compatibility::Full);
+  py::enum_<Compatibility>(m, "Compatibility")
+      .value("PARTIAL", Compatibility::Partial)
+      .value("FULL", Compatibility::Full);
   py::enum_<ReservationKind>(m, "ReservationKind")
       .value("EXCLUSIVE", ReservationKind::Exclusive)
       .value("NON_EXCLUSIVE", ReservationKind::NonExclusive)
@@ -82,8 +90,8 @@ void bind_grid(py::module_& m) {
       .def_readonly("entering", &ReservationResult::entering)
       .def("__repr__", [](const ReservationResult& r) {
         static const char* names[] = {"ok", "conflict", "wind entry"};
-        return std::string("ReservationResult(") + names[static_cast<int>(r.status)] + ", other=" + std::to_string(r.other) +
-               ", step=" + std::to_string(r.step) + ")";
+        return std::string("ReservationResult(") + names[static_cast<int>(r.status)] +
+               ", other=" + std::to_string(r.other) + ", step=" + std::to_string(r.step) + ")";
       });
 
   bind_reservation_grid<ReservationGrid>(m, "ReservationGrid");
@@ -93,8 +101,9 @@ void bind_grid(py::module_& m) {
       .def_readonly("flight_steps", &Footprint::flight_steps)
       .def_property_readonly_static("BEFORE_START", [](py::object) { return StepRun::kBeforeStart; })
       .def_property_readonly_static("AFTER_ARRIVAL", [](py::object) { return StepRun::kAfterArrival; })
-      .def("runs", [](const Footprint& f, const GridSpec& g, BufferKind k) { return runs_to_numpy(g, f.runs(k)); },
-           py::arg("grid"), py::arg("kind"), "dict of numpy arrays: centres (k,3), first (k,), last (k,)")
+      .def(
+          "runs", [](const Footprint& f, const GridSpec& g, BufferKind k) { return runs_to_numpy(g, f.runs(k)); },
+          py::arg("grid"), py::arg("kind"), "dict of numpy arrays: centres (k,3), first (k,), last (k,)")
       .def_property_readonly("safety_run_count", [](const Footprint& f) { return f.safety.size(); })
       .def_property_readonly("wind_run_count", [](const Footprint& f) { return f.wind.size(); });
 
@@ -110,8 +119,8 @@ void bind_grid(py::module_& m) {
       .def_readonly("place", &Violation::place)
       .def_readonly("wind", &Violation::wind)
       .def("__repr__", [](const Violation& v) {
-        return std::string(v.wind ? "WindViolation" : "SafetyViolation") + "(drones " + std::to_string(v.drone_a) + ", " +
-               std::to_string(v.drone_b) + ", t=" + std::to_string(v.time) + ")";
+        return std::string(v.wind ? "WindViolation" : "SafetyViolation") + "(drones " + std::to_string(v.drone_a) +
+               ", " + std::to_string(v.drone_b) + ", t=" + std::to_string(v.time) + ")";
       });
   py::class_<ValidationReport>(m, "ValidationReport")
       .def_readonly("valid", &ValidationReport::valid)
@@ -122,14 +131,16 @@ void bind_grid(py::module_& m) {
       .def_readonly("reservations", &ValidationReport::reservations)
       .def_readonly("cells", &ValidationReport::cells);
 
-  m.def("validate_continuous", &validate_continuous, py::arg("profile"), py::arg("trajectories"), py::arg("start_times"),
-        py::arg("sample_dt"), py::arg("mode"), py::arg("report_wind_entries") = true,
+  m.def("validate_continuous", &validate_continuous, py::arg("profile"), py::arg("trajectories"),
+        py::arg("start_times"), py::arg("sample_dt"), py::arg("mode"), py::arg("report_wind_entries") = true,
         py::call_guard<py::gil_scoped_release>(),
         "Sample every trajectory every sample_dt seconds and test the buffers' exact geometry");
 
   py::class_<BufferShape>(m, "BufferShape", "A buffer at one instant (exact geometry; FCL for wind shapes)")
-      .def_static("safety", &BufferShape::safety, py::arg("profile"), py::arg("position"), py::arg("velocity"), py::arg("sides") = 32)
-      .def_static("wind", &BufferShape::wind, py::arg("profile"), py::arg("position"), py::arg("velocity"), py::arg("sides") = 32)
+      .def_static("safety", &BufferShape::safety, py::arg("profile"), py::arg("position"), py::arg("velocity"),
+                  py::arg("sides") = 32)
+      .def_static("wind", &BufferShape::wind, py::arg("profile"), py::arg("position"), py::arg("velocity"),
+                  py::arg("sides") = 32)
       .def("overlaps", &BufferShape::overlaps, py::arg("other"));
 }
 

@@ -13,23 +13,26 @@ namespace windres::bindings {
 
 void bind_motion(py::module_& m) {
   py::class_<PolynomialTrajectory>(m, "PolynomialTrajectory", "Piecewise polynomial (degree <= 7, ascending powers)")
-      .def(py::init([](const std::vector<std::pair<double, Eigen::Matrix<double, 4, 8>>>& pieces, const Eigen::Vector3d& hold) {
+      .def(py::init([](const std::vector<std::pair<double, Eigen::Matrix<double, 4, 8>>>& pieces,
+                       const Eigen::Vector3d& hold) {
              std::vector<PolynomialPiece> ps;
              for (const auto& [duration, coeffs] : pieces) ps.push_back(PolynomialPiece{duration, coeffs});
              return PolynomialTrajectory(std::move(ps), hold);
            }),
            py::arg("pieces"), py::arg("hold"))
       .def_property_readonly("duration", &PolynomialTrajectory::duration)
-      .def_property_readonly("pieces", [](const PolynomialTrajectory& t) {
-        std::vector<std::pair<double, Eigen::Matrix<double, 4, 8>>> out;
-        for (const auto& p : t.pieces()) out.emplace_back(p.duration, p.coeffs);
-        return out;
-      })
+      .def_property_readonly("pieces",
+                             [](const PolynomialTrajectory& t) {
+                               std::vector<std::pair<double, Eigen::Matrix<double, 4, 8>>> out;
+                               for (const auto& p : t.pieces()) out.emplace_back(p.duration, p.coeffs);
+                               return out;
+                             })
       .def("position", &PolynomialTrajectory::position, py::arg("t"))
       .def("velocity", &PolynomialTrajectory::velocity, py::arg("t"))
       .def("acceleration", &PolynomialTrajectory::acceleration, py::arg("t"));
 
-  py::class_<StraightLineMotion>(m, "StraightLineMotion", "Rest-to-rest straight-line flight within the limits (trapezoidal)")
+  py::class_<StraightLineMotion>(m, "StraightLineMotion",
+                                 "Rest-to-rest straight-line flight within the limits (trapezoidal)")
       .def(py::init<const Eigen::Vector3d&, const Eigen::Vector3d&, const MotionLimits&>(), py::arg("start"),
            py::arg("goal"), py::arg("limits"))
       .def_property_readonly("start", &StraightLineMotion::start)
@@ -57,7 +60,8 @@ void bind_motion(py::module_& m) {
   m.def(
       "straight_line_durations",
       [](const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& starts,
-         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& goals, const MotionLimits& limits) {
+         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& goals,
+         const MotionLimits& limits) {
         if (starts.rows() != goals.rows()) throw std::invalid_argument("starts and goals need the same number of rows");
         Eigen::VectorXd out(starts.rows());
         for (Eigen::Index i = 0; i < starts.rows(); ++i)

@@ -24,8 +24,8 @@ void bind_schedule(py::module_& m) {
       .def("of", &PairModes::of, py::arg("i"), py::arg("j"));
   py::implicitly_convertible<Compatibility, PairModes>();
   py::class_<PoseBoundPairs>(m, "PoseBoundPairs", "Pairs wind-bound at their starts (drones) and goals (goal rows)")
-      .def(py::init<Compatibility, std::vector<std::pair<int, int>>, std::vector<std::pair<int, int>>>(), py::arg("base"),
-           py::arg("start_drones"), py::arg("goal_rows"))
+      .def(py::init<Compatibility, std::vector<std::pair<int, int>>, std::vector<std::pair<int, int>>>(),
+           py::arg("base"), py::arg("start_drones"), py::arg("goal_rows"))
       .def("modes_for", &PoseBoundPairs::modes_for, py::arg("assignment"));
   py::implicitly_convertible<Compatibility, PoseBoundPairs>();
 
@@ -35,24 +35,28 @@ void bind_schedule(py::module_& m) {
       .def_property_readonly("hover_reach_xy", &StaticClearance::hover_reach_xy)
       .def_property_readonly("hover_reach_z", &StaticClearance::hover_reach_z)
       .def("hover_clash", &StaticClearance::hover_clash, py::arg("p"), py::arg("q"), py::arg("mode"))
-      .def("flight_clash",
-           [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q,
-              Compatibility mode) { return c.flight_clash(StraightLineMotion(a, b, c.profile().limits()), q, mode); },
-           py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"));
+      .def(
+          "flight_clash",
+          [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q,
+             Compatibility mode) { return c.flight_clash(StraightLineMotion(a, b, c.profile().limits()), q, mode); },
+          py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"));
 
   m.def(
       "find_path",
       [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Formation::Points& hovers,
-         const std::vector<Compatibility>& modes, const Eigen::Vector3d& low, const Eigen::Vector3d& high, bool lattice) {
-        if (static_cast<std::size_t>(hovers.rows()) != modes.size()) throw std::invalid_argument("find_path: one mode per hover");
+         const std::vector<Compatibility>& modes, const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+         bool lattice) {
+        if (static_cast<std::size_t>(hovers.rows()) != modes.size())
+          throw std::invalid_argument("find_path: one mode per hover");
         std::vector<Hover> h;
         for (Eigen::Index i = 0; i < hovers.rows(); ++i) h.push_back(Hover{hovers.row(i).transpose(), modes[i]});
         PathSearchOptions options;
         options.lattice_search = lattice;
         return find_path(c, a, b, h, Box{low, high}, options);
       },
-      py::arg("clearance"), py::arg("a"), py::arg("b"), py::arg("hovers"), py::arg("modes"), py::arg("low"), py::arg("high"),
-      py::arg("lattice") = true, "Waypoints from a to b clear of drones hovering at `hovers`, or None");
+      py::arg("clearance"), py::arg("a"), py::arg("b"), py::arg("hovers"), py::arg("modes"), py::arg("low"),
+      py::arg("high"), py::arg("lattice") = true,
+      "Waypoints from a to b clear of drones hovering at `hovers`, or None");
 
   m.def("standard_detours", &standard_detours, py::arg("a"), py::arg("b"), py::arg("limits"),
         "The standard detours from a to b (waypoint lists), quickest first");
@@ -64,8 +68,8 @@ void bind_schedule(py::module_& m) {
       .def_readonly("parked_drones", &SequentialLegs::parked_drones);
   m.def(
       "sequential_legs",
-      [](const StaticClearance& c, const Formation::Points& starts, const Formation::Points& goals, const PairModes& modes,
-         const Eigen::Vector3d& low, const Eigen::Vector3d& high, double lattice) {
+      [](const StaticClearance& c, const Formation::Points& starts, const Formation::Points& goals,
+         const PairModes& modes, const Eigen::Vector3d& low, const Eigen::Vector3d& high, double lattice) {
         std::vector<Eigen::Vector3d> s, g;
         for (Eigen::Index i = 0; i < starts.rows(); ++i) s.emplace_back(starts.row(i).transpose());
         for (Eigen::Index i = 0; i < goals.rows(); ++i) g.emplace_back(goals.row(i).transpose());
@@ -145,7 +149,8 @@ void bind_schedule(py::module_& m) {
       .def(py::init([](int k_max, int candidates, std::uint64_t seed, ScheduleOptions schedule) {
              return GoalSwapOptions{k_max, candidates, seed, schedule};
            }),
-           py::arg("k_max") = 40, py::arg("candidates") = 40, py::arg("seed") = 0, py::arg("schedule") = ScheduleOptions{});
+           py::arg("k_max") = 40, py::arg("candidates") = 40, py::arg("seed") = 0,
+           py::arg("schedule") = ScheduleOptions{});
   py::class_<GoalSwapResult>(m, "GoalSwapResult")
       .def_readonly("assignment", &GoalSwapResult::assignment)
       .def_readonly("schedule", &GoalSwapResult::schedule)
@@ -156,28 +161,33 @@ void bind_schedule(py::module_& m) {
         py::arg("assignment"), py::arg("bound"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Algorithm 2: goal swapping with rescheduling; modifies the formation to the best assignment");
 
-  m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"), py::arg("independent_pairs") = true);
+  m.def("schedule_from_order", &schedule_from_order, py::arg("delays"), py::arg("order"),
+        py::arg("independent_pairs") = true);
 
   py::class_<Formation>(m, "Formation", "The flights (straight lines or detours) and footprints of a formation plan")
-      .def(py::init<DroneProfile, const Formation::Points&, const Formation::Points&, GridSpec, int>(), py::arg("profile"),
-           py::arg("starts"), py::arg("goals"), py::arg("grid"), py::arg("threads") = 0,
+      .def(py::init<DroneProfile, const Formation::Points&, const Formation::Points&, GridSpec, int>(),
+           py::arg("profile"), py::arg("starts"), py::arg("goals"), py::arg("grid"), py::arg("threads") = 0,
            py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("size", &Formation::size)
       .def_property_readonly("durations", &Formation::durations)
       .def_property_readonly("grid", &Formation::grid)
-      .def("motion", [](const Formation& f, int i) { return f.motions().at(i); }, py::arg("i"))
-      .def("footprint", [](const Formation& f, int i) { return f.footprints().at(i); }, py::arg("i"))
+      .def(
+          "motion", [](const Formation& f, int i) { return f.motions().at(i); }, py::arg("i"))
+      .def(
+          "footprint", [](const Formation& f, int i) { return f.footprints().at(i); }, py::arg("i"))
       .def("delays", &Formation::delays, py::arg("modes"), py::arg("exact_interval") = 0.0,
            py::call_guard<py::gil_scoped_release>())
       .def("brute_force_delay", &Formation::brute_force_delay, py::arg("i"), py::arg("j"), py::arg("mode"),
            py::call_guard<py::gil_scoped_release>())
       .def("validate", &Formation::validate, py::arg("start_times"), py::arg("mode"), py::arg("exact_interval") = 0.0,
            py::call_guard<py::gil_scoped_release>())
-      .def("schedule", &Formation::schedule, py::arg("modes"), py::arg("options"), py::call_guard<py::gil_scoped_release>())
+      .def("schedule", &Formation::schedule, py::arg("modes"), py::arg("options"),
+           py::call_guard<py::gil_scoped_release>())
       .def("set_goal", &Formation::set_goal, py::arg("i"), py::arg("goal"))
       .def(
           "set_sampled_trajectory",
-          [](Formation& f, int i, const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& positions,
+          [](Formation& f, int i,
+             const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& positions,
              double sample_dt) {
             std::vector<Eigen::Vector3d> pts;
             for (Eigen::Index k = 0; k < positions.rows(); ++k) pts.emplace_back(positions.row(k).transpose());

@@ -38,14 +38,16 @@ py::array_t<double> frames(const sim::RunResult::Buffer& flat, size_t count, int
 }
 
 // {drone index: (T, 3) positions} sampled every dt from t = 0 -> per-drone scripted trajectories.
-std::vector<sim::SampledTrajectory> scripted_from(const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
-                                                  double dt, size_t n) {
+std::vector<sim::SampledTrajectory> scripted_from(
+    const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted, double dt,
+    size_t n) {
   std::vector<sim::SampledTrajectory> out;
   if (scripted.empty()) return out;
   out.resize(n);
   for (const auto& [i, arr] : scripted) {
     if (i < 0 || static_cast<size_t>(i) >= n)
-      throw std::invalid_argument("scripted drone " + std::to_string(i) + " does not exist (" + std::to_string(n) + " drones)");
+      throw std::invalid_argument("scripted drone " + std::to_string(i) + " does not exist (" + std::to_string(n) +
+                                  " drones)");
     if (arr.ndim() != 2 || arr.shape(1) != 3 || arr.shape(0) < 1)
       throw std::invalid_argument("scripted drone " + std::to_string(i) + ": positions must have shape (T, 3)");
     auto a = arr.unchecked<2>();
@@ -56,14 +58,15 @@ std::vector<sim::SampledTrajectory> scripted_from(const std::map<int, py::array_
   return out;
 }
 
-sim::RunResult run_references(const sim::DroneParams& drone, py::array_t<double, py::array::c_style | py::array::forcecast> refs,
-                              double ref_dt, std::vector<int> scripted_mask, const sim::SimConfig& config) {
-  if (refs.ndim() != 3 || refs.shape(2) != 3)
-    throw std::invalid_argument("references must have shape (T, n, 3)");
+sim::RunResult run_references(const sim::DroneParams& drone,
+                              py::array_t<double, py::array::c_style | py::array::forcecast> refs, double ref_dt,
+                              std::vector<int> scripted_mask, const sim::SimConfig& config) {
+  if (refs.ndim() != 3 || refs.shape(2) != 3) throw std::invalid_argument("references must have shape (T, n, 3)");
   const size_t T = refs.shape(0), n = refs.shape(1);
   if (T < 1) throw std::invalid_argument("references need at least one sample");
   if (!scripted_mask.empty() && scripted_mask.size() != n)
-    throw std::invalid_argument("scripted mask has " + std::to_string(scripted_mask.size()) + " entries for " + std::to_string(n) + " drones");
+    throw std::invalid_argument("scripted mask has " + std::to_string(scripted_mask.size()) + " entries for " +
+                                std::to_string(n) + " drones");
   auto r = refs.unchecked<3>();
   std::vector<sim::SampledTrajectory> trajs;
   trajs.reserve(n);
@@ -133,16 +136,18 @@ void bind_sim(py::module_& m) {
       .def("half_width", &sim::DownwashModel::half_width, py::arg("depth"))
       .def("centreline_speed", &sim::DownwashModel::centreline_speed, py::arg("depth"))
       .def("travel_time", &sim::DownwashModel::travel_time, py::arg("depth"))
-      .def("air_velocity", &sim::DownwashModel::air_velocity, py::arg("source"), py::arg("source_velocity"), py::arg("point"))
+      .def("air_velocity", &sim::DownwashModel::air_velocity, py::arg("source"), py::arg("source_velocity"),
+           py::arg("point"))
       .def("hover_speed", &sim::DownwashModel::hover_speed, py::arg("height"), py::arg("radius"))
-      .def("hover_speeds",
-           [](const sim::DownwashModel& model, const Eigen::VectorXd& heights, const Eigen::VectorXd& radii) {
-             Eigen::MatrixXd out(heights.size(), radii.size());
-             for (Eigen::Index i = 0; i < heights.size(); ++i)
-               for (Eigen::Index j = 0; j < radii.size(); ++j) out(i, j) = model.hover_speed(heights[i], radii[j]);
-             return out;
-           },
-           py::arg("heights"), py::arg("radii"));
+      .def(
+          "hover_speeds",
+          [](const sim::DownwashModel& model, const Eigen::VectorXd& heights, const Eigen::VectorXd& radii) {
+            Eigen::MatrixXd out(heights.size(), radii.size());
+            for (Eigen::Index i = 0; i < heights.size(); ++i)
+              for (Eigen::Index j = 0; j < radii.size(); ++j) out(i, j) = model.hover_speed(heights[i], radii[j]);
+            return out;
+          },
+          py::arg("heights"), py::arg("radii"));
 
   py::class_<sim::TrackingGains>(m, "TrackingGains", "PD gains of the tracking controller (1/s^2, 1/s)")
       .def(py::init<>())
@@ -185,9 +190,12 @@ void bind_sim(py::module_& m) {
   py::class_<sim::RunResult>(m, "RunResult", "Raw outcome of one simulation run")
       .def_readonly("n", &sim::RunResult::n)
       .def_readonly("dt", &sim::RunResult::dt)
-      .def_property_readonly("times", [](const sim::RunResult& r) { return py::array_t<double>(r.times.size(), r.times.data()); })
-      .def_property_readonly("positions", [](const sim::RunResult& r) { return frames(r.positions, r.times.size(), r.n); })
-      .def_property_readonly("velocities", [](const sim::RunResult& r) { return frames(r.velocities, r.times.size(), r.n); })
+      .def_property_readonly(
+          "times", [](const sim::RunResult& r) { return py::array_t<double>(r.times.size(), r.times.data()); })
+      .def_property_readonly("positions",
+                             [](const sim::RunResult& r) { return frames(r.positions, r.times.size(), r.n); })
+      .def_property_readonly("velocities",
+                             [](const sim::RunResult& r) { return frames(r.velocities, r.times.size(), r.n); })
       .def_readonly("makespan", &sim::RunResult::makespan)
       .def_readonly("reached", &sim::RunResult::reached)
       .def_readonly("deadlock", &sim::RunResult::deadlock)
@@ -197,11 +205,13 @@ void bind_sim(py::module_& m) {
       .def_readonly("steps", &sim::RunResult::steps)
       .def_readonly("wall_seconds", &sim::RunResult::wall_seconds)
       .def_readonly("neighbor_builds", &sim::RunResult::neighbor_builds,
-                    "steps that rebuilt the neighbour grid and candidate lists (grid mode; the lists are reused while the skin lasts)")
+                    "steps that rebuilt the neighbour grid and candidate lists (grid mode; the lists are reused while "
+                    "the skin lasts)")
       .def_property_readonly("collisions",
                              [](const sim::RunResult& r) {
                                py::list out;
-                               for (const auto& c : r.collisions) out.append(py::make_tuple(c.i, c.j, c.t_begin, c.t_end, c.min_distance));
+                               for (const auto& c : r.collisions)
+                                 out.append(py::make_tuple(c.i, c.j, c.t_begin, c.t_end, c.min_distance));
                                return out;
                              })
       .def_readonly("min_separation", &sim::RunResult::min_separation)
@@ -219,7 +229,8 @@ void bind_sim(py::module_& m) {
       "sim_run_plan",
       [](const sim::DroneParams& drone, const Eigen::Ref<const Rows3>& starts, const Eigen::Ref<const Rows3>& goals,
          const std::vector<double>& start_times, const std::vector<PolynomialTrajectory>& trajectories,
-         const sim::SimConfig& config, const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
+         const sim::SimConfig& config,
+         const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
          double scripted_dt) {
         sim::Scenario sc;
         sc.drone = drone;
@@ -231,14 +242,17 @@ void bind_sim(py::module_& m) {
         return sim::simulate(sc, follower, config);
       },
       py::arg("drone"), py::arg("starts"), py::arg("goals"), py::arg("start_times"), py::arg("trajectories"),
-      py::arg("config") = sim::SimConfig{}, py::arg("scripted") = std::map<int, py::array_t<double>>{}, py::arg("scripted_dt") = 0.01,
+      py::arg("config") = sim::SimConfig{}, py::arg("scripted") = std::map<int, py::array_t<double>>{},
+      py::arg("scripted_dt") = 0.01,
       "Execute a timed plan (hover, track the polynomials, hold the goal); scripted drones replay positions");
 
   m.def(
       "sim_run_reactive",
       [](const sim::DroneParams& drone, const std::string& controller, const Eigen::Ref<const Rows3>& starts,
-         const Eigen::Ref<const Rows3>& goals, const sim::SimConfig& config, const std::map<std::string, double>& options,
-         const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted, double scripted_dt) {
+         const Eigen::Ref<const Rows3>& goals, const sim::SimConfig& config,
+         const std::map<std::string, double>& options,
+         const std::map<int, py::array_t<double, py::array::c_style | py::array::forcecast>>& scripted,
+         double scripted_dt) {
         sim::Scenario sc;
         sc.drone = drone;
         sc.starts = to_points(starts);
@@ -248,9 +262,10 @@ void bind_sim(py::module_& m) {
         py::gil_scoped_release release;
         return sim::simulate(sc, *ctrl, config);
       },
-      py::arg("drone"), py::arg("controller"), py::arg("starts"), py::arg("goals"), py::arg("config") = sim::SimConfig{},
-      py::arg("options") = std::map<std::string, double>{}, py::arg("scripted") = std::map<int, py::array_t<double>>{},
-      py::arg("scripted_dt") = 0.01, "Run a reactive baseline: 'im', 'bvc' or 'apf'; scripted drones replay positions");
+      py::arg("drone"), py::arg("controller"), py::arg("starts"), py::arg("goals"),
+      py::arg("config") = sim::SimConfig{}, py::arg("options") = std::map<std::string, double>{},
+      py::arg("scripted") = std::map<int, py::array_t<double>>{}, py::arg("scripted_dt") = 0.01,
+      "Run a reactive baseline: 'im', 'bvc' or 'apf'; scripted drones replay positions");
 }
 
 }  // namespace windres::bindings

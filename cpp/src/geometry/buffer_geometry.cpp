@@ -58,7 +58,8 @@ double dist_origin_polygon(const Poly2& poly) {
     if (inside) return 0.0;
   }
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < poly.size(); ++i) d = std::min(d, dist_origin_segment(poly[i], poly[(i + 1) % poly.size()]));
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, dist_origin_segment(poly[i], poly[(i + 1) % poly.size()]));
   return d;
 }
 
@@ -107,7 +108,8 @@ Eigen::Vector3d face_normal(const Polytope& p, const std::vector<int>& f) {
   for (std::size_t i = 0; i < f.size(); ++i) {
     const Eigen::Vector3d& a = p.vertices[f[i]];
     const Eigen::Vector3d& b = p.vertices[f[(i + 1) % f.size()]];
-    n += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()), (a.x() - b.x()) * (a.y() + b.y()));
+    n += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
+                         (a.x() - b.x()) * (a.y() + b.y()));
   }
   return n;
 }
@@ -125,7 +127,8 @@ Polytope sweep(const Polytope& p, const Eigen::Vector3d& d) {
   for (std::size_t f = 0; f < p.faces.size(); ++f) {
     front[f] = face_normal(p, p.faces[f]).dot(d) >= 0.0;
     const auto& face = p.faces[f];
-    for (std::size_t i = 0; i < face.size(); ++i) edge_face[{face[i], face[(i + 1) % face.size()]}] = static_cast<int>(f);
+    for (std::size_t i = 0; i < face.size(); ++i)
+      edge_face[{face[i], face[(i + 1) % face.size()]}] = static_cast<int>(f);
     std::vector<int> g = face;
     if (front[f])
       for (int& i : g) i += nv;
@@ -160,11 +163,13 @@ BufferShape::BufferShape(const VerticalSolid& solid, const Eigen::Vector3d& a, c
   }
 }
 
-BufferShape BufferShape::safety(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides) {
+BufferShape BufferShape::safety(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                                int sides) {
   return BufferShape(profile.safety_shape(), p, stopping_point(profile, p, v), sides, true);
 }
 
-BufferShape BufferShape::wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides) {
+BufferShape BufferShape::wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                              int sides) {
   return BufferShape(profile.wind_shape(v.norm()), p, stopping_point(profile, p, v), sides, false);
 }
 

@@ -9,7 +9,8 @@ namespace windres {
 
 namespace {
 void require_positive(double v, const std::string& what) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("profile: " + what + " must be positive and finite, got " + std::to_string(v));
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument("profile: " + what + " must be positive and finite, got " + std::to_string(v));
 }
 }  // namespace
 
@@ -23,7 +24,8 @@ void MotionLimits::check() const {
 void RotorGeometry::check() const {
   require_positive(mass, "mass");
   require_positive(rotor_radius, "rotor_radius");
-  if (rotor_count < 1) throw std::invalid_argument("profile: rotor_count must be >= 1, got " + std::to_string(rotor_count));
+  if (rotor_count < 1)
+    throw std::invalid_argument("profile: rotor_count must be >= 1, got " + std::to_string(rotor_count));
   if (!(arm_length >= 0.0)) throw std::invalid_argument("profile: arm_length must be >= 0");
 }
 
@@ -47,11 +49,14 @@ DroneProfile::DroneProfile(std::string name, double body_radius, double body_hei
   require_positive(safety_radius_, "safety_radius");
   require_positive(safety_height_, "safety_height");
   if (safety_radius_ < body_radius_ || safety_height_ < body_height_)
-    throw std::invalid_argument("profile: the safety cylinder must contain the body (safety_radius >= body_radius, safety_height >= body_height)");
+    throw std::invalid_argument(
+        "profile: the safety cylinder must contain the body (safety_radius >= body_radius, safety_height >= "
+        "body_height)");
   limits_.check();
   rotor_.check();
   if (!(wind_growth_per_speed_ >= 0.0) || !std::isfinite(wind_growth_per_speed_))
-    throw std::invalid_argument("profile: wind_growth_per_speed must be >= 0, got " + std::to_string(wind_growth_per_speed_));
+    throw std::invalid_argument("profile: wind_growth_per_speed must be >= 0, got " +
+                                std::to_string(wind_growth_per_speed_));
   safety_shape_ = VerticalSolid::cylinder(safety_radius_, safety_height_);
   wind_shape_ = fit_wind_shape(wind_readings_, wind_threshold_);
 }

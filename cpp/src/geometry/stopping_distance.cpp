@@ -12,8 +12,12 @@ namespace {
 void check_increasing(const std::vector<double>& v, const char* what) {
   if (v.empty()) throw std::invalid_argument(std::string("stopping-distance table: no ") + what);
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) throw std::invalid_argument(std::string("stopping-distance table: ") + what + " " + std::to_string(i) + " is not finite");
-    if (i > 0 && !(v[i] > v[i - 1])) throw std::invalid_argument(std::string("stopping-distance table: ") + what + " must be strictly increasing (entry " + std::to_string(i) + ")");
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(std::string("stopping-distance table: ") + what + " " + std::to_string(i) +
+                                  " is not finite");
+    if (i > 0 && !(v[i] > v[i - 1]))
+      throw std::invalid_argument(std::string("stopping-distance table: ") + what +
+                                  " must be strictly increasing (entry " + std::to_string(i) + ")");
   }
 }
 
@@ -35,13 +39,17 @@ StoppingDistanceTable::StoppingDistanceTable(std::vector<double> speeds, std::ve
   if (elevations_.front() < -std::numbers::pi / 2 - 1e-9 || elevations_.back() > std::numbers::pi / 2 + 1e-9)
     throw std::invalid_argument("stopping-distance table: elevations must lie in [-pi/2, pi/2] rad");
   if (distances_.size() != speeds_.size())
-    throw std::invalid_argument("stopping-distance table: " + std::to_string(distances_.size()) + " rows of distances for " + std::to_string(speeds_.size()) + " speeds");
+    throw std::invalid_argument("stopping-distance table: " + std::to_string(distances_.size()) +
+                                " rows of distances for " + std::to_string(speeds_.size()) + " speeds");
   for (size_t i = 0; i < distances_.size(); ++i) {
     if (distances_[i].size() != elevations_.size())
-      throw std::invalid_argument("stopping-distance table: row " + std::to_string(i) + " has " + std::to_string(distances_[i].size()) + " distances for " + std::to_string(elevations_.size()) + " elevations");
+      throw std::invalid_argument("stopping-distance table: row " + std::to_string(i) + " has " +
+                                  std::to_string(distances_[i].size()) + " distances for " +
+                                  std::to_string(elevations_.size()) + " elevations");
     for (size_t j = 0; j < elevations_.size(); ++j)
       if (!std::isfinite(distances_[i][j]) || distances_[i][j] < 0.0)
-        throw std::invalid_argument("stopping-distance table: distance at row " + std::to_string(i) + ", column " + std::to_string(j) + " must be finite and >= 0");
+        throw std::invalid_argument("stopping-distance table: distance at row " + std::to_string(i) + ", column " +
+                                    std::to_string(j) + " must be finite and >= 0");
   }
   envelope_ = distances_;
   for (size_t i = 1; i < envelope_.size(); ++i)

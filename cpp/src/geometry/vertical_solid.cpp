@@ -23,8 +23,8 @@ double Frustum::volume() const {
 
 VerticalSolid::VerticalSolid(std::vector<Frustum> parts) : parts_(std::move(parts)) {
   for (const auto& p : parts_) {
-    if (!(p.z_top >= p.z_bottom) || !(p.r_top >= 0.0) || !(p.r_bottom >= 0.0) ||
-        !std::isfinite(p.z_top) || !std::isfinite(p.z_bottom)) {
+    if (!(p.z_top >= p.z_bottom) || !(p.r_top >= 0.0) || !(p.r_bottom >= 0.0) || !std::isfinite(p.z_top) ||
+        !std::isfinite(p.z_bottom)) {
       throw std::invalid_argument("frustum needs z_bottom <= z_top and non-negative finite radii");
     }
   }

@@ -19,8 +19,12 @@ double min_step(const std::vector<double>& v) {
 void check_axis(const std::vector<double>& v, const char* what) {
   if (v.empty()) throw std::invalid_argument(std::string("wind readings: no ") + what);
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) throw std::invalid_argument(std::string("wind readings: ") + what + " entry " + std::to_string(i) + " is not finite");
-    if (i > 0 && !(v[i] > v[i - 1])) throw std::invalid_argument(std::string("wind readings: ") + what + " must be strictly increasing (entry " + std::to_string(i) + ")");
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(std::string("wind readings: ") + what + " entry " + std::to_string(i) +
+                                  " is not finite");
+    if (i > 0 && !(v[i] > v[i - 1]))
+      throw std::invalid_argument(std::string("wind readings: ") + what + " must be strictly increasing (entry " +
+                                  std::to_string(i) + ")");
   }
 }
 
@@ -42,13 +46,17 @@ void WindReadings::check() const {
   check_axis(radii, "radii");
   if (radii.front() < 0.0) throw std::invalid_argument("wind readings: radii must be >= 0");
   if (speeds.size() != heights.size())
-    throw std::invalid_argument("wind readings: " + std::to_string(speeds.size()) + " rows of speeds for " + std::to_string(heights.size()) + " heights");
+    throw std::invalid_argument("wind readings: " + std::to_string(speeds.size()) + " rows of speeds for " +
+                                std::to_string(heights.size()) + " heights");
   for (size_t i = 0; i < speeds.size(); ++i) {
     if (speeds[i].size() != radii.size())
-      throw std::invalid_argument("wind readings: row " + std::to_string(i) + " has " + std::to_string(speeds[i].size()) + " speeds for " + std::to_string(radii.size()) + " radii");
+      throw std::invalid_argument("wind readings: row " + std::to_string(i) + " has " +
+                                  std::to_string(speeds[i].size()) + " speeds for " + std::to_string(radii.size()) +
+                                  " radii");
     for (size_t j = 0; j < radii.size(); ++j)
       if (!std::isfinite(speeds[i][j]) || speeds[i][j] < 0.0)
-        throw std::invalid_argument("wind readings: speed at height " + std::to_string(heights[i]) + " m, radius " + std::to_string(radii[j]) + " m must be finite and >= 0");
+        throw std::invalid_argument("wind readings: speed at height " + std::to_string(heights[i]) + " m, radius " +
+                                    std::to_string(radii[j]) + " m must be finite and >= 0");
   }
 }
 
@@ -82,7 +90,8 @@ VerticalSolid fit_wind_shape(const WindReadings& readings, double threshold) {
     }
   }
   if (below.empty() && cap_height == 0.0)
-    throw std::invalid_argument("wind readings: no reading exceeds the threshold V_min = " + std::to_string(threshold) + " m/s");
+    throw std::invalid_argument("wind readings: no reading exceeds the threshold V_min = " + std::to_string(threshold) +
+                                " m/s");
 
   std::vector<Frustum> parts;
   if (cap_height > 0.0) parts.push_back(Frustum{0.0, cap_height, cap_radius, cap_radius});

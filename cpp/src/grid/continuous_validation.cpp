@@ -15,12 +15,15 @@ ValidationReport validate_continuous(const DroneProfile& profile, const std::vec
                                      bool report_wind_entries) {
   const std::size_t n = trajectories.size();
   if (start_times.size() != n)
-    throw std::invalid_argument("validate: " + std::to_string(start_times.size()) + " start times for " + std::to_string(n) + " drones");
-  if (!(sample_dt > 0.0) || !std::isfinite(sample_dt)) throw std::invalid_argument("validate: sample_dt must be positive");
+    throw std::invalid_argument("validate: " + std::to_string(start_times.size()) + " start times for " +
+                                std::to_string(n) + " drones");
+  if (!(sample_dt > 0.0) || !std::isfinite(sample_dt))
+    throw std::invalid_argument("validate: sample_dt must be positive");
   double end = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!(start_times[i] >= 0.0) || !std::isfinite(start_times[i]))
-      throw std::invalid_argument("validate: drone " + std::to_string(i) + " has start time " + std::to_string(start_times[i]));
+      throw std::invalid_argument("validate: drone " + std::to_string(i) + " has start time " +
+                                  std::to_string(start_times[i]));
     end = std::max(end, start_times[i] + trajectories[i].duration());
   }
   const bool need_wind = mode == Compatibility::Full || report_wind_entries;

@@ -25,7 +25,8 @@ double dist_point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, co
 }
 
 // Liang-Barsky: does segment a->b cross the rectangle?
-bool segment_hits_rect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+bool segment_hits_rect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& lo,
+                       const Eigen::Vector2d& hi) {
   double t0 = 0.0, t1 = 1.0;
   const Eigen::Vector2d d = b - a;
   for (int ax = 0; ax < 2; ++ax) {
@@ -84,8 +85,10 @@ void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, cons
   octomap::OcTreeKey lo_key, hi_key;
   for (const Frustum& cyl : solid.circumscribing_cylinders(0.5 * cell)) {
     const double r = cyl.r_top;
-    const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r, std::min(a.z(), b.z()) + cyl.z_bottom);
-    const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r, std::max(a.z(), b.z()) + cyl.z_top);
+    const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r,
+                             std::min(a.z(), b.z()) + cyl.z_bottom);
+    const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r,
+                             std::max(a.z(), b.z()) + cyl.z_top);
     const Slab slab{cyl, grid.key_of(lo), grid.key_of(hi)};
     for (int ax = 0; ax < 3; ++ax) {
       lo_key[ax] = slabs.empty() ? slab.k0[ax] : std::min(lo_key[ax], slab.k0[ax]);
@@ -221,16 +224,19 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
     }
   }
   fp.safety = finish_runs(safety, grid, profile.safety_shape(), motion.start(), motion.goal(), fp.flight_steps);
-  if (with_wind) fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), motion.start(), motion.goal(), fp.flight_steps);
+  if (with_wind)
+    fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), motion.start(), motion.goal(), fp.flight_steps);
   return fp;
 }
 
 Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions,
                                     double sample_dt, const GridSpec& grid, bool with_wind) {
   if (positions.empty()) throw std::invalid_argument("sampled footprint: no positions");
-  if (!(sample_dt > 0.0) || !std::isfinite(sample_dt)) throw std::invalid_argument("sampled footprint: sample_dt must be positive");
+  if (!(sample_dt > 0.0) || !std::isfinite(sample_dt))
+    throw std::invalid_argument("sampled footprint: sample_dt must be positive");
   for (std::size_t k = 0; k < positions.size(); ++k)
-    if (!positions[k].allFinite()) throw std::invalid_argument("sampled footprint: sample " + std::to_string(k) + " is not finite");
+    if (!positions[k].allFinite())
+      throw std::invalid_argument("sampled footprint: sample " + std::to_string(k) + " is not finite");
   Footprint fp;
   const double dt = grid.step();
   const std::size_t segments = positions.size() - 1;
@@ -257,7 +263,8 @@ Footprint compute_footprint_sampled(const DroneProfile& profile, const std::vect
     if (with_wind) wind.add_step(k, cells_w);
   }
   fp.safety = finish_runs(safety, grid, profile.safety_shape(), positions.front(), positions.back(), fp.flight_steps);
-  if (with_wind) fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), positions.front(), positions.back(), fp.flight_steps);
+  if (with_wind)
+    fp.wind = finish_runs(wind, grid, profile.hover_wind_shape(), positions.front(), positions.back(), fp.flight_steps);
   return fp;
 }
 

@@ -11,8 +11,10 @@ constexpr int kKeyOffset = 1 << 15;  // octomap tree_max_val for 16 levels
 }
 
 GridSpec::GridSpec(double cell_size, double step) : cell_(cell_size), dt_(step) {
-  if (!(cell_size > 0.0) || !std::isfinite(cell_size)) throw std::invalid_argument("grid: cell size must be positive, got " + std::to_string(cell_size));
-  if (!(step > 0.0) || !std::isfinite(step)) throw std::invalid_argument("grid: time step must be positive, got " + std::to_string(step));
+  if (!(cell_size > 0.0) || !std::isfinite(cell_size))
+    throw std::invalid_argument("grid: cell size must be positive, got " + std::to_string(cell_size));
+  if (!(step > 0.0) || !std::isfinite(step))
+    throw std::invalid_argument("grid: time step must be positive, got " + std::to_string(step));
 }
 
 octomap::OcTreeKey GridSpec::key_of(const Eigen::Vector3d& p) const {
@@ -20,7 +22,8 @@ octomap::OcTreeKey GridSpec::key_of(const Eigen::Vector3d& p) const {
   for (int a = 0; a < 3; ++a) {
     const double idx = std::floor(p[a] / cell_) + kKeyOffset;
     if (!(idx >= 0.0 && idx < 2.0 * kKeyOffset))
-      throw std::invalid_argument("grid: coordinate " + std::to_string(p[a]) + " m is outside the OctoMap key range at cell size " + std::to_string(cell_) + " m");
+      throw std::invalid_argument("grid: coordinate " + std::to_string(p[a]) +
+                                  " m is outside the OctoMap key range at cell size " + std::to_string(cell_) + " m");
     k[a] = static_cast<octomap::key_type>(idx);
   }
   return k;

@@ -41,7 +41,9 @@ Footprint compute_footprint_path(const DroneProfile& profile, const WaypointPath
     shift_runs(part.wind, leave[k], leave[k + 1], k == 0, last, fp.wind);
     if (last) fp.flight_steps = leave[k] + part.flight_steps;
   }
-  auto by_cell = [](const StepRun& a, const StepRun& b) { return a.cell != b.cell ? a.cell < b.cell : a.first < b.first; };
+  auto by_cell = [](const StepRun& a, const StepRun& b) {
+    return a.cell != b.cell ? a.cell < b.cell : a.first < b.first;
+  };
   std::sort(fp.safety.begin(), fp.safety.end(), by_cell);
   std::sort(fp.wind.begin(), fp.wind.end(), by_cell);
   return fp;

@@ -29,14 +29,16 @@ void finish_report(ValidationReport& report) {
 ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
                                      const GridSpec& grid, Compatibility mode) {
   if (footprints.size() != start_times.size())
-    throw std::invalid_argument("validate: " + std::to_string(start_times.size()) + " start times for " + std::to_string(footprints.size()) + " drones");
+    throw std::invalid_argument("validate: " + std::to_string(start_times.size()) + " start times for " +
+                                std::to_string(footprints.size()) + " drones");
   ValidationReport report;
   report.mode = mode;
   // The window ends one step after every drone has arrived: from then on nothing moves.
   std::int64_t horizon = 0;
   for (std::size_t i = 0; i < footprints.size(); ++i) {
     if (!(start_times[i] >= 0.0) || !std::isfinite(start_times[i]))
-      throw std::invalid_argument("validate: drone " + std::to_string(i) + " has start time " + std::to_string(start_times[i]) + " (must be finite and >= 0)");
+      throw std::invalid_argument("validate: drone " + std::to_string(i) + " has start time " +
+                                  std::to_string(start_times[i]) + " (must be finite and >= 0)");
     horizon = std::max(horizon, grid.step_ceil(start_times[i]) + footprints[i].flight_steps + 1);
   }
 
@@ -54,7 +56,8 @@ ValidationReport validate_footprints(const std::vector<Footprint>& footprints, c
         if (last < first) continue;
         clashes.clear();
         const octomap::OcTreeKey key = unpack(run.cell);
-        reservations.reserve(key, first, last, static_cast<std::int32_t>(d), reservation_kind(kind, mode), &clashes, true);
+        reservations.reserve(key, first, last, static_cast<std::int32_t>(d), reservation_kind(kind, mode), &clashes,
+                             true);
         ++report.reservations;
         for (const ReservationResult& c : clashes) {
           // Safety vs safety is symmetric; otherwise one drone's safety tile is in the other's

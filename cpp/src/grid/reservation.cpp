@@ -38,7 +38,8 @@ ReservationResult CellReservations::reserve(std::int64_t first, std::int64_t las
       worst = res;  // a wind entry
     }
   }
-  if (worst.status != ReservationStatus::Conflict || keep_on_conflict) list_.push_back(Reservation{first, last, drone, kind});
+  if (worst.status != ReservationStatus::Conflict || keep_on_conflict)
+    list_.push_back(Reservation{first, last, drone, kind});
   return worst;
 }
 

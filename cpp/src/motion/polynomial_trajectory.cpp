@@ -13,7 +13,8 @@ PolynomialTrajectory::PolynomialTrajectory(std::vector<PolynomialPiece> pieces, 
   for (size_t k = 0; k < pieces_.size(); ++k) {
     const auto& p = pieces_[k];
     if (!(p.duration >= 0.0) || !std::isfinite(p.duration) || !p.coeffs.allFinite())
-      throw std::invalid_argument("polynomial piece " + std::to_string(k) + ": duration must be >= 0 and coefficients finite");
+      throw std::invalid_argument("polynomial piece " + std::to_string(k) +
+                                  ": duration must be >= 0 and coefficients finite");
     piece_starts_.push_back(t);
     t += p.duration;
   }

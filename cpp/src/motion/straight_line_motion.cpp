@@ -16,9 +16,11 @@ double StraightLineMotion::line_limit(const Eigen::Vector3d& u, double horizonta
   return std::isfinite(cap) ? cap : std::min(horizontal, vertical);
 }
 
-StraightLineMotion::StraightLineMotion(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const MotionLimits& limits)
+StraightLineMotion::StraightLineMotion(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                       const MotionLimits& limits)
     : start_(start), goal_(goal) {
-  if (!start.allFinite() || !goal.allFinite()) throw std::invalid_argument("straight-line motion: start and goal must be finite");
+  if (!start.allFinite() || !goal.allFinite())
+    throw std::invalid_argument("straight-line motion: start and goal must be finite");
   limits.check();
   const Eigen::Vector3d d = goal - start;
   const double length = d.norm();

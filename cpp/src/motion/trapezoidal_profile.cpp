@@ -8,7 +8,8 @@
 namespace windres {
 
 TrapezoidalProfile::TrapezoidalProfile(double length, double v_max, double a_max) : length_(length), a_(a_max) {
-  if (!(length >= 0.0) || !std::isfinite(length)) throw std::invalid_argument("path length must be finite and >= 0, got " + std::to_string(length));
+  if (!(length >= 0.0) || !std::isfinite(length))
+    throw std::invalid_argument("path length must be finite and >= 0, got " + std::to_string(length));
   if (!(v_max > 0.0) || !(a_max > 0.0)) throw std::invalid_argument("speed and acceleration limits must be positive");
   if (length == 0.0) return;
   if (length >= v_max * v_max / a_max) {

@@ -17,7 +17,8 @@ WaypointPath::WaypointPath(const std::vector<Eigen::Vector3d>& waypoints, const 
                                 std::to_string(waypoints.size()) + " waypoints");
   holds_.front() = holds_.back() = 0.0;
   for (std::size_t k = 0; k < waypoints.size(); ++k) {
-    if (!waypoints[k].allFinite()) throw std::invalid_argument("waypoint path: waypoint " + std::to_string(k) + " is not finite");
+    if (!waypoints[k].allFinite())
+      throw std::invalid_argument("waypoint path: waypoint " + std::to_string(k) + " is not finite");
     if (!(holds_[k] >= 0.0) || !std::isfinite(holds_[k]))
       throw std::invalid_argument("waypoint path: hold " + std::to_string(k) + " must be finite and >= 0");
   }
@@ -27,7 +28,8 @@ WaypointPath::WaypointPath(const std::vector<Eigen::Vector3d>& waypoints, const 
   }
 }
 
-WaypointPath WaypointPath::step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits, double step) {
+WaypointPath WaypointPath::step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits,
+                                        double step) {
   if (!(step > 0.0)) throw std::invalid_argument("waypoint path: step must be positive");
   std::vector<double> holds(waypoints.size(), 0.0);
   double t = 0.0;

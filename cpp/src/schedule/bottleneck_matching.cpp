@@ -27,7 +27,8 @@ struct SortedAdjacency {
     std::vector<std::int64_t> order(from.size()), next(begin.begin(), begin.end() - 1);
     for (std::size_t k = 0; k < from.size(); ++k) order[next[from[k]]++] = static_cast<std::int64_t>(k);
     for (int v = 0; v < n; ++v)
-      std::sort(order.begin() + begin[v], order.begin() + begin[v + 1], [&](std::int64_t a, std::int64_t b) { return w[a] < w[b]; });
+      std::sort(order.begin() + begin[v], order.begin() + begin[v + 1],
+                [&](std::int64_t a, std::int64_t b) { return w[a] < w[b]; });
     for (std::size_t k = 0; k < order.size(); ++k) to[k] = static_cast<int>(other[order[k]]), weight[k] = w[order[k]];
     admit(std::numeric_limits<double>::infinity(), false);
   }
@@ -110,10 +111,8 @@ class HopcroftKarp {
         for (int y : stack_) col_of_row_[y] = g_.to[next_[y]], row_of_col_[g_.to[next_[y]]] = y;
         return true;
       }
-      if (layer_[mate] == layer_[r] + 1)
-        stack_.push_back(mate);
-      else
-        ++next_[r];
+      if (layer_[mate] == layer_[r] + 1) stack_.push_back(mate);
+      else ++next_[r];
     }
     return false;
   }
@@ -126,10 +125,10 @@ bool grow_to_maximum(const SortedAdjacency& g, std::vector<int>& col_of_row) {
     const int c = col_of_row[r];
     if (c == kFree) continue;
     const auto first = g.to.begin() + g.begin[r], last = g.to.begin() + g.end[r];
-    if (c >= 0 && c < static_cast<int>(row_of_col.size()) && row_of_col[c] == kFree && std::find(first, last, c) != last)
+    if (c >= 0 && c < static_cast<int>(row_of_col.size()) && row_of_col[c] == kFree &&
+        std::find(first, last, c) != last)
       row_of_col[c] = static_cast<int>(r);
-    else
-      col_of_row[r] = kFree;
+    else col_of_row[r] = kFree;
   }
   HopcroftKarp(g, col_of_row, row_of_col).run();
   return std::none_of(col_of_row.begin(), col_of_row.end(), [](int c) { return c == kFree; });
@@ -137,8 +136,8 @@ bool grow_to_maximum(const SortedAdjacency& g, std::vector<int>& col_of_row) {
 
 // Vertices reachable along alternating paths from the free vertices of `from`'s side: the witness
 // (that side) and its neighbours (the other side). `mate_of_other` maps the other side back.
-void alternating_reach(const SortedAdjacency& from, const std::vector<int>& mate_of_from, const std::vector<int>& mate_of_other,
-                       std::vector<int>& witness, std::vector<int>& reached) {
+void alternating_reach(const SortedAdjacency& from, const std::vector<int>& mate_of_from,
+                       const std::vector<int>& mate_of_other, std::vector<int>& witness, std::vector<int>& reached) {
   std::vector<char> seen(mate_of_from.size(), 0), touched(mate_of_other.size(), 0);
   witness.clear();
   reached.clear();
@@ -157,13 +156,15 @@ void alternating_reach(const SortedAdjacency& from, const std::vector<int>& mate
   std::sort(reached.begin(), reached.end());
 }
 
-void check_edges(int n, const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& cols, const std::vector<double>& weights) {
+void check_edges(int n, const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& cols,
+                 const std::vector<double>& weights) {
   if (n < 0) throw std::invalid_argument("bottleneck matching: negative size " + std::to_string(n));
   if (rows.size() != cols.size() || rows.size() != weights.size())
     throw std::invalid_argument("bottleneck matching: rows, cols and weights differ in length");
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (rows[k] < 0 || rows[k] >= n || cols[k] < 0 || cols[k] >= n)
-      throw std::invalid_argument("bottleneck matching: edge " + std::to_string(k) + " leaves [0, " + std::to_string(n) + ")");
+      throw std::invalid_argument("bottleneck matching: edge " + std::to_string(k) + " leaves [0, " +
+                                  std::to_string(n) + ")");
 }
 
 }  // namespace
@@ -179,8 +180,9 @@ std::vector<int> maximum_matching(int n, const std::vector<std::int64_t>& rows, 
   return col_of_row;
 }
 
-BottleneckMatching bottleneck_matching(int n, const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& cols,
-                                       const std::vector<double>& weights, const std::vector<int>& initial) {
+BottleneckMatching bottleneck_matching(int n, const std::vector<std::int64_t>& rows,
+                                       const std::vector<std::int64_t>& cols, const std::vector<double>& weights,
+                                       const std::vector<int>& initial) {
   check_edges(n, rows, cols, weights);
   BottleneckMatching out;
   if (n == 0) {
@@ -198,7 +200,8 @@ BottleneckMatching bottleneck_matching(int n, const std::vector<std::int64_t>& r
         out.col_of_row.assign(n, kFree);
         return out;
       }
-      if (g->weight[g->begin[v]] > floor) floor = g->weight[g->begin[v]], floor_vertex = v, floor_is_column = g == &by_col;
+      if (g->weight[g->begin[v]] > floor)
+        floor = g->weight[g->begin[v]], floor_vertex = v, floor_is_column = g == &by_col;
     }
   std::vector<double> values(weights.begin(), weights.end());
   std::sort(values.begin(), values.end());

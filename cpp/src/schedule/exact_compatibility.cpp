@@ -46,9 +46,10 @@ IntervalTrack::IntervalTrack(const DroneProfile& profile, const StraightLineMoti
   goal_ = Piece{m.goal(), m.goal(), profile.wind_scale(0.0)};
 }
 
-IntervalTrack::IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt,
-                             double interval) {
-  if (positions.size() < 2 || !(sample_dt > 0.0)) throw std::invalid_argument("interval track: need >= 2 samples and sample_dt > 0");
+IntervalTrack::IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions,
+                             double sample_dt, double interval) {
+  if (positions.size() < 2 || !(sample_dt > 0.0))
+    throw std::invalid_argument("interval track: need >= 2 samples and sample_dt > 0");
   const double T = (positions.size() - 1) * sample_dt;
   auto at = [&](double t) {  // linear interpolation of the samples
     const double u = std::clamp(t / sample_dt, 0.0, static_cast<double>(positions.size() - 1));
@@ -72,7 +73,8 @@ IntervalTrack::IntervalTrack(const DroneProfile& profile, const std::vector<Eige
 }
 
 IntervalTrack::IntervalTrack(const DroneProfile& profile, const WaypointPath& path, double interval) {
-  if (!path.aligned_to(interval)) throw std::invalid_argument("interval track: path segments must leave on the interval grid");
+  if (!path.aligned_to(interval))
+    throw std::invalid_argument("interval track: path segments must leave on the interval grid");
   const auto& segments = path.segments();
   for (std::size_t k = 0; k < segments.size(); ++k) {
     const long leave = std::lround(path.segment_start(k) / interval);
@@ -92,7 +94,8 @@ IntervalTrack FlightShape::track(const DroneProfile& profile, double interval) c
 }
 
 ExactPairCheck::ExactPairCheck(const DroneProfile& profile, double interval, double step) : profile_(profile) {
-  if (!(interval > 0.0) || !std::isfinite(interval) || !(step > 0.0)) throw std::invalid_argument("exact check: interval must be positive");
+  if (!(interval > 0.0) || !std::isfinite(interval) || !(step > 0.0))
+    throw std::invalid_argument("exact check: interval must be positive");
   per_step_ = std::max<long>(1, static_cast<long>(std::ceil(step / interval - 1e-9)));
   interval_ = step / per_step_;
   // Radii get a 1 % margin: more than the polygon excess of the FCL polytopes the continuous
@@ -131,7 +134,8 @@ Box ExactPairCheck::wind_box(const IntervalTrack::Piece& p) const {
   return segment_box(p.a, p.b, hover.max_radius() * k * kRadialMargin, hover.z_min() * k, hover.z_max() * k);
 }
 
-bool ExactPairCheck::clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const {
+bool ExactPairCheck::clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift,
+                                    Compatibility mode) const {
   return first_clash(a, 0, b, static_cast<long>(shift) * per_step_, mode) >= 0.0;
 }
 
@@ -199,9 +203,9 @@ std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack&
   return clashes.largest_below(top) + 1;
 }
 
-DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights,
-                          const DroneProfile& profile, double step, const PairModes& modes, double interval,
-                          int threads, const EarlierRefinement& reuse) {
+DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights, const DroneProfile& profile,
+                          double step, const PairModes& modes, double interval, int threads,
+                          const EarlierRefinement& reuse) {
   const int n = grid.size();
   if (static_cast<int>(flights.size()) != n) throw std::invalid_argument("refine_delays: one flight per drone needed");
   const ExactPairCheck check(profile, interval, step);

@@ -67,10 +67,13 @@ int last_to_finish(const Formation& f, const Schedule& s) {
 GoalSwapResult optimize_by_goal_swapping(Formation& f, const Formation::Points& goals, std::vector<int> assignment,
                                          const PoseBoundPairs& bound, const GoalSwapOptions& opt) {
   const int n = f.size();
-  if (static_cast<int>(assignment.size()) != n) throw std::invalid_argument("goal swapping: one goal row per drone needed");
+  if (static_cast<int>(assignment.size()) != n)
+    throw std::invalid_argument("goal swapping: one goal row per drone needed");
   for (int g : assignment)
-    if (g < 0 || g >= goals.rows()) throw std::invalid_argument("goal swapping: goal row " + std::to_string(g) + " does not exist");
-  if (opt.k_max < 1 || opt.candidates < 1) throw std::invalid_argument("goal swapping: k_max and candidates must be >= 1");
+    if (g < 0 || g >= goals.rows())
+      throw std::invalid_argument("goal swapping: goal row " + std::to_string(g) + " does not exist");
+  if (opt.k_max < 1 || opt.candidates < 1)
+    throw std::invalid_argument("goal swapping: k_max and candidates must be >= 1");
   auto goal = [&](int drone) { return Eigen::Vector3d(goals.row(assignment[drone]).transpose()); };
 
   GoalSwapResult result;

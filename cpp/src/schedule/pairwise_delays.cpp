@@ -30,10 +30,8 @@ void DelayMatrix::set(int i, int j, std::int64_t v) {
   compact(i);
   auto& row = rows_[i];
   const auto it = std::lower_bound(row.begin(), row.end(), j, [](const Entry& e, int key) { return e.j < key; });
-  if (it != row.end() && it->j == j)
-    it->v = v;
-  else
-    row.insert(it, Entry{j, v});
+  if (it != row.end() && it->j == j) it->v = v;
+  else row.insert(it, Entry{j, v});
 }
 
 void DelayMatrix::finalize() {
@@ -141,7 +139,8 @@ bool reserve_tiles(ReservationGrid& grid, const Footprint& f, int drone, std::in
       const std::int64_t last = run.last == StepRun::kAfterArrival ? horizon : std::min(horizon, run.last + offset);
       const octomap::OcTreeKey key = unpack(run.cell);
       for (std::int64_t s = first; s <= last; ++s)
-        if (grid.reserve_tile(key, s, drone, reservation_kind(kind, mode)).status == ReservationStatus::Conflict) ok = false;
+        if (grid.reserve_tile(key, s, drone, reservation_kind(kind, mode)).status == ReservationStatus::Conflict)
+          ok = false;
     }
   }
   return ok;

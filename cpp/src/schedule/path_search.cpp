@@ -9,7 +9,8 @@ namespace windres {
 
 double path_duration(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits) {
   double t = 0.0;
-  for (std::size_t k = 0; k + 1 < waypoints.size(); ++k) t += StraightLineMotion(waypoints[k], waypoints[k + 1], limits).duration();
+  for (std::size_t k = 0; k + 1 < waypoints.size(); ++k)
+    t += StraightLineMotion(waypoints[k], waypoints[k + 1], limits).duration();
   return t;
 }
 
@@ -168,7 +169,8 @@ std::optional<Path> lattice_path(const StaticClearance& c, const Eigen::Vector3d
   while (i + 1 < nodes.size()) {
     std::size_t j = i + 1;
     if (!c.flight_clear(nodes[i], nodes[j], hovers)) return std::nullopt;
-    for (std::size_t step = 1; j + step < nodes.size() && c.flight_clear(nodes[i], nodes[j + step], hovers); step *= 2) j += step;
+    for (std::size_t step = 1; j + step < nodes.size() && c.flight_clear(nodes[i], nodes[j + step], hovers); step *= 2)
+      j += step;
     for (std::size_t step = (j - i) / 2; step >= 1; step /= 2)
       if (j + step < nodes.size() && c.flight_clear(nodes[i], nodes[j + step], hovers)) j += step;
     out.push_back(nodes[j]);

@@ -24,7 +24,8 @@ void propagate(const DelayMatrix& d, const std::vector<int>& order, const std::v
   }
 }
 
-double makespan_of(const std::vector<std::int64_t>& start, const std::vector<double>& durations, double step, int* critical) {
+double makespan_of(const std::vector<std::int64_t>& start, const std::vector<double>& durations, double step,
+                   int* critical) {
   double m = 0.0;
   for (std::size_t i = 0; i < start.size(); ++i) {
     const double f = start[i] * step + durations[i];
@@ -54,7 +55,8 @@ std::string describe_blocking(const DelayMatrix& d, const std::vector<std::pair<
 }
 
 // A random topological order of the must-precede graph (Kahn with random priorities).
-std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rng, const std::vector<double>* prefer_long) {
+std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rng,
+                                       const std::vector<double>* prefer_long) {
   const int n = d.size();
   std::vector<int> indegree(n, 0);
   for (int i = 0; i < n; ++i)
@@ -114,16 +116,20 @@ bool swap_keeps_feasible(const DelayMatrix& d, const std::vector<int>& order, st
 std::vector<std::int64_t> schedule_from_order(const DelayMatrix& delays, const std::vector<int>& order,
                                               bool independent_pairs) {
   const int n = delays.size();
-  if (static_cast<int>(order.size()) != n) throw std::invalid_argument("schedule: the order must list every drone once");
+  if (static_cast<int>(order.size()) != n)
+    throw std::invalid_argument("schedule: the order must list every drone once");
   std::vector<int> pos(n, -1);
   for (int b = 0; b < n; ++b) {
-    if (order[b] < 0 || order[b] >= n || pos[order[b]] >= 0) throw std::invalid_argument("schedule: the order must list every drone once");
+    if (order[b] < 0 || order[b] >= n || pos[order[b]] >= 0)
+      throw std::invalid_argument("schedule: the order must list every drone once");
     pos[order[b]] = b;
   }
   for (int b = 0; b < n; ++b)
     for (int a : delays.neighbours(order[b]))
       if (pos[a] < b && !delays.exists(a, order[b]))
-        throw std::invalid_argument("schedule: delta from drone " + std::to_string(a) + " to drone " + std::to_string(order[b]) + " does not exist, so " + std::to_string(a) + " cannot fly first");
+        throw std::invalid_argument("schedule: delta from drone " + std::to_string(a) + " to drone " +
+                                    std::to_string(order[b]) + " does not exist, so " + std::to_string(a) +
+                                    " cannot fly first");
   std::vector<std::int64_t> start(n, 0);
   propagate(delays, order, pos, 0, independent_pairs, start);
   return start;

@@ -19,9 +19,17 @@ struct Stuck {
 
 class Construction {
  public:
-  Construction(const StaticClearance& c, const std::vector<Eigen::Vector3d>& starts, const std::vector<Eigen::Vector3d>& goals,
-               const PairModes& modes, const Box& room, const SequentialOptions& opt)
-      : c_(c), starts_(starts), goals_(goals), modes_(modes), room_(room), opt_(opt), pos_(starts), done_(starts.size(), false),
+  Construction(const StaticClearance& c, const std::vector<Eigen::Vector3d>& starts,
+               const std::vector<Eigen::Vector3d>& goals, const PairModes& modes, const Box& room,
+               const SequentialOptions& opt)
+      : c_(c),
+        starts_(starts),
+        goals_(goals),
+        modes_(modes),
+        room_(room),
+        opt_(opt),
+        pos_(starts),
+        done_(starts.size(), false),
         parks_(starts.size(), 0) {}
 
   // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck
@@ -224,7 +232,8 @@ class Construction {
     };
     for (double r : {0.35, 0.5, 0.7, 1.0, 1.4, 2.0})
       for (int k = 0; k < 12; ++k)
-        for (double dz : {0.0, 0.4, -0.4, 0.9, -0.9}) add(Eigen::Vector3d(r * std::cos(k * M_PI / 6.0), r * std::sin(k * M_PI / 6.0), dz));
+        for (double dz : {0.0, 0.4, -0.4, 0.9, -0.9})
+          add(Eigen::Vector3d(r * std::cos(k * M_PI / 6.0), r * std::sin(k * M_PI / 6.0), dz));
     for (double dz : {0.9, -0.9, 1.3, -1.3}) add(Eigen::Vector3d(0, 0, dz));
     std::sort(spots.begin(), spots.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [t, q] : spots) {

@@ -35,10 +35,8 @@ TrackBoxes::TrackBoxes(const ExactPairCheck& check, const IntervalTrack& track, 
   pieces_.reserve(track.count());
   for (long k = 0; k < track.count(); ++k) {
     pieces_.push_back(piece_box(check, track.at(k), mode));
-    if (k % kBlock == 0)
-      blocks_.push_back(pieces_.back());
-    else
-      blocks_.back().cover(pieces_.back());
+    if (k % kBlock == 0) blocks_.push_back(pieces_.back());
+    else blocks_.back().cover(pieces_.back());
   }
 }
 

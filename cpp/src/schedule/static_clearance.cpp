@@ -32,11 +32,13 @@ bool StaticClearance::near(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
          q.y() <= hi.y() + reach_xy_ && q.z() >= lo.z() - reach_z_ && q.z() <= hi.z() + reach_z_;
 }
 
-bool StaticClearance::flight_clash(const StraightLineMotion& flight, const Eigen::Vector3d& q, Compatibility mode) const {
+bool StaticClearance::flight_clash(const StraightLineMotion& flight, const Eigen::Vector3d& q,
+                                   Compatibility mode) const {
   return !clear(flight, {Hover{q, mode}});
 }
 
-bool StaticClearance::flight_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Hover>& hovers) const {
+bool StaticClearance::flight_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   const std::vector<Hover>& hovers) const {
   return clear(StraightLineMotion(a, b, profile_.limits()), hovers);
 }
 
@@ -49,7 +51,8 @@ bool StaticClearance::clear(const StraightLineMotion& flight, const std::vector<
   const IntervalTrack track(profile_, flight, check_.interval());
   for (long k = -1; k <= track.count(); ++k)
     for (const Hover* h : close)
-      if (check_.clash(track.at(k), IntervalTrack::Piece{h->at, h->at, profile_.wind_scale(0.0)}, h->mode)) return false;
+      if (check_.clash(track.at(k), IntervalTrack::Piece{h->at, h->at, profile_.wind_scale(0.0)}, h->mode))
+        return false;
   return true;
 }
 

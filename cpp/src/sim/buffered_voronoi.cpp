@@ -45,13 +45,15 @@ void BufferedVoronoi::build_cell(const Eigen::Vector3d& self, const std::vector<
   }
 }
 
-bool BufferedVoronoi::inside(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b, double tol) {
+bool BufferedVoronoi::inside(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A,
+                             const std::vector<double>& b, double tol) {
   for (size_t r = 0; r < A.size(); ++r)
     if (A[r].dot(x) > b[r] + tol) return false;
   return true;
 }
 
-double BufferedVoronoi::ray_scale(const Eigen::Vector3d& dir, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b) {
+double BufferedVoronoi::ray_scale(const Eigen::Vector3d& dir, const std::vector<Eigen::Vector3d>& A,
+                                  const std::vector<double>& b) {
   double s = std::numeric_limits<double>::infinity();
   for (size_t r = 0; r < A.size(); ++r) {
     const double ad = A[r].dot(dir);
@@ -60,8 +62,8 @@ double BufferedVoronoi::ray_scale(const Eigen::Vector3d& dir, const std::vector<
   return s;
 }
 
-bool BufferedVoronoi::project(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b,
-                              Eigen::Vector3d& out) const {
+bool BufferedVoronoi::project(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A,
+                              const std::vector<double>& b, Eigen::Vector3d& out) const {
   // Dykstra's algorithm for the projection onto an intersection of half-spaces (unit normals).
   const size_t m = A.size();
   std::vector<Eigen::Vector3d> corr(m, Eigen::Vector3d::Zero());

@@ -16,16 +16,19 @@ constexpr double kLn2 = 0.69314718055994530942;
 void DownwashParams::check() const {
   auto positive = [](double v, const char* what) {
     if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string("downwash parameters: ") + what + " must be finite and > 0, got " + std::to_string(v));
+      throw std::invalid_argument(std::string("downwash parameters: ") + what + " must be finite and > 0, got " +
+                                  std::to_string(v));
   };
   positive(air_density, "air_density");
   positive(gravity, "gravity");
   positive(spreading_rate, "spreading_rate");
   positive(cutoff_speed, "cutoff_speed");
   if (!(push_exponent >= 1.0 && push_exponent <= 2.0))
-    throw std::invalid_argument("downwash parameters: push_exponent must be in [1, 2], got " + std::to_string(push_exponent));
+    throw std::invalid_argument("downwash parameters: push_exponent must be in [1, 2], got " +
+                                std::to_string(push_exponent));
   if (!(push_coefficient >= 0.0) || !std::isfinite(push_coefficient))
-    throw std::invalid_argument("downwash parameters: push_coefficient must be finite and >= 0, got " + std::to_string(push_coefficient));
+    throw std::invalid_argument("downwash parameters: push_coefficient must be finite and >= 0, got " +
+                                std::to_string(push_coefficient));
 }
 
 DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& params) : params_(params) {
@@ -64,7 +67,8 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
   for (int i = 0; i <= samples; ++i) max_lag_ = std::max(max_lag_, travel_time(reach_below_ * i / samples));
   // Depth slabs: edges at heights -reach_below * (1, 0.6, 0.3, 0.1), then up to reach_above;
   // radius and lag bounds from dense sampling, padded.
-  const double edges[kSlabs + 1] = {-reach_below_, -0.6 * reach_below_, -0.3 * reach_below_, -0.1 * reach_below_, reach_above_};
+  const double edges[kSlabs + 1] = {-reach_below_, -0.6 * reach_below_, -0.3 * reach_below_, -0.1 * reach_below_,
+                                    reach_above_};
   for (int k = 0; k < kSlabs; ++k) {
     Slab& sl = slabs_[k];
     sl.z_low = edges[k];
@@ -99,7 +103,8 @@ DownwashModel::DownwashModel(const DroneParams& drone, const DownwashParams& par
     const double z = table_lo_ + step * i;
     const double rh = half_width(z);
     const double uc = centreline_speed(z);
-    table_[i] = Sample{uc, kLn2 / (rh * rh), travel_time(z), uc > 0.0 ? std::log(uc / cut) : -1e300, 0.0, 0.0, 0.0, 0.0};
+    table_[i] =
+        Sample{uc, kLn2 / (rh * rh), travel_time(z), uc > 0.0 ? std::log(uc / cut) : -1e300, 0.0, 0.0, 0.0, 0.0};
   }
   for (int i = 0; i < count; ++i) {
     Sample& a = table_[i];

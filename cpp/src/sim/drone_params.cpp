@@ -22,8 +22,10 @@ void DroneParams::check() const {
   positive(rotor_radius, "rotor_radius");
   positive(body_radius, "body_radius");
   positive(body_height, "body_height");
-  if (rotor_count < 1) throw std::invalid_argument("sim drone parameters: rotor_count must be >= 1, got " + std::to_string(rotor_count));
-  if (!(arm_length >= 0.0)) throw std::invalid_argument("sim drone parameters: arm_length must be >= 0, got " + std::to_string(arm_length));
+  if (rotor_count < 1)
+    throw std::invalid_argument("sim drone parameters: rotor_count must be >= 1, got " + std::to_string(rotor_count));
+  if (!(arm_length >= 0.0))
+    throw std::invalid_argument("sim drone parameters: arm_length must be >= 0, got " + std::to_string(arm_length));
 }
 
 double DroneParams::stopping_distance(const Eigen::Vector3d& velocity) const {

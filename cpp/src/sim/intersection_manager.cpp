@@ -72,7 +72,8 @@ void IntersectionManager::command(const WorldState& world, std::vector<Command>&
     // The stopping distance the simulated drone really needs (the profile's table may assume
     // harder braking than the limits allow), plus one safety radius.
     const double kinematic = cruise[i] * cruise[i] / (2.0 * accel[i]);
-    lookahead[i] = opt_.lookahead_scale * (std::max(kinematic, drone_.stopping_distance(cruise[i] * dir[i])) + drone_.safety_radius);
+    lookahead[i] = opt_.lookahead_scale *
+                   (std::max(kinematic, drone_.stopping_distance(cruise[i] * dir[i])) + drone_.safety_radius);
   }
   // body(i, j): j's safety cylinder is in i's way; sweep(i, j): j's safety buffer (its cylinder
   // swept along its velocity over its stopping distance, docs/architecture.md section 2, sampled) is.
@@ -82,7 +83,8 @@ void IntersectionManager::command(const WorldState& world, std::vector<Command>&
     const Eigen::Vector3d u = world.velocities[j] / sj;
     const int samples = 1 + static_cast<int>(std::ceil(reach[j] / drone_.safety_radius));
     for (int k = 1; k <= samples; ++k)
-      if (blocks(world.positions[i], dir[i], lookahead[i], world.positions[j] + reach[j] * k / samples * u)) return true;
+      if (blocks(world.positions[i], dir[i], lookahead[i], world.positions[j] + reach[j] * k / samples * u))
+        return true;
     return false;
   };
   const double margin = 2.0 * drone_.safety_radius + drone_.safety_height;

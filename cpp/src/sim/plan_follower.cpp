@@ -16,7 +16,8 @@ PlanFollower::PlanFollower(std::vector<Eigen::Vector3d> starts, std::vector<doub
                                 std::to_string(trajectories_.size()) + " trajectories");
   for (size_t i = 0; i < starts_.size(); ++i) {
     if (!(start_times_[i] >= 0.0) || !std::isfinite(start_times_[i]))
-      throw std::invalid_argument("plan follower: drone " + std::to_string(i) + " has start time " + std::to_string(start_times_[i]));
+      throw std::invalid_argument("plan follower: drone " + std::to_string(i) + " has start time " +
+                                  std::to_string(start_times_[i]));
     end_time_ = std::max(end_time_, start_times_[i] + trajectories_[i].duration());
   }
 }

@@ -11,8 +11,9 @@ namespace windres::sim {
 PotentialField::PotentialField(const DroneParams& drone, Options options) : drone_(drone), opt_(options) {
   if (!(opt_.k_attract > 0.0) || !(opt_.k_repulse >= 0.0) || !(opt_.influence > 0.0) || !(opt_.vertical_scale > 0.0) ||
       !(opt_.arrive_radius > 0.0) || !(opt_.max_speed >= 0.0))
-    throw std::invalid_argument("apf: k_attract, influence, vertical_scale, arrive_radius must be > 0 and k_repulse >= 0 (k_repulse = " +
-                                std::to_string(opt_.k_repulse) + ")");
+    throw std::invalid_argument(
+        "apf: k_attract, influence, vertical_scale, arrive_radius must be > 0 and k_repulse >= 0 (k_repulse = " +
+        std::to_string(opt_.k_repulse) + ")");
 }
 
 void PotentialField::command(const WorldState& world, std::vector<Command>& out) {
@@ -42,7 +43,8 @@ void PotentialField::command(const WorldState& world, std::vector<Command>& out)
       c.velocity.setZero();
       continue;
     }
-    const Eigen::Vector3d att = clamp_split(opt_.k_attract * to_goal, drone_.limits.v_horizontal, drone_.limits.v_vertical);
+    const Eigen::Vector3d att =
+        clamp_split(opt_.k_attract * to_goal, drone_.limits.v_horizontal, drone_.limits.v_vertical);
     c.track_position = false;
     c.velocity = clamp_split(att + rep, drone_.limits.v_horizontal, drone_.limits.v_vertical);
     if (opt_.max_speed > 0.0 && c.velocity.norm() > opt_.max_speed) c.velocity *= opt_.max_speed / c.velocity.norm();

@@ -8,7 +8,8 @@ namespace windres::sim {
 
 ReferenceFollower::ReferenceFollower(std::vector<SampledTrajectory> references) : refs_(std::move(references)) {
   for (size_t i = 0; i < refs_.size(); ++i) {
-    if (refs_[i].empty()) throw std::invalid_argument("reference follower: drone " + std::to_string(i) + " has no reference");
+    if (refs_[i].empty())
+      throw std::invalid_argument("reference follower: drone " + std::to_string(i) + " has no reference");
     end_time_ = std::max(end_time_, refs_[i].end_time());
   }
 }

@@ -29,7 +29,8 @@ SampledTrajectory::SampledTrajectory(double t0, double dt, const std::vector<Eig
     for (size_t k = 0; k < n; ++k) {
       const size_t lo = k == 0 ? 0 : k - 1, hi = k + 1 == n ? n - 1 : k + 1;
       for (int a = 0; a < 3; ++a)
-        packed_[9 * k + to + a] = (packed_[9 * hi + from + a] - packed_[9 * lo + from + a]) / (dt_ * static_cast<double>(hi - lo));
+        packed_[9 * k + to + a] =
+            (packed_[9 * hi + from + a] - packed_[9 * lo + from + a]) / (dt_ * static_cast<double>(hi - lo));
     }
   };
   if (velocities.empty()) {
@@ -44,7 +45,9 @@ SampledTrajectory::SampledTrajectory(double t0, double dt, const std::vector<Eig
 Eigen::Vector3d SampledTrajectory::component(double t, int offset, bool hold) const {
   const double u = (t - t0_) * inv_dt_;
   const size_t n = count_;
-  auto at = [&](size_t k) { return Eigen::Vector3d(packed_[9 * k + offset], packed_[9 * k + offset + 1], packed_[9 * k + offset + 2]); };
+  auto at = [&](size_t k) {
+    return Eigen::Vector3d(packed_[9 * k + offset], packed_[9 * k + offset + 1], packed_[9 * k + offset + 2]);
+  };
   if (u <= 0.0) return hold ? at(0) : Eigen::Vector3d::Zero().eval();
   if (n == 1 || u >= static_cast<double>(n - 1)) return hold ? at(n - 1) : Eigen::Vector3d::Zero().eval();
   const size_t k = static_cast<size_t>(u);

@@ -108,10 +108,8 @@ void Simulation::step_part(Part& part, int k, long step, bool advance, bool rebu
     lists_.build_pairs(now_, k, res_.min_separation, part.near);
     lists_.build_receivers(now_, part.begin, part.end, part.lists);
   }
-  if (s_.use_grid)
-    collect_listed_pairs(s_, now_.p, part.near, cut, part.close);
-  else
-    collect_pair_rows(s_, now_.p, part.row_begin, part.row_end, part.close);
+  if (s_.use_grid) collect_listed_pairs(s_, now_.p, part.near, cut, part.close);
+  else collect_pair_rows(s_, now_.p, part.row_begin, part.row_end, part.close);
   if (!advance) return;
   if (independent_ && step > 0) controller_.command_range(step * cfg_.dt, part.begin, part.end, commands_);
   wind_.at_receivers(now_, s_.use_grid ? &part.lists : nullptr, part.begin, part.end, air_, wind_steps_);

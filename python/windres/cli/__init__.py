@@ -1,6 +1,7 @@
 """The `windres` command line. Each verb lives in its own module with a `register(subparsers)`
 function; verbs are listed here so `windres --help` shows all of them, and each module imports its
 heavy dependencies (torch, cflib) only when its verb runs."""
+
 from __future__ import annotations
 
 import argparse

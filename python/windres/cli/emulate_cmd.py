@@ -1,5 +1,6 @@
 """`windres emulate --drones N`: run N emulated Crazyflies on UDP ports of 127.0.0.1 for manual trials
 (connect with cflib, cfclient or `windres fly` using udp://127.0.0.1:PORT)."""
+
 from __future__ import annotations
 
 import argparse
@@ -11,13 +12,16 @@ import time
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "emulate", help="run emulated Crazyflies (CRTP over UDP) for trials without hardware",
+        "emulate",
+        help="run emulated Crazyflies (CRTP over UDP) for trials without hardware",
         description="Each drone listens on its own UDP port (base port + index). Type commands on stdin: "
-                    "'status', 'drop ID', 'silent ID', 'answer ID', 'battery ID VOLTS', 'quit'.",
+        "'status', 'drop ID', 'silent ID', 'answer ID', 'battery ID VOLTS', 'quit'.",
     )
     p.add_argument("--drones", type=int, default=None, help="number of drones (default: as many as --plan has)")
     p.add_argument("--plan", help="place drone i on the ground under the plan's start i")
-    p.add_argument("--base-port", type=int, default=19850, help="UDP port of drone 0 (default 19850, cflib's scan range)")
+    p.add_argument(
+        "--base-port", type=int, default=19850, help="UDP port of drone 0 (default 19850, cflib's scan range)"
+    )
     p.add_argument("--spacing", type=float, default=0.5, help="grid spacing of the drones without --plan, m")
     p.add_argument("--swarm-out", metavar="FILE", help="write a swarm YAML for `windres fly` with the URIs")
     p.add_argument("--record", metavar="FILE", help="on exit, write every drone's events and position as JSON")
@@ -88,8 +92,10 @@ def _console(swarm, stop) -> None:
             if words[0] == "status":
                 for i, d in enumerate(swarm.drones):
                     p = d.physics
-                    print(f"drone {i}: pos {d.position().round(3).tolist()} armed={p.armed} flying={p.flying} "
-                          f"faults: {d.faults.describe()}")
+                    print(
+                        f"drone {i}: pos {d.position().round(3).tolist()} armed={p.armed} flying={p.flying} "
+                        f"faults: {d.faults.describe()}"
+                    )
                 continue
             d = swarm.drones[int(words[1])]
             if words[0] == "drop":
@@ -110,7 +116,12 @@ def _console(swarm, stop) -> None:
 def _record(swarm, path) -> None:
     out = []
     for d in swarm.drones:
-        out.append({"uri": d.uri, "position": d.position().tolist(),
-                    "events": [{"t": e.t, "kind": e.kind, **e.details} for e in d.events()]})
+        out.append(
+            {
+                "uri": d.uri,
+                "position": d.position().tolist(),
+                "events": [{"t": e.t, "kind": e.kind, **e.details} for e in d.events()],
+            }
+        )
     with open(path, "w") as f:
         json.dump({"drones": out}, f, indent=1)

@@ -1,5 +1,6 @@
 """`windres evaluate-predictor`: ADE / FDE of the deviation predictor on a held-out simulated set
 and on the real Neural-Swarm flights, next to the nominal-line and constant-velocity baselines."""
+
 from __future__ import annotations
 
 import json
@@ -13,18 +14,28 @@ def register(subparsers) -> None:
         "evaluate-predictor",
         help="ADE/FDE of the deviation predictor vs. nominal-line and constant-velocity baselines",
         description="Evaluate a deviation predictor (default: the shipped one) on a held-out simulated set "
-                    "and on real Neural-Swarm flights (default: the trimmed copy shipped with windres).",
+        "and on real Neural-Swarm flights (default: the trimmed copy shipped with windres).",
     )
     p.add_argument("--model", default=None, help="model file (.pt or .pt2); default: the shipped model")
-    p.add_argument("--observed-only", action="store_true",
-                   help="with the shipped models: the paper's variant that reads only the observation")
-    p.add_argument("--sim-only", action="store_true",
-                   help="with the shipped models: the simulation-only model instead of the one fitted on real flights")
+    p.add_argument(
+        "--observed-only",
+        action="store_true",
+        help="with the shipped models: the paper's variant that reads only the observation",
+    )
+    p.add_argument(
+        "--sim-only",
+        action="store_true",
+        help="with the shipped models: the simulation-only model instead of the one fitted on real flights",
+    )
     p.add_argument("--test-data", default=None, help="held-out simulated dataset (.npz); default: generate one")
     p.add_argument("--sequences", type=int, default=100, help="held-out sequences to generate (default 100)")
     p.add_argument("--seed", type=int, default=1_000_003, help="seed of the generated held-out set (default 1000003)")
-    p.add_argument("--real-data", default=None, help="folder of Neural-Swarm flight logs, cfXX_NN.csv at any depth "
-                   "(default: $WINDRES_REAL_FLIGHTS, else the shipped copy)")
+    p.add_argument(
+        "--real-data",
+        default=None,
+        help="folder of Neural-Swarm flight logs, cfXX_NN.csv at any depth "
+        "(default: $WINDRES_REAL_FLIGHTS, else the shipped copy)",
+    )
     p.add_argument("--no-real", action="store_true", help="skip the real flights")
     p.add_argument("--json", default=None, help="also write the results to this JSON file")
     p.add_argument("--force", action="store_true", help="overwrite the --json file")
@@ -45,8 +56,11 @@ def run(args) -> int:
     from windres.predict.predictor import DeviationPredictor
 
     trained_on = "sim" if args.sim_only or args.observed_only else "real"
-    pred = (DeviationPredictor.load(args.model) if args.model
-            else DeviationPredictor.load_default(not args.observed_only, trained_on=trained_on))
+    pred = (
+        DeviationPredictor.load(args.model)
+        if args.model
+        else DeviationPredictor.load_default(not args.observed_only, trained_on=trained_on)
+    )
     meta = pred.metadata["model"]
     label = "model (intended path)" if pred.uses_intended else "model (observed only)"
     out = {"model": str(args.model or "shipped"), "uses_intended": pred.uses_intended}

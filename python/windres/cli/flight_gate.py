@@ -2,6 +2,7 @@
 
 Only an imported third-party trajectory (plan method "imported") may pass beyond the profile's
 speed and acceleration limits, and only when asked (`--limits off`), with a warning."""
+
 from __future__ import annotations
 
 import sys
@@ -10,9 +11,13 @@ IMPORTED = "imported"  # TimedPlan.method of plans read from trajectory files ma
 
 
 def add_limits_option(p) -> None:
-    p.add_argument("--limits", choices=("on", "off"), default="on",
-                   help="on: refuse trajectories beyond the profile's speed and acceleration limits (default); off: "
-                        "allow them, for imported trajectories only (geometry is still checked), with a warning")
+    p.add_argument(
+        "--limits",
+        choices=("on", "off"),
+        default="on",
+        help="on: refuse trajectories beyond the profile's speed and acceleration limits (default); off: "
+        "allow them, for imported trajectories only (geometry is still checked), with a warning",
+    )
 
 
 def require_valid(plan, source: str, verb: str, limits: str = "on") -> None:
@@ -23,8 +28,10 @@ def require_valid(plan, source: str, verb: str, limits: str = "on") -> None:
 
     geometry_only = limits == "off"
     if geometry_only and plan.method != IMPORTED:
-        raise InputError(f"--limits off is only for imported trajectories; {source} was made by windres "
-                         f"(method {plan.method!r}) and must keep the profile's limits")
+        raise InputError(
+            f"--limits off is only for imported trajectories; {source} was made by windres "
+            f"(method {plan.method!r}) and must keep the profile's limits"
+        )
     report = windres.validate(plan)
     if report.valid:
         return
@@ -32,15 +39,23 @@ def require_valid(plan, source: str, verb: str, limits: str = "on") -> None:
     rest = [f for f in report.feasibility if f.category != "limits"]
     if geometry_only and report.safe and not rest:
         worst = max(over, key=lambda f: f.value / f.allowed)
-        print(f"windres {verb}: warning: {len(over)} limit excesses on {len({f.drone for f in over})} drones allowed "
-              f"by --limits off; worst: {worst}", file=sys.stderr)
+        print(
+            f"windres {verb}: warning: {len(over)} limit excesses on {len({f.drone for f in over})} drones allowed "
+            f"by --limits off; worst: {worst}",
+            file=sys.stderr,
+        )
         return
     problems = rest + over + report.violations  # what the drone cannot fly first: it usually causes the rest
     more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-    hint = "; imported trajectories may pass beyond the limits with --limits off" \
-        if plan.method == IMPORTED and not rest and report.safe else ""
-    raise InputError(f"{source} does not validate, refusing to {verb} it: {problems[0]}{more}{hint} "
-                     f"(windres validate {source} shows every problem)")
+    hint = (
+        "; imported trajectories may pass beyond the limits with --limits off"
+        if plan.method == IMPORTED and not rest and report.safe
+        else ""
+    )
+    raise InputError(
+        f"{source} does not validate, refusing to {verb} it: {problems[0]}{more}{hint} "
+        f"(windres validate {source} shows every problem)"
+    )
 
 
 def note_feasibility(plan, output: str) -> None:
@@ -54,8 +69,13 @@ def note_feasibility(plan, output: str) -> None:
         return
     over = [f for f in found if f.category == "limits"]
     rest = len(found) - len(over)
-    parts = ([f"{len(over)} limit excesses on {len({f.drone for f in over})} drones "
-              f"(worst: {max(over, key=lambda f: f.value / f.allowed)})"] if over else []) \
-        + ([f"{rest} other problems"] if rest else [])
+    parts = (
+        [
+            f"{len(over)} limit excesses on {len({f.drone for f in over})} drones "
+            f"(worst: {max(over, key=lambda f: f.value / f.allowed)})"
+        ]
+        if over
+        else []
+    ) + ([f"{rest} other problems"] if rest else [])
     then = "export and fly need --limits off" if not rest else "export and fly refuse it"
     print(f"note: {'; '.join(parts)}; {then} (windres validate {output} shows every problem)")

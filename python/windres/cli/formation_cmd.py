@@ -1,4 +1,5 @@
 """windres formation KIND [options] -o poses.csv: a show formation (windres.formations) as an x,y,z CSV."""
+
 from __future__ import annotations
 
 import math
@@ -22,24 +23,33 @@ _FLAGS = {"drones": "-n", "radius": "--radius", "text": "--text", "image": "--im
 
 def register(sub) -> None:
     p = sub.add_parser(
-        "formation", help="write a show formation (grid, sphere, ring, cylinder, text, image) as an x,y,z CSV",
+        "formation",
+        help="write a show formation (grid, sphere, ring, cylinder, text, image) as an x,y,z CSV",
         description="Drones at least --spacing apart (checked): grid: take-off pads in a horizontal square grid; "
-                    "sphere: a Fibonacci lattice (radius from -n, or -n from --radius); ring: a horizontal circle; "
-                    "cylinder: stacked rings; text: a line in the built-in 5x7 font, upright in the x-z plane "
-                    "(--size: letter height); image: the dark or opaque pixels of a PNG, upright in the x-z plane "
-                    "(--size: its longer side). The CSV is what plan, simulate and the other verbs read.",
+        "sphere: a Fibonacci lattice (radius from -n, or -n from --radius); ring: a horizontal circle; "
+        "cylinder: stacked rings; text: a line in the built-in 5x7 font, upright in the x-z plane "
+        "(--size: letter height); image: the dark or opaque pixels of a PNG, upright in the x-z plane "
+        "(--size: its longer side). The CSV is what plan, simulate and the other verbs read.",
     )
     p.add_argument("kind", choices=KINDS)
     p.add_argument("-o", "--output", required=True, metavar="poses.csv")
     p.add_argument("-n", "--drones", type=int, default=None, help="number of drones")
     p.add_argument("--spacing", type=float, default=1.0, help="least distance between two drones in metres (default 1)")
-    p.add_argument("--centre", default=None, metavar="X,Y,Z",
-                   help=f"centre of the formation (default: over x = y = 0, lowest drone at {DEFAULT_LOWEST} m)")
+    p.add_argument(
+        "--centre",
+        default=None,
+        metavar="X,Y,Z",
+        help=f"centre of the formation (default: over x = y = 0, lowest drone at {DEFAULT_LOWEST} m)",
+    )
     p.add_argument("--radius", type=float, default=None, help="sphere, ring, cylinder: radius in metres")
     p.add_argument("--text", default=None, help="text: the letters (A-Z, 0-9, space and a few symbols)")
     p.add_argument("--image", default=None, metavar="PICTURE.png", help="image: the picture whose silhouette to draw")
-    p.add_argument("--size", type=float, default=None,
-                   help="text: letter height; image: length of the silhouette's longer side (metres)")
+    p.add_argument(
+        "--size",
+        type=float,
+        default=None,
+        help="text: letter height; image: length of the silhouette's longer side (metres)",
+    )
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
     p.set_defaults(run=run)
 
@@ -105,6 +115,8 @@ def run(args) -> int:
     extent = np.ptp(points, axis=0)
     closest = closest_distance(points)
     closest_text = "one drone" if math.isinf(closest) else f"closest pair {closest:.3f} m"
-    print(f"wrote {out}: {len(points)} drones ({args.kind}), {extent[0]:.2f} x {extent[1]:.2f} x {extent[2]:.2f} m, "
-          f"lowest at {points[:, 2].min():.2f} m, {closest_text}")
+    print(
+        f"wrote {out}: {len(points)} drones ({args.kind}), {extent[0]:.2f} x {extent[1]:.2f} x {extent[2]:.2f} m, "
+        f"lowest at {points[:, 2].min():.2f} m, {closest_text}"
+    )
     return 0

@@ -1,4 +1,5 @@
 """`windres import DIR -o PLAN`: a directory of Crazyswarm CSV trajectories as a windres plan."""
+
 from __future__ import annotations
 
 import argparse
@@ -8,19 +9,32 @@ from windres.showformats.commands import IMPORT_FORMATS, import_format, import_s
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "import", help="import a directory of Crazyswarm CSV trajectories as a plan",
+        "import",
+        help="import a directory of Crazyswarm CSV trajectories as a plan",
         description="Drone i is the i-th *.csv of DIR in natural name order. Start times: --start-time options, "
-                    "else DIR/start_times.yaml (written by windres export), else 0.",
+        "else DIR/start_times.yaml (written by windres export), else 0.",
     )
     p.add_argument("dir", help="directory of uav_trajectories CSV files, or a .skyc show file")
-    p.add_argument("--format", choices=("auto", "crazyswarm") + IMPORT_FORMATS, default="auto",
-                   help="auto (default): crazyswarm for a directory, skyc for a file (a Skybrush compiled show)")
+    p.add_argument(
+        "--format",
+        choices=("auto", "crazyswarm") + IMPORT_FORMATS,
+        default="auto",
+        help="auto (default): crazyswarm for a directory, skyc for a file (a Skybrush compiled show)",
+    )
     p.add_argument("-o", "--output", required=True, help="plan JSON to write")
-    p.add_argument("--start-time", action="append", default=[], metavar="FILE=SECONDS",
-                   help="start time of one file (repeatable), e.g. --start-time cf3.csv=2.5")
-    p.add_argument("--profile", default="crazyflie21",
-                   help="drone profile to embed (built-in name or YAML/JSON file; default crazyflie21), used by "
-                        "windres validate / simulate")
+    p.add_argument(
+        "--start-time",
+        action="append",
+        default=[],
+        metavar="FILE=SECONDS",
+        help="start time of one file (repeatable), e.g. --start-time cf3.csv=2.5",
+    )
+    p.add_argument(
+        "--profile",
+        default="crazyflie21",
+        help="drone profile to embed (built-in name or YAML/JSON file; default crazyflie21), used by "
+        "windres validate / simulate",
+    )
     p.add_argument("--force", action="store_true", help="overwrite an existing output file")
     p.set_defaults(run=run)
 

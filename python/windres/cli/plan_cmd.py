@@ -1,4 +1,5 @@
 """windres plan START.csv GOAL.csv -o plan.json"""
+
 from __future__ import annotations
 
 from windres.cli.common import add_planning_options, output_path, planning_kwargs
@@ -6,11 +7,16 @@ from windres.cli.progress import StageProgress
 
 
 def register(sub) -> None:
-    p = sub.add_parser("plan", help="plan a formation transition (start times of straight flights, detours where needed)",
-                       description="Plan a valid, short transition from the formation in START.csv to the one in GOAL.csv.")
+    p = sub.add_parser(
+        "plan",
+        help="plan a formation transition (start times of straight flights, detours where needed)",
+        description="Plan a valid, short transition from the formation in START.csv to the one in GOAL.csv.",
+    )
     p.add_argument("start_csv", metavar="START.csv", help="start positions: header x,y,z, one row per drone (m)")
     p.add_argument("goal_csv", metavar="GOAL.csv", help="goal positions: header x,y,z, one row per drone (m)")
-    p.add_argument("-o", "--output", required=True, metavar="plan.json", help="plan file to write (docs/plan-format.md)")
+    p.add_argument(
+        "-o", "--output", required=True, metavar="plan.json", help="plan file to write (docs/plan-format.md)"
+    )
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")
     p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
     add_planning_options(p)
@@ -37,14 +43,20 @@ def run(args) -> int:
         raise
     progress.close()
     info = plan.extra["planner"]
-    head = (f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): makespan {plan.makespan:.2f} s, "
-            f"lower bound {info['lower_bound']:.2f} s, ")
+    head = (
+        f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): "
+        f"makespan {plan.makespan:.2f} s, lower bound {info['lower_bound']:.2f} s, "
+    )
     if info.get("smooth"):
-        print(head + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon (start times could not "
-              f"order straight flights), {len(info['detoured_drones'])} detoured from their lines; wrote {out}")
+        print(
+            head + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon (start times could not "
+            f"order straight flights), {len(info['detoured_drones'])} detoured from their lines; wrote {out}"
+        )
     else:
-        print(head + f"{int((plan.start_times > 0).sum())} drones delayed, {len(info['detoured_drones'])} detoured, "
-              f"{len(info['parked_drones'])} parked on the way; wrote {out}")
+        print(
+            head + f"{int((plan.start_times > 0).sum())} drones delayed, {len(info['detoured_drones'])} detoured, "
+            f"{len(info['parked_drones'])} parked on the way; wrote {out}"
+        )
     print(f"grid: {info['grid']}")
     print_relaxed(plan.relaxed)
     return 0

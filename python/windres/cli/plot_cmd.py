@@ -1,4 +1,5 @@
 """windres plot plan.json -o plan.png"""
+
 from __future__ import annotations
 
 from windres.cli.common import output_path

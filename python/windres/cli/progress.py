@@ -1,5 +1,6 @@
 """Stages of a long command shown on a terminal: one tqdm bar over the stages, with the stage
 being worked on and the time elapsed; nothing when stderr is not a terminal or with --quiet."""
+
 from __future__ import annotations
 
 import sys
@@ -14,8 +15,14 @@ class StageProgress:
         if enabled:
             from tqdm import tqdm
 
-            self._bar = tqdm(total=len(stages), desc=stages[0], unit="stage", file=sys.stderr, leave=True,
-                             bar_format="{desc:<32} {bar} {n_fmt}/{total_fmt} stages, {elapsed}")
+            self._bar = tqdm(
+                total=len(stages),
+                desc=stages[0],
+                unit="stage",
+                file=sys.stderr,
+                leave=True,
+                bar_format="{desc:<32} {bar} {n_fmt}/{total_fmt} stages, {elapsed}",
+            )
 
     def __call__(self, stage: str) -> None:
         """Stage `stage` begins: the stages before it are done."""

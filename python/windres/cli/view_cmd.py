@@ -1,4 +1,5 @@
 """windres view plan.json -o plan.html | windres view run.csv [--plan plan.json] -o run.html"""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,17 +7,23 @@ from pathlib import Path
 
 def register(sub) -> None:
     p = sub.add_parser(
-        "view", help="write an interactive 3D page of a plan or a simulator run (one self-contained HTML file)",
+        "view",
+        help="write an interactive 3D page of a plan or a simulator run (one self-contained HTML file)",
         description="Drones coloured by state (waiting, flying, arrived), with play / pause and a time slider; "
-                    "wind-buffer entries, collisions and the closest approaches are marked. The page embeds "
-                    "plotly.js and opens without a network.",
+        "wind-buffer entries, collisions and the closest approaches are marked. The page embeds "
+        "plotly.js and opens without a network.",
     )
     p.add_argument("input", metavar="plan.json|run.csv", help="a plan, or the trajectory CSV of windres simulate")
     p.add_argument("-o", "--output", required=True, metavar="page.html")
-    p.add_argument("--plan", default=None, metavar="plan.json",
-                   help="for a run: the plan it flew, to show each drone's deviation from it and its states")
-    p.add_argument("--frames", type=int, default=None,
-                   help="animation frames (2..500; default one per 0.1 s, at most 120)")
+    p.add_argument(
+        "--plan",
+        default=None,
+        metavar="plan.json",
+        help="for a run: the plan it flew, to show each drone's deviation from it and its states",
+    )
+    p.add_argument(
+        "--frames", type=int, default=None, help="animation frames (2..500; default one per 0.1 s, at most 120)"
+    )
     p.add_argument("--approaches", type=int, default=5, help="closest approaches to mark (default 5)")
     p.add_argument("--no-check", action="store_true", help="plans: skip the validation that finds wind entries")
     p.add_argument("--force", action="store_true", help="overwrite the output file if it exists")

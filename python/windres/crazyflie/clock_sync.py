@@ -5,6 +5,7 @@ sees it some time later (radio, USB, thread scheduling: from under 1 ms to tens 
 host). The offset host - firmware is estimated as the smallest one seen so far (the least delayed
 packet), so a sample's time is its firmware tick plus that offset: comparing a position with the
 plan at that time does not count the host's processing delay as a tracking error."""
+
 from __future__ import annotations
 
 TICK_WRAP = 1 << 24  # ms: the log timestamp is 3 bytes

@@ -3,6 +3,7 @@
 (coefficients in ascending powers of the piece's local time, exactly as in the plan file).
 
 Reading also accepts `#` comment lines and blank lines, as hand-written files often have them."""
+
 from __future__ import annotations
 
 import math
@@ -72,7 +73,9 @@ def read_csv(path) -> list[Piece]:
             raise InputError(f"{path}: row {lineno}: duration {values[0]} is negative")
         pieces.append(Piece(values[0], np.array(values[1:]).reshape(4, DEGREE + 1)))
     if not pieces:
-        raise InputError(f"{path}: no trajectory pieces (expected a header row and at least one row of {N_COLUMNS} numbers)")
+        raise InputError(
+            f"{path}: no trajectory pieces (expected a header row and at least one row of {N_COLUMNS} numbers)"
+        )
     return pieces
 
 

@@ -1,6 +1,7 @@
 """The flight event log: every step, check and safety event with its time, as JSON lines (and one
 readable line each on stderr). Times: `t` is the host's monotonic clock (the clock the show is
 scheduled on), `show_t` the show time once the show clock is set, `wall` UTC wall time."""
+
 from __future__ import annotations
 
 import datetime as _dt
@@ -25,8 +26,12 @@ class EventLog:
 
     def record(self, kind: str, drone: int | None = None, level: str = "info", **data) -> dict:
         t = self._clock()
-        ev = {"t": t, "wall": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds"), "level": level,
-              "kind": kind}
+        ev = {
+            "t": t,
+            "wall": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds"),
+            "level": level,
+            "kind": kind,
+        }
         if self.epoch is not None:
             ev["show_t"] = round(t - self.epoch, 6)
         if drone is not None:

@@ -1,5 +1,6 @@
 """Export a plan as per-drone Crazyflie trajectories (Crazyswarm CSV or raw Poly4D bytes), after
 fitting each drone's trajectory into the firmware's trajectory memory."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -25,8 +26,13 @@ class FitReport:
     max_error: float  # 0 when the pieces were uploaded as planned (only float32 rounding)
 
 
-def plan_trajectories(plan: TimedPlan, embed_hold: bool = False, allow_refit: bool = False,
-                      tolerance: float = DEFAULT_TOLERANCE, memory_bytes: int = poly4d.MEMORY_BYTES):
+def plan_trajectories(
+    plan: TimedPlan,
+    embed_hold: bool = False,
+    allow_refit: bool = False,
+    tolerance: float = DEFAULT_TOLERANCE,
+    memory_bytes: int = poly4d.MEMORY_BYTES,
+):
     """Every drone's uploadable trajectory, checked against the memory budget; returns
     (trajectories, reports). Without `allow_refit` a drone that does not fit is refused."""
     max_pieces = memory_bytes // poly4d.PIECE_BYTES
@@ -37,7 +43,7 @@ def plan_trajectories(plan: TimedPlan, embed_hold: bool = False, allow_refit: bo
         err = 0.0
         if traj.n_bytes > memory_bytes and allow_refit:
             hold = traj.pieces[:1] if embed_hold and plan.start_times[i] > 0 else []
-            flight = traj.pieces[len(hold):]
+            flight = traj.pieces[len(hold) :]
             result = refit(flight, max_pieces - len(hold))
             if result.max_error > tolerance:
                 raise InputError(
@@ -68,8 +74,15 @@ def file_name(drone: int, fmt: str) -> str:
     return f"drone_{drone:03d}." + ("csv" if fmt == "crazyswarm" else "poly4d")
 
 
-def export_plan(plan: TimedPlan, out_dir, fmt: str, force: bool = False, embed_hold: bool = False,
-                allow_refit: bool = False, tolerance: float = DEFAULT_TOLERANCE):
+def export_plan(
+    plan: TimedPlan,
+    out_dir,
+    fmt: str,
+    force: bool = False,
+    embed_hold: bool = False,
+    allow_refit: bool = False,
+    tolerance: float = DEFAULT_TOLERANCE,
+):
     """Write one file per drone plus the start-time sidecar; returns (paths, reports)."""
     if fmt not in FORMATS:
         raise InputError(f"unknown export format {fmt!r} (choose from {', '.join(FORMATS)})")

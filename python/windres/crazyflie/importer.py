@@ -1,5 +1,6 @@
 """Import a directory of Crazyswarm CSV trajectories (one per drone) as a windres plan, so shows made
 elsewhere can be validated and simulated. Drone i is the i-th file in natural name order."""
+
 from __future__ import annotations
 
 import re
@@ -79,7 +80,12 @@ def import_dir(directory, start_times: dict[str, float] | None = None, profile="
         times.append(table.get(p.name, 0.0))
         pieces.append(ps_flight)
     return TimedPlan(
-        starts=np.array(starts), goals=np.array(goals), start_times=np.array(times), pieces=pieces,
-        profile=profile_data, method="imported", assign="identity",
+        starts=np.array(starts),
+        goals=np.array(goals),
+        start_times=np.array(times),
+        pieces=pieces,
+        profile=profile_data,
+        method="imported",
+        assign="identity",
         extra={"source": {"format": "crazyswarm", "files": [p.name for p in files]}},
     )

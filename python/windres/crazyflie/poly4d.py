@@ -5,6 +5,7 @@ One piece is 8 float32 coefficients for each of x, y, z, yaw (ascending powers o
 time, as in the plan file) followed by its float32 duration: 33 * 4 = 132 bytes, little endian.
 The trajectory memory of a Crazyflie 2.x holds 4096 bytes, so at most 31 pieces.
 """
+
 from __future__ import annotations
 
 import struct

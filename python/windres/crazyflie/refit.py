@@ -3,6 +3,7 @@
 Each new piece spans an equal share of the flight. Position, velocity and acceleration at both ends
 of each new piece equal those of the original trajectory (so the refit is C2 wherever the original
 is), and the two remaining degrees of freedom per axis are a least-squares fit to dense samples."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,8 +44,8 @@ def refit(pieces: list[Piece], n_pieces: int) -> RefitResult:
     cons[5] = k * (k - 1)
     kkt = np.zeros((DEGREE + 7, DEGREE + 7))
     kkt[: DEGREE + 1, : DEGREE + 1] = 2 * basis.T @ basis
-    kkt[: DEGREE + 1, DEGREE + 1:] = cons.T
-    kkt[DEGREE + 1:, : DEGREE + 1] = cons
+    kkt[: DEGREE + 1, DEGREE + 1 :] = cons.T
+    kkt[DEGREE + 1 :, : DEGREE + 1] = cons
     out = []
     for j in range(n_pieces):
         a, b = j * h, (j + 1) * h
@@ -53,8 +54,16 @@ def refit(pieces: list[Piece], n_pieces: int) -> RefitResult:
         y = np.array([_original(pieces, a + ui * h) for ui in u])  # (samples, 4)
         coeffs = np.zeros((4, DEGREE + 1))
         for axis in range(4):
-            rhs_c = np.array([ends[0][axis], ends[1][axis] * h, ends[2][axis] * h * h,
-                              ends[3][axis], ends[4][axis] * h, ends[5][axis] * h * h])
+            rhs_c = np.array(
+                [
+                    ends[0][axis],
+                    ends[1][axis] * h,
+                    ends[2][axis] * h * h,
+                    ends[3][axis],
+                    ends[4][axis] * h,
+                    ends[5][axis] * h * h,
+                ]
+            )
             rhs = np.concatenate([2 * basis.T @ y[:, axis], rhs_c])
             sol = np.linalg.lstsq(kkt, rhs, rcond=None)[0][: DEGREE + 1]
             coeffs[axis] = sol / h**k  # back to local time tau in seconds

@@ -12,6 +12,7 @@ trajectory and starts all drones at t0; see the docs for why timed is the defaul
 Any safety violation (lost link, off plan, low battery) or Ctrl-C lands every drone still reachable;
 a second Ctrl-C sends an emergency stop (motors off) to all of them.
 """
+
 from __future__ import annotations
 
 import signal
@@ -91,12 +92,23 @@ class FlightRuntime:
     def run(self) -> int:
         require("cflib", "crazyflie")  # a missing extra is a one-line CLI error, not an aborted flight
         ev = self.events
-        ev.record("plan", drones=self.plan.n, makespan=self.plan.makespan, start_mode=self.config.start_mode,
-                  dry_run=self.config.dry_run)
+        ev.record(
+            "plan",
+            drones=self.plan.n,
+            makespan=self.plan.makespan,
+            start_mode=self.config.start_mode,
+            dry_run=self.config.dry_run,
+        )
         for r in self.fit_reports:
             if r.n_pieces_out != r.n_pieces_in:
-                ev.record("refit", r.drone, level="warn", pieces_in=r.n_pieces_in, pieces_out=r.n_pieces_out,
-                          max_error_m=r.max_error)
+                ev.record(
+                    "refit",
+                    r.drone,
+                    level="warn",
+                    pieces_in=r.n_pieces_in,
+                    pieces_out=r.n_pieces_out,
+                    max_error_m=r.max_error,
+                )
         old_handler = None
         if threading.current_thread() is threading.main_thread():
             old_handler = signal.signal(signal.SIGINT, self._on_sigint)
@@ -153,7 +165,9 @@ class FlightRuntime:
 
         def connect(scf, drone):
             self.scf[drone] = scf
-            scf.cf.connection_lost.add_callback(lambda uri, msg, d=drone: self._lost(d, f"cflib: {msg.splitlines()[0]}"))
+            scf.cf.connection_lost.add_callback(
+                lambda uri, msg, d=drone: self._lost(d, f"cflib: {msg.splitlines()[0]}")
+            )
             scf.open_link()
             self.events.record("connected", drone, uri=self.uris[drone])
 
@@ -242,8 +256,14 @@ class FlightRuntime:
             if not mem.write_data_sync():
                 raise RuntimeError("trajectory upload failed")
             scf.cf.high_level_commander.define_trajectory(TRAJECTORY_ID, 0, len(traj.pieces))
-            self.events.record("uploaded", drone, pieces=len(traj.pieces), bytes=traj.n_bytes,
-                               memory_bytes=mem.size, start_time=traj.start_time)
+            self.events.record(
+                "uploaded",
+                drone,
+                pieces=len(traj.pieces),
+                bytes=traj.n_bytes,
+                memory_bytes=mem.size,
+                start_time=traj.start_time,
+            )
 
         self._parallel("upload", upload, self.config.step_timeout)
 
@@ -266,7 +286,9 @@ class FlightRuntime:
         self._airborne = True
         for d in self._reachable():
             self.scf[d].cf.high_level_commander.takeoff(float(self.plan.starts[d][2]), cfg.takeoff_time)
-        self.events.record("takeoff", heights=[float(self.plan.starts[d][2]) for d in self.drones], duration=cfg.takeoff_time)
+        self.events.record(
+            "takeoff", heights=[float(self.plan.starts[d][2]) for d in self.drones], duration=cfg.takeoff_time
+        )
         self._wait(cfg.takeoff_time)
         for d in self._reachable():
             x, y, z = (float(v) for v in self.plan.starts[d])
@@ -277,8 +299,11 @@ class FlightRuntime:
             pos = self.monitor.snapshot(d).position
             off = float(np.linalg.norm(pos - self.plan.starts[d]))
             if off > cfg.limits.start_tolerance:
-                raise Abort("start_pose", f"{off:.2f} m from its start pose after going there "
-                                          f"(tolerance {cfg.limits.start_tolerance} m)", d)
+                raise Abort(
+                    "start_pose",
+                    f"{off:.2f} m from its start pose after going there (tolerance {cfg.limits.start_tolerance} m)",
+                    d,
+                )
         self.events.record("at_start_poses")
 
     def _show(self) -> None:
@@ -301,8 +326,13 @@ class FlightRuntime:
                         sent.append((d, planned, time.monotonic()))
                     k += 1
                 for d, planned, at in sent:
-                    ev.record("start_trajectory", d, planned_show_t=planned - t0, sent_show_t=at - t0,
-                              late_ms=(at - planned) * 1000.0)
+                    ev.record(
+                        "start_trajectory",
+                        d,
+                        planned_show_t=planned - t0,
+                        sent_show_t=at - t0,
+                        late_ms=(at - planned) * 1000.0,
+                    )
                 continue
             if now >= next_check:
                 self._check(expected_at=self._plan_at(t0))
@@ -311,12 +341,14 @@ class FlightRuntime:
                 break
             wake = min(schedule[k][0] if k < len(schedule) else end, next_check, end)
             time.sleep(max(0.0, wake - time.monotonic()))
-        ev.record("show_complete", max_deviation_m={d: round(self.monitor.snapshot(d).max_deviation, 4)
-                                                     for d in self.drones})
+        ev.record(
+            "show_complete", max_deviation_m={d: round(self.monitor.snapshot(d).max_deviation, 4) for d in self.drones}
+        )
 
     def _plan_at(self, t0: float):
         """sample times -> each drone's plan position at the show time of its own sample (comparing
         an old sample with the plan now would count the telemetry latency as an error)."""
+
         def expected(sample_times: dict[int, float]) -> dict[int, np.ndarray]:
             drones = list(sample_times)
             if not drones:
@@ -388,8 +420,9 @@ class FlightRuntime:
         worker.start()
         worker.join(5.0)
         if worker.is_alive():
-            self.events.record("close_timeout", level="warn", drones=sorted(set(opened) - done),
-                               note="links did not close within 5 s")
+            self.events.record(
+                "close_timeout", level="warn", drones=sorted(set(opened) - done), note="links did not close within 5 s"
+            )
         else:
             self.events.record("links_closed", drones=opened)
 
@@ -402,8 +435,9 @@ class FlightRuntime:
     def _check(self, expected_at=None) -> None:
         if self._interrupts:
             raise Abort("interrupt", "Ctrl-C: landing every drone (Ctrl-C again: emergency stop)")
-        violations: list[Violation] = self.monitor.check(time.monotonic(), since=self._monitor_since,
-                                                         expected_at=expected_at)
+        violations: list[Violation] = self.monitor.check(
+            time.monotonic(), since=self._monitor_since, expected_at=expected_at
+        )
         for v in violations:
             if v.rule == "link":
                 self._lost(v.drone, v.message)
@@ -477,8 +511,11 @@ class FlightRuntime:
                 raise Abort("interrupt", f"Ctrl-C during {step}")
             if time.monotonic() > deadline:
                 pending = sorted(targets - done - set(errors))
-                raise Abort("timeout", f"{step}: drone(s) {pending} did not finish within {timeout} s",
-                            pending[0] if pending else None)
+                raise Abort(
+                    "timeout",
+                    f"{step}: drone(s) {pending} did not finish within {timeout} s",
+                    pending[0] if pending else None,
+                )
         if errors:
             d = min(errors)
             msg = str(errors[d]).splitlines()[0] if str(errors[d]) else type(errors[d]).__name__

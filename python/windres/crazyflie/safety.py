@@ -1,5 +1,6 @@
 """Safety rules of `windres fly` (docs/crazyflie.md): what lands the swarm. Pure logic over the
 telemetry the runtime feeds in, so the rules are tested without radios or cflib."""
+
 from __future__ import annotations
 
 import threading
@@ -72,11 +73,19 @@ class SafetyMonitor:
     def snapshot(self, drone: int) -> Telemetry:
         with self._lock:
             tm = self.telemetry[drone]
-            return Telemetry(tm.last_t, None if tm.position is None else tm.position.copy(), tm.vbat, tm.variance,
-                             tm.low_battery_count, tm.lost, tm.max_deviation)
+            return Telemetry(
+                tm.last_t,
+                None if tm.position is None else tm.position.copy(),
+                tm.vbat,
+                tm.variance,
+                tm.low_battery_count,
+                tm.lost,
+                tm.max_deviation,
+            )
 
-    def check(self, now: float, expected: dict[int, np.ndarray] | None = None, since: float | None = None,
-              expected_at=None) -> list[Violation]:
+    def check(
+        self, now: float, expected: dict[int, np.ndarray] | None = None, since: float | None = None, expected_at=None
+    ) -> list[Violation]:
         """Violations now. `expected` maps drones to the plan position at the time of their latest
         sample; or `expected_at(sample_times: dict drone -> t)` returns that mapping, evaluated under
         the same lock as the samples it is compared with (a sample arriving in between would be
@@ -96,16 +105,28 @@ class SafetyMonitor:
                     out.append(Violation(d, "link", f"link lost: {tm.lost}"))
                     continue
                 if tm.low_battery_count >= lim.low_battery_samples:
-                    out.append(Violation(d, "battery", f"battery {tm.vbat:.2f} V below {lim.min_battery_flight} V",
-                                         {"vbat": tm.vbat}))
+                    out.append(
+                        Violation(
+                            d, "battery", f"battery {tm.vbat:.2f} V below {lim.min_battery_flight} V", {"vbat": tm.vbat}
+                        )
+                    )
                 fresh = tm.last_t is not None and now - tm.last_t <= min(lim.max_sample_age, lim.link_timeout)
                 if expected is not None and d in expected and tm.position is not None and fresh:
                     dev = float(np.linalg.norm(tm.position - expected[d]))
                     tm.max_deviation = max(tm.max_deviation, dev)
                     if dev > lim.max_deviation:
-                        out.append(Violation(d, "deviation", f"{dev:.2f} m off its plan (limit {lim.max_deviation} m)",
-                                             {"deviation": dev, "position": tm.position.tolist(),
-                                              "expected": np.asarray(expected[d]).tolist()}))
+                        out.append(
+                            Violation(
+                                d,
+                                "deviation",
+                                f"{dev:.2f} m off its plan (limit {lim.max_deviation} m)",
+                                {
+                                    "deviation": dev,
+                                    "position": tm.position.tolist(),
+                                    "expected": np.asarray(expected[d]).tolist(),
+                                },
+                            )
+                        )
         return out
 
     def preflight(self, drone: int, start) -> list[str]:

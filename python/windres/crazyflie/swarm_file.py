@@ -1,10 +1,11 @@
 """The swarm file of `windres fly`: which radio URI each plan drone answers on (docs/crazyflie.md).
 
-    cache: ~/.cache/windres/cflib     # optional: cflib TOC cache directory
-    drones:
-      0: radio://0/80/2M/E7E7E7E701
-      1: {uri: radio://0/80/2M/E7E7E7E702}
+cache: ~/.cache/windres/cflib     # optional: cflib TOC cache directory
+drones:
+  0: radio://0/80/2M/E7E7E7E701
+  1: {uri: radio://0/80/2M/E7E7E7E702}
 """
+
 from __future__ import annotations
 
 import re
@@ -57,7 +58,9 @@ def load_swarm(path) -> SwarmFile:
             raise InputError(f"{src}: drone id {key!r} is not a non-negative integer") from None
         uri = value.get("uri") if isinstance(value, dict) else value
         if not isinstance(uri, str) or not URI_RE.match(uri.strip()):
-            raise InputError(f"{src}: drone {drone}: {uri!r} is not a Crazyflie URI (radio://..., udp://HOST:PORT, ...)")
+            raise InputError(
+                f"{src}: drone {drone}: {uri!r} is not a Crazyflie URI (radio://..., udp://HOST:PORT, ...)"
+            )
         uri = uri.strip()
         if uri in seen:
             raise InputError(f"{src}: drones {seen[uri]} and {drone} share the URI {uri}")

@@ -1,5 +1,6 @@
 """Data shipped inside the package, so a source checkout and an installed wheel find it alike:
 the trimmed Neural-Swarm flights (README.md in this folder gives source, citation and terms)."""
+
 from __future__ import annotations
 
 from pathlib import Path

@@ -4,6 +4,7 @@ full compatibility for every pair whose poses allow it; GW: goal swapping, Algor
 with the identity as the initial formation plan (with detours where start times cannot help) and
 flown by the simulator's plan follower, and the reactive baselines IM, BVC and APF flown by the
 simulator. Wind is on."""
+
 from __future__ import annotations
 
 import math
@@ -49,10 +50,32 @@ EXTRA_METHOD_KEYS = tuple(k for k in METHODS if k not in METHOD_KEYS)
 
 # Columns of one run (results.csv), in order.
 RUN_FIELDS = (
-    "experiment", "poses", "n", "trial", "scenario_seed", "method", "label", "planned", "plan_error",
-    "plan_makespan", "makespan", "reached", "deadlock", "timed_out", "collisions", "min_separation",
-    "wind_time", "plan_min_separation", "max_deviation", "plan_seconds", "sim_seconds", "swaps_kept", "predicted_drones",
-    "relaxed_pairs", "detoured_drones", "success",
+    "experiment",
+    "poses",
+    "n",
+    "trial",
+    "scenario_seed",
+    "method",
+    "label",
+    "planned",
+    "plan_error",
+    "plan_makespan",
+    "makespan",
+    "reached",
+    "deadlock",
+    "timed_out",
+    "collisions",
+    "min_separation",
+    "wind_time",
+    "plan_min_separation",
+    "max_deviation",
+    "plan_seconds",
+    "sim_seconds",
+    "swaps_kept",
+    "predicted_drones",
+    "relaxed_pairs",
+    "detoured_drones",
+    "success",
 )
 
 
@@ -68,7 +91,7 @@ def min_pair_distance(positions: np.ndarray) -> float:
     iu, ju = np.triu_indices(n, 1)
     best = math.inf
     for chunk in range(0, len(positions), 256):  # bounded memory for long runs
-        p = positions[chunk:chunk + 256]
+        p = positions[chunk : chunk + 256]
         best = min(best, float(np.linalg.norm(p[:, iu] - p[:, ju], axis=2).min()))
     return best
 
@@ -92,12 +115,32 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
 
     m = METHODS[key]
     row = {
-        "experiment": scenario.experiment, "poses": scenario.poses, "n": scenario.n, "trial": scenario.trial,
-        "scenario_seed": scenario.seed, "method": m.key, "label": m.label, "planned": m.planned,
-        "plan_error": "", "plan_makespan": math.nan, "makespan": math.nan, "reached": False,
-        "deadlock": False, "timed_out": False, "collisions": math.nan, "min_separation": math.nan,
-        "wind_time": math.nan, "plan_min_separation": math.nan, "max_deviation": math.nan, "plan_seconds": math.nan, "sim_seconds": math.nan, "swaps_kept": math.nan, "predicted_drones": math.nan,
-        "relaxed_pairs": math.nan, "detoured_drones": math.nan, "success": False,
+        "experiment": scenario.experiment,
+        "poses": scenario.poses,
+        "n": scenario.n,
+        "trial": scenario.trial,
+        "scenario_seed": scenario.seed,
+        "method": m.key,
+        "label": m.label,
+        "planned": m.planned,
+        "plan_error": "",
+        "plan_makespan": math.nan,
+        "makespan": math.nan,
+        "reached": False,
+        "deadlock": False,
+        "timed_out": False,
+        "collisions": math.nan,
+        "min_separation": math.nan,
+        "wind_time": math.nan,
+        "plan_min_separation": math.nan,
+        "max_deviation": math.nan,
+        "plan_seconds": math.nan,
+        "sim_seconds": math.nan,
+        "swaps_kept": math.nan,
+        "predicted_drones": math.nan,
+        "relaxed_pairs": math.nan,
+        "detoured_drones": math.nan,
+        "success": False,
     }
     if m.planned:
         problem = windres.Problem(scenario.starts, scenario.goals, arena=scenario.arena)
@@ -109,8 +152,9 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
             torch.set_num_threads(threads)  # one core per worker process
             extra["predict"] = True
         try:
-            plan = windres.plan(problem, method=m.method, mode=m.mode, assign="identity", seed=scenario.seed,
-                                threads=threads, **extra)
+            plan = windres.plan(
+                problem, method=m.method, mode=m.mode, assign="identity", seed=scenario.seed, threads=threads, **extra
+            )
         except RuntimeError as exc:
             if not any(why in str(exc) for why in PLANNING_FAILURES):
                 raise
@@ -131,9 +175,13 @@ def run_method(scenario, key: str, threads: int = 1) -> dict:
         res = simulate(scenario.starts, scenario.goals, controller=m.controller, wind=True, seed=scenario.seed)
     row["sim_seconds"] = time.perf_counter() - t0
     row.update(
-        makespan=float(res.makespan), reached=bool(res.reached), deadlock=bool(res.deadlock),
-        timed_out=bool(res.timed_out), collisions=int(res.collision_count),
-        min_separation=float(res.min_separation), wind_time=float(np.sum(res.wind_time)),
+        makespan=float(res.makespan),
+        reached=bool(res.reached),
+        deadlock=bool(res.deadlock),
+        timed_out=bool(res.timed_out),
+        collisions=int(res.collision_count),
+        min_separation=float(res.min_separation),
+        wind_time=float(np.sum(res.wind_time)),
     )
     if m.planned:
         # deviation from the nominal plan (downwash pushes drones in partial mode) and the plan's

@@ -1,5 +1,6 @@
 """Figures of the experiments: average makespan vs number of drones per method (Experiment 1, the
 paper's Fig. 6) or a bar chart per method (Experiment 2, Fig. 7), with the success rate beside."""
+
 from __future__ import annotations
 
 import math
@@ -9,9 +10,15 @@ from windres.errors import require
 from windres.experiments.methods import METHODS
 
 STYLE = {  # colour, marker: windres variants solid, baselines dashed
-    "wr": ("#1f77b4", "o"), "wr-gw": ("#2ca02c", "s"), "wr-ewf": ("#9467bd", "^"), "wr-ewf-gw": ("#d62728", "D"),
-    "wr-ewf-pred": ("#17becf", "<"), "wr-ewf-gw-pred": ("#ff7f0e", ">"),
-    "im": ("#7f7f7f", "v"), "bvc": ("#8c564b", "P"), "apf": ("#e377c2", "X"),
+    "wr": ("#1f77b4", "o"),
+    "wr-gw": ("#2ca02c", "s"),
+    "wr-ewf": ("#9467bd", "^"),
+    "wr-ewf-gw": ("#d62728", "D"),
+    "wr-ewf-pred": ("#17becf", "<"),
+    "wr-ewf-gw-pred": ("#ff7f0e", ">"),
+    "im": ("#7f7f7f", "v"),
+    "bvc": ("#8c564b", "P"),
+    "apf": ("#e377c2", "X"),
 }
 
 
@@ -46,11 +53,22 @@ def plot_makespan(summary: list[dict], path, experiment: int = 1, title: str | N
         cols = [STYLE.get(m, ("k", "o"))[0] for m in methods]
         use_common = all(math.isfinite(c) for c in common)
         vals = common if use_common else own
-        ax.bar(xs, [v if math.isfinite(v) else 0 for v in vals], yerr=[s if math.isfinite(s) else 0 for s in (std if use_common else own_std)],
-               color=cols, capsize=3)
+        ax.bar(
+            xs,
+            [v if math.isfinite(v) else 0 for v in vals],
+            yerr=[s if math.isfinite(s) else 0 for s in (std if use_common else own_std)],
+            color=cols,
+            capsize=3,
+        )
         for x, v in zip(xs, vals):
-            ax.text(x + 0.22, (v if math.isfinite(v) else 0) + 0.05, "n/a" if not math.isfinite(v) else f"{v:.1f}", ha="center",
-                    va="bottom", fontsize=8)
+            ax.text(
+                x + 0.22,
+                (v if math.isfinite(v) else 0) + 0.05,
+                "n/a" if not math.isfinite(v) else f"{v:.1f}",
+                ha="center",
+                va="bottom",
+                fontsize=8,
+            )
         ax.set_xticks(list(xs), methods, rotation=45)
         k = int(_f(get[(n, methods[0])]["common_scenarios"]))
         ax.set_ylabel("average makespan (s)")
@@ -68,16 +86,34 @@ def plot_makespan(summary: list[dict], path, experiment: int = 1, title: str | N
             sd = [_f(get[(n, m)]["own_makespan_std"]) if (n, m) in get else math.nan for n in sizes]
             common = [_f(get[(n, m)]["makespan_mean"]) if (n, m) in get else math.nan for n in sizes]
             ls = "-" if METHODS.get(m) is None or METHODS[m].planned else "--"
-            ax.errorbar(xs, own, yerr=[0 if not math.isfinite(v) else v for v in sd], fmt=ls, color=c, marker=mk,
-                        label=label(m), capsize=2, lw=1.5, ms=5)
+            ax.errorbar(
+                xs,
+                own,
+                yerr=[0 if not math.isfinite(v) else v for v in sd],
+                fmt=ls,
+                color=c,
+                marker=mk,
+                label=label(m),
+                capsize=2,
+                lw=1.5,
+                ms=5,
+            )
             ax.plot(xs, common, "none", marker=mk, ms=11, markerfacecolor="none", markeredgecolor=c)
-            ax2.plot(xs, [_f(get[(n, m)]["success_rate"]) * 100 if (n, m) in get else math.nan for n in sizes], ls,
-                     color=c, marker=mk)
+            ax2.plot(
+                xs,
+                [_f(get[(n, m)]["success_rate"]) * 100 if (n, m) in get else math.nan for n in sizes],
+                ls,
+                color=c,
+                marker=mk,
+            )
         ax.set_xlabel("number of drones")
         ax.set_ylabel("average makespan (s)")
         ax.set_xticks(sizes)
-        ax.set_title("lines: mean ± std over each method's completed runs; large hollow markers: mean over the "
-                     "scenarios every method completed", fontsize=7)
+        ax.set_title(
+            "lines: mean ± std over each method's completed runs; large hollow markers: mean over the "
+            "scenarios every method completed",
+            fontsize=7,
+        )
         ax.legend(fontsize=7, loc="best")
         ax2.set_xlabel("number of drones")
         ax2.set_xticks(sizes)

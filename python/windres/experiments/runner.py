@@ -2,6 +2,7 @@
 (spawned, so each has its own copy of the C++ module) or as Ray tasks (use_ray; RAY_ADDRESS picks
 a cluster), deterministic per seed: the rows depend only on the options, never on the number of
 workers, where they ran or the order in which scenarios finish."""
+
 from __future__ import annotations
 
 import os
@@ -41,8 +42,17 @@ def experiment_jobs(experiment: int, drones, trials: int, seed: int, methods, po
     return [(experiment, n, t, seed, methods, poses) for n in drones for t in range(trials)]
 
 
-def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, seed: int = 0, workers: int = 2,
-                   methods=None, progress: bool = True, poses: str = "spaced", use_ray: bool = False) -> list[dict]:
+def run_experiment(
+    experiment: int = 1,
+    drones=None,
+    trials: int | None = None,
+    seed: int = 0,
+    workers: int = 2,
+    methods=None,
+    progress: bool = True,
+    poses: str = "spaced",
+    use_ray: bool = False,
+) -> list[dict]:
     """Rows (one per run, see methods.RUN_FIELDS) sorted by (n, trial, method order).
     poses: 'spaced' (poses 0.35 m apart) or 'clear' (and out of each other's hover wind)."""
     exp = setup(experiment)
@@ -58,8 +68,14 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
     jobs = experiment_jobs(experiment, drones, trials, seed, methods, poses)
     from tqdm import tqdm
 
-    bar = tqdm(total=len(jobs), desc=f"experiment {experiment}", unit="scenario", disable=not progress,
-               file=sys.stderr, dynamic_ncols=True)
+    bar = tqdm(
+        total=len(jobs),
+        desc=f"experiment {experiment}",
+        unit="scenario",
+        disable=not progress,
+        file=sys.stderr,
+        dynamic_ncols=True,
+    )
     results: dict[int, list[dict]] = {}
     try:
         if use_ray:
@@ -77,8 +93,12 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
             from windres.sim import set_default_threads
 
             # The workers run side by side: one thread per simulation.
-            with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
-                                     initializer=set_default_threads, initargs=(1,)) as pool:
+            with ProcessPoolExecutor(
+                max_workers=min(workers, len(jobs)),
+                mp_context=mp.get_context("spawn"),
+                initializer=set_default_threads,
+                initargs=(1,),
+            ) as pool:
                 futures = {pool.submit(run_scenario, job): i for i, job in enumerate(jobs)}
                 for fut in as_completed(futures):
                     results[futures[fut]] = fut.result()
@@ -87,7 +107,6 @@ def run_experiment(experiment: int = 1, drones=None, trials: int | None = None, 
     finally:
         bar.close()
     return [row for i in range(len(jobs)) for row in results[i]]
-
 
 
 def _single_threaded_scenario(job) -> list[dict]:

@@ -1,6 +1,7 @@
 """Scenarios of the paper's experiments (Sec. VIII): random start and goal formations in the
 experiment's room, drone i flying to goal row i (the identity: the paper's initial formation plan),
 every random choice drawn from a seed derived from (seed, experiment, n, trial)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -83,12 +84,12 @@ def hover_clearance(profile="crazyflie21") -> tuple[float, float]:
 
     prof = load_profile(profile)
     wind = prof.hover_wind_shape
-    return (wind.max_radius + prof.safety_radius,
-            max(-wind.z_min, wind.z_max) + prof.safety_height / 2)
+    return (wind.max_radius + prof.safety_radius, max(-wind.z_min, wind.z_max) + prof.safety_height / 2)
 
 
-def wind_clear_formation(n: int, rng: np.random.Generator, low, high, min_gap: float, clearance,
-                         max_tries: int = 200000) -> np.ndarray:
+def wind_clear_formation(
+    n: int, rng: np.random.Generator, low, high, min_gap: float, clearance, max_tries: int = 200000
+) -> np.ndarray:
     """Like formations.random_formation, and no hovering drone inside another's hover wind buffer
     (no pose within the horizontal clearance of another and within the vertical one)."""
     low = np.asarray(low, float)
@@ -99,8 +100,9 @@ def wind_clear_formation(n: int, rng: np.random.Generator, low, high, min_gap: f
     while len(pts) < n:
         tries += 1
         if tries > max_tries:
-            raise ValueError(f"could not place {n} drones {min_gap} m apart and out of each other's wind in the box "
-                             f"{low} - {high}")
+            raise ValueError(
+                f"could not place {n} drones {min_gap} m apart and out of each other's wind in the box {low} - {high}"
+            )
         p = low + rng.random(3) * (high - low)
         d = pts - p
         dh = np.hypot(d[:, 0], d[:, 1])
@@ -122,8 +124,9 @@ def make_scenario(experiment: int, n: int, trial: int, seed: int = 0, poses: str
     exp = setup(experiment)
     capacity = capacity_of(exp)
     if n > capacity:
-        raise InputError(f"experiment {experiment}: the room cannot hold {n} drones {exp.min_gap} m apart "
-                         f"(at most about {capacity})")
+        raise InputError(
+            f"experiment {experiment}: the room cannot hold {n} drones {exp.min_gap} m apart (at most about {capacity})"
+        )
     s = scenario_seed(seed, experiment, n, trial)
     rng = np.random.default_rng(s)
     try:

@@ -10,6 +10,7 @@ and the contract.
 
 torch is imported only when a model is loaded or trained (pip install 'windres[predict]').
 """
+
 from windres.predict.dataset import DeviationDataset
 from windres.predict.predictor import DeviationPredictor
 

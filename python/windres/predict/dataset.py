@@ -13,6 +13,7 @@ A dataset holds S sequences of up to N drones sampled every `dt` seconds for T s
 `DeviationDataset.hash` is the SHA-256 of positions, references and valid (training metadata
 records it).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -78,8 +79,15 @@ class DeviationDataset:
 
     def subset(self, index) -> DeviationDataset:
         idx = np.asarray(index)
-        return DeviationDataset(self.positions[idx], self.references[idx], self.valid[idx], self.dt,
-                                self.in_wind[idx], self.source, dict(self.config))
+        return DeviationDataset(
+            self.positions[idx],
+            self.references[idx],
+            self.valid[idx],
+            self.dt,
+            self.in_wind[idx],
+            self.source,
+            dict(self.config),
+        )
 
     def deviation_stats(self) -> dict:
         """Counts of drones in wind and their deviation from the intended path (metres)."""
@@ -124,9 +132,18 @@ class DeviationDataset:
                 if "format" not in z.files or str(z["format"]) != FORMAT:
                     raise InputError(f"{path}: not a {FORMAT} file (docs/predictor.md)")
                 if int(z["version"]) != VERSION:
-                    raise InputError(f"{path}: dataset version {int(z['version'])} is not supported (expected {VERSION})")
-                return cls(z["positions"], z["references"], z["valid"], float(z["dt"]), z["in_wind"],
-                           str(z["source"]), json.loads(str(z["config"])))
+                    raise InputError(
+                        f"{path}: dataset version {int(z['version'])} is not supported (expected {VERSION})"
+                    )
+                return cls(
+                    z["positions"],
+                    z["references"],
+                    z["valid"],
+                    float(z["dt"]),
+                    z["in_wind"],
+                    str(z["source"]),
+                    json.loads(str(z["config"])),
+                )
         except (OSError, ValueError, KeyError) as exc:
             if isinstance(exc, InputError):
                 raise
@@ -147,11 +164,19 @@ class DeviationDataset:
             out_r.append(np.pad(p.references, ((0, 0), (0, 0), (0, pad), (0, 0))))
             out_v.append(np.pad(p.valid, ((0, 0), (0, pad))))
             out_w.append(np.pad(p.in_wind, ((0, 0), (0, pad))))
-        return cls(np.concatenate(out_p), np.concatenate(out_r), np.concatenate(out_v), parts[0].dt,
-                   np.concatenate(out_w), parts[0].source, dict(parts[0].config))
+        return cls(
+            np.concatenate(out_p),
+            np.concatenate(out_r),
+            np.concatenate(out_v),
+            parts[0].dt,
+            np.concatenate(out_w),
+            parts[0].source,
+            dict(parts[0].config),
+        )
 
 
 # ---------------------------------------------------------------- wind-field membership
+
 
 class WindShapeTable:
     """The profile's wind shapes (VerticalSolid: frustums about the drone centre, z up) tabulated
@@ -189,8 +214,9 @@ class WindShapeTable:
         return inside.any(axis=-1)
 
 
-def wind_entries(positions: np.ndarray, valid: np.ndarray, dt: float, profile="crazyflie21",
-                 table: WindShapeTable | None = None) -> np.ndarray:
+def wind_entries(
+    positions: np.ndarray, valid: np.ndarray, dt: float, profile="crazyflie21", table: WindShapeTable | None = None
+) -> np.ndarray:
     """bool (S, N): drone i's centre lies inside the wind shape of another valid drone j (at j's
     speed) at some sample. positions (S, T, N, 3)."""
     positions = np.asarray(positions, dtype=float)
@@ -204,7 +230,11 @@ def wind_entries(positions: np.ndarray, valid: np.ndarray, dt: float, profile="c
         p = positions[s]
         rel = p[:, :, None, :] - p[:, None, :, :]  # (T, i, j, 3): i relative to j
         # cheap prefilter: only pairs ever within the widest shape's reach
-        near = (np.hypot(rel[..., 0], rel[..., 1]) <= table.table[..., 3].max() + 1e-9) & (rel[..., 2] <= 0.5) & (rel[..., 2] >= table.table[..., 0].min() - 1e-9)
+        near = (
+            (np.hypot(rel[..., 0], rel[..., 1]) <= table.table[..., 3].max() + 1e-9)
+            & (rel[..., 2] <= 0.5)
+            & (rel[..., 2] >= table.table[..., 0].min() - 1e-9)
+        )
         pair_ok = valid[s][:, None] & valid[s][None, :] & ~np.eye(N, dtype=bool)
         near &= pair_ok[None]
         if not near.any():

@@ -17,10 +17,10 @@ The module has the contract of SocialAttentionLSTM (forward(observed, intended, 
 written for torch.jit.script, and its whole forward exports as one program (no recurrent loop).
 `features` gives the regressors that `fit` (numpy ridge) solves for; `set_weights` loads them.
 """
+
 from __future__ import annotations
 
 import math
-from typing import List, Optional
 
 import numpy as np
 
@@ -41,8 +41,12 @@ def jet_constants(profile: str = "crazyflie21") -> dict:
 
     cfg = default_config()
     model = _core.DownwashModel(sim_drone(profile), cfg.downwash)
-    return {"exit_velocity": float(model.exit_velocity), "core_radius": float(model.core_radius),
-            "spreading_rate": float(cfg.downwash.spreading_rate), "cutoff_speed": float(cfg.downwash.cutoff_speed)}
+    return {
+        "exit_velocity": float(model.exit_velocity),
+        "core_radius": float(model.core_radius),
+        "spreading_rate": float(cfg.downwash.spreading_rate),
+        "cutoff_speed": float(cfg.downwash.cutoff_speed),
+    }
 
 
 def _gradient(x: Tensor, dt: float) -> Tensor:
@@ -54,10 +58,22 @@ def _gradient(x: Tensor, dt: float) -> Tensor:
 
 
 class DownwashResponseModel(nn.Module):
-    def __init__(self, dt: float = 0.1, observe_steps: int = 6, horizon_steps: int = 45, lags: int = 20,
-                 track_lags: int = 15, track_leads: int = 5, exit_velocity: float = 8.59,
-                 core_radius: float = 0.039, spreading_rate: float = 0.30, cutoff_speed: float = 0.4,
-                 uses_intended: bool = True, cv_window: int = 1, kind: str = KIND):
+    def __init__(
+        self,
+        dt: float = 0.1,
+        observe_steps: int = 6,
+        horizon_steps: int = 45,
+        lags: int = 20,
+        track_lags: int = 15,
+        track_leads: int = 5,
+        exit_velocity: float = 8.59,
+        core_radius: float = 0.039,
+        spreading_rate: float = 0.30,
+        cutoff_speed: float = 0.4,
+        uses_intended: bool = True,
+        cv_window: int = 1,
+        kind: str = KIND,
+    ):
         super().__init__()
         if kind != KIND:
             raise InputError(f"not a {KIND} model configuration (kind {kind!r})")
@@ -92,12 +108,12 @@ class DownwashResponseModel(nn.Module):
 
     def air(self, path: Tensor, vel: Tensor, mask: Tensor) -> Tensor:
         """(B, T, i, j): speed above the cutoff of j's jet at drone i (0 unless i is below j)."""
-        d = path.unsqueeze(2) - path.unsqueeze(3)                         # [b, t, i, j] = p_j - p_i
+        d = path.unsqueeze(2) - path.unsqueeze(3)  # [b, t, i, j] = p_j - p_i
         depth = torch.clamp(d[..., 2], min=0.0)
-        lag = depth / torch.clamp(self.centreline(0.5 * depth), min=1e-3)   # the air's travel time
-        ox = d[..., 0] - vel[..., 0].unsqueeze(2) * lag                     # the wake trails behind j
+        lag = depth / torch.clamp(self.centreline(0.5 * depth), min=1e-3)  # the air's travel time
+        ox = d[..., 0] - vel[..., 0].unsqueeze(2) * lag  # the wake trails behind j
         oy = d[..., 1] - vel[..., 1].unsqueeze(2) * lag
-        half = torch.sqrt(self.core_radius ** 2 + (self.spreading_rate * depth) ** 2)
+        half = torch.sqrt(self.core_radius**2 + (self.spreading_rate * depth) ** 2)
         # exponent clamped: no denormal floats (slow CPU arithmetic), the jet is below the cutoff there
         arg = torch.clamp(math.log(2.0) * (ox * ox + oy * oy) / (half * half), max=30.0)
         u = torch.clamp(self.centreline(depth) * torch.exp(-arg) - self.cutoff_speed, min=0.0)
@@ -106,7 +122,7 @@ class DownwashResponseModel(nn.Module):
         keep = (d[..., 2] > 0.0) & pairs.unsqueeze(1)
         return torch.where(keep, u, torch.zeros_like(u))
 
-    def _shifted(self, x: Tensor, shifts: List[int]) -> Tensor:
+    def _shifted(self, x: Tensor, shifts: list[int]) -> Tensor:
         """x (B, T, ...) at the future samples t + s for each shift s, clamped to the path; stacked last."""
         T = x.shape[1]
         t = torch.arange(self.observe_steps, T, device=x.device)
@@ -115,27 +131,27 @@ class DownwashResponseModel(nn.Module):
 
     def features(self, observed: Tensor, ref: Tensor, mask: Tensor) -> tuple[Tensor, Tensor]:
         """(F_z (B, H, N, 2 lags), F_xy (B, H, N, 2, 2 (track_lags + track_leads)))."""
-        path = torch.cat([observed, ref], dim=1)                          # (B, To + H, N, 3)
+        path = torch.cat([observed, ref], dim=1)  # (B, To + H, N, 3)
         vel = _gradient(path, self.dt)
         acc = _gradient(vel, self.dt)
         u = self.air(path, vel, mask)
         now = self.observe_steps - 1
         a1 = u.sum(-1)
         a2 = (u * u).sum(-1)
-        a1 = a1 - a1[:, now:now + 1]
-        a2 = a2 - a2[:, now:now + 1]
+        a1 = a1 - a1[:, now : now + 1]
+        a2 = a2 - a2[:, now : now + 1]
         back = [-k for k in range(self.lags)]
         fz = torch.cat([self._shifted(a1, back), self._shifted(a2, back)], dim=-1)
         track = [-k for k in range(self.track_lags)] + [k for k in range(1, self.track_leads + 1)]
         fxy = torch.cat([self._shifted(vel[..., :2], track), self._shifted(acc[..., :2], track)], dim=-1)
         return fz, fxy
 
-    def reference(self, observed: Tensor, intended: Optional[Tensor]) -> Tensor:
+    def reference(self, observed: Tensor, intended: Tensor | None) -> Tensor:
         if self.uses_intended and intended is not None:
             return intended
         return constant_velocity(observed, self.horizon_steps, self.dt, self.cv_window)
 
-    def forward(self, observed: Tensor, intended: Optional[Tensor] = None, mask: Optional[Tensor] = None) -> Tensor:
+    def forward(self, observed: Tensor, intended: Tensor | None = None, mask: Tensor | None = None) -> Tensor:
         ref = self.reference(observed, intended)
         if mask is None:
             mask = torch.ones(observed.shape[0], observed.shape[2], dtype=torch.bool, device=observed.device)
@@ -156,11 +172,21 @@ class DownwashResponseModel(nn.Module):
             buf.copy_(torch.from_numpy(w))
 
     def config(self) -> dict:
-        return {"kind": KIND, "dt": self.dt, "observe_steps": self.observe_steps,
-                "horizon_steps": self.horizon_steps, "lags": self.lags, "track_lags": self.track_lags,
-                "track_leads": self.track_leads, "exit_velocity": self.exit_velocity,
-                "core_radius": self.core_radius, "spreading_rate": self.spreading_rate,
-                "cutoff_speed": self.cutoff_speed, "uses_intended": self.uses_intended, "cv_window": self.cv_window}
+        return {
+            "kind": KIND,
+            "dt": self.dt,
+            "observe_steps": self.observe_steps,
+            "horizon_steps": self.horizon_steps,
+            "lags": self.lags,
+            "track_lags": self.track_lags,
+            "track_leads": self.track_leads,
+            "exit_velocity": self.exit_velocity,
+            "core_radius": self.core_radius,
+            "spreading_rate": self.spreading_rate,
+            "cutoff_speed": self.cutoff_speed,
+            "uses_intended": self.uses_intended,
+            "cv_window": self.cv_window,
+        }
 
 
 def _ridge(X: np.ndarray, y: np.ndarray, lam: float) -> np.ndarray:
@@ -179,13 +205,14 @@ def fit(model: DownwashResponseModel, windows, lam: float = 10.0) -> DownwashRes
     if not windows.mask.any():
         raise InputError("no drones to fit the downwash response on")
     with torch.no_grad():
-        fz, fxy = model.features(torch.from_numpy(windows.observed), torch.from_numpy(windows.intended),
-                                 torch.from_numpy(windows.mask))
+        fz, fxy = model.features(
+            torch.from_numpy(windows.observed), torch.from_numpy(windows.intended), torch.from_numpy(windows.mask)
+        )
     fz, fxy = fz.numpy(), fxy.numpy()
-    dev = windows.future - windows.intended                               # (S, H, N, 3)
+    dev = windows.future - windows.intended  # (S, H, N, 3)
     sel = np.broadcast_to(windows.mask[:, None, :], dev.shape[:3])
     wz = _ridge(fz[sel], dev[..., 2][sel], lam)
-    xy_rows = fxy[sel].transpose(1, 0, 2).reshape(-1, fxy.shape[-1])      # x rows, then y rows
+    xy_rows = fxy[sel].transpose(1, 0, 2).reshape(-1, fxy.shape[-1])  # x rows, then y rows
     xy_target = dev[..., :2][sel].T.reshape(-1)
     model.set_weights(wz, _ridge(xy_rows, xy_target, lam))
     return model

@@ -1,4 +1,5 @@
 """Evaluation of a predictor on a deviation dataset: ADE / FDE next to the baselines."""
+
 from __future__ import annotations
 
 from windres.predict.dataset import DeviationDataset
@@ -30,7 +31,9 @@ def report(results: dict, title: str, label: str = "model") -> str:
     return text
 
 
-def held_out_sim(sequences: int = 100, seed: int = 1_000_003, workers: int | None = None, progress: bool = True) -> DeviationDataset:
+def held_out_sim(
+    sequences: int = 100, seed: int = 1_000_003, workers: int | None = None, progress: bool = True
+) -> DeviationDataset:
     """The held-out simulated set (default generator configuration, a seed training never uses)."""
     from windres.predict.generate import GeneratorConfig, generate_dataset
 

@@ -11,6 +11,7 @@
 A copy of the metadata is written next to them as `<name>.json` for people and tools that do not
 load torch. Loading needs no training code.
 """
+
 from __future__ import annotations
 
 import json
@@ -92,10 +93,14 @@ def export_program(model, path, metadata_text: str) -> Path:
         # parameters all the same (the tests compare the archive with the model)
         warnings.filterwarnings("ignore", message=r".*_flat_weights.*were assigned during export.*")
         encode = torch.export.export(encode_module, (observed,), dynamic_shapes=({0: batch, 2: drones},))
-        step = torch.export.export(step_module, (h, c, pos, pos.clone(), pos.clone(), pos.clone(), mask),
-                                   dynamic_shapes=tuple(per_drone for _ in range(7)))
-    package_pt2(str(path), exported_programs={"encode": encode, "step": step},
-                extra_files={"metadata.json": metadata_text})
+        step = torch.export.export(
+            step_module,
+            (h, c, pos, pos.clone(), pos.clone(), pos.clone(), mask),
+            dynamic_shapes=tuple(per_drone for _ in range(7)),
+        )
+    package_pt2(
+        str(path), exported_programs={"encode": encode, "step": step}, extra_files={"metadata.json": metadata_text}
+    )
     return Path(path)
 
 
@@ -259,8 +264,9 @@ def _complete_inputs(cfg: dict, observed, intended, mask):
     from windres.predict.model import constant_velocity
 
     if not (cfg.get("uses_intended", True) and intended is not None):
-        intended = constant_velocity(observed, int(cfg["horizon_steps"]), float(cfg["dt"]),
-                                     int(cfg.get("cv_window", 1)))
+        intended = constant_velocity(
+            observed, int(cfg["horizon_steps"]), float(cfg["dt"]), int(cfg.get("cv_window", 1))
+        )
     B, _, N, _ = observed.shape
     if mask is None:
         mask = torch.ones(B, N, dtype=torch.bool)

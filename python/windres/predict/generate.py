@@ -11,6 +11,7 @@ so that every drone is in constant-velocity motion during the recorded window.
 Sequence k depends only on (seed, k): the result is the same for any number of workers.
 Run it as ``python -m windres.predict.generate -o data.npz [--sequences 500] [--workers 2] [--ray]``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,27 +30,27 @@ from windres.predict.dataset import DeviationDataset, WindShapeTable, wind_entri
 class GeneratorConfig:
     sequences: int = 500
     drones: int = 10
-    duration: float = 5.0            # recorded seconds per sequence
-    dt: float = 0.01                 # sample period (s)
+    duration: float = 5.0  # recorded seconds per sequence
+    dt: float = 0.01  # sample period (s)
     arena_min: tuple = (0.0, 0.0, 0.0)
     arena_max: tuple = (5.0, 5.0, 3.0)
-    margin: float = 0.25             # keep references this far inside the arena
-    z_min: float = 0.4               # lowest reference height above the arena floor
+    margin: float = 0.25  # keep references this far inside the arena
+    z_min: float = 0.4  # lowest reference height above the arena floor
     speed_range: tuple = (0.2, 0.8)  # horizontal speed (m/s), within the profile's 1.0 m/s
-    vz_max: float = 0.15             # |vertical speed| (m/s), within the profile's 0.5 m/s
-    group_fraction: float = 0.8      # share of drones placed in encounter groups
-    group_sizes: tuple = (2, 2, 3)   # drawn uniformly from this list
-    dz_range: tuple = (0.15, 0.6)    # vertical gap between consecutive group members (m)
-    miss_max: float = 0.15           # horizontal miss distance at the encounter (m), uniform
+    vz_max: float = 0.15  # |vertical speed| (m/s), within the profile's 0.5 m/s
+    group_fraction: float = 0.8  # share of drones placed in encounter groups
+    group_sizes: tuple = (2, 2, 3)  # drawn uniformly from this list
+    dz_range: tuple = (0.15, 0.6)  # vertical gap between consecutive group members (m)
+    miss_max: float = 0.15  # horizontal miss distance at the encounter (m), uniform
     encounter_time: tuple = (0.8, 4.2)  # when the group meets, in the recorded window (s)
-    warmup: float = 2.0              # velocity ramp from rest before the window (s), cut off
-    min_separation: float = 0.2      # no two references closer than this horizontally unless
-    min_vertical_gap: float = 0.14   # ... they are this far apart vertically
-    aligned_fraction: float = 0.3    # groups whose members fly about the same way (overtaking)
-    motion: str = "constant"         # "constant", "rest-to-rest" (goTo-like 7th-order
+    warmup: float = 2.0  # velocity ramp from rest before the window (s), cut off
+    min_separation: float = 0.2  # no two references closer than this horizontally unless
+    min_vertical_gap: float = 0.14  # ... they are this far apart vertically
+    aligned_fraction: float = 0.3  # groups whose members fly about the same way (overtaking)
+    motion: str = "constant"  # "constant", "rest-to-rest" (goTo-like 7th-order
     #                                  polynomial, peak speed drawn as above, 2.5-4 s long) or "mixed"
     wind: bool = True
-    noise_std: float = 0.02          # simulator acceleration noise (m/s^2)
+    noise_std: float = 0.02  # simulator acceleration noise (m/s^2)
     profile: str = "crazyflie21"
     seed: int = 0
 
@@ -80,11 +81,12 @@ class GeneratorConfig:
 def _ramp_offset(u: np.ndarray) -> np.ndarray:
     """Integral of the velocity ramp r(u) = u - sin(2 pi u) / (2 pi) (zero acceleration at both
     ends), from 0 to u; equals 1/2 at u = 1."""
-    return u * u / 2 + (np.cos(2 * np.pi * u) - 1) / (4 * np.pi ** 2)
+    return u * u / 2 + (np.cos(2 * np.pi * u) - 1) / (4 * np.pi**2)
 
 
-def _reference(anchor: np.ndarray, vel: np.ndarray, t_anchor: float, cfg: GeneratorConfig,
-               times: np.ndarray) -> np.ndarray:
+def _reference(
+    anchor: np.ndarray, vel: np.ndarray, t_anchor: float, cfg: GeneratorConfig, times: np.ndarray
+) -> np.ndarray:
     """Reference positions (len(times), 3): constant velocity through `anchor` at `t_anchor`
     for t >= 0, preceded by the ramp from rest over [-warmup, 0]."""
     p0 = anchor - vel * t_anchor
@@ -100,12 +102,13 @@ def _reference(anchor: np.ndarray, vel: np.ndarray, t_anchor: float, cfg: Genera
 PEAK = 35.0 / 16.0  # peak of s'(u) for s(u) = 35u^4 - 84u^5 + 70u^6 - 20u^7
 
 
-def _rest_to_rest(anchor: np.ndarray, vel: np.ndarray, t_anchor: float, duration: float,
-                  times: np.ndarray) -> np.ndarray:
+def _rest_to_rest(
+    anchor: np.ndarray, vel: np.ndarray, t_anchor: float, duration: float, times: np.ndarray
+) -> np.ndarray:
     """A goTo-like flight: at rest, then the 7th-order rest-to-rest polynomial through `anchor`
     at its midpoint `t_anchor` with peak velocity `vel`, then at rest."""
     u = np.clip((times - (t_anchor - duration / 2)) / duration, 0.0, 1.0)
-    s = u ** 4 * (35 - 84 * u + 70 * u ** 2 - 20 * u ** 3)
+    s = u**4 * (35 - 84 * u + 70 * u**2 - 20 * u**3)
     return anchor[None] + (vel * duration / PEAK)[None] * (s - 0.5)[:, None]
 
 
@@ -166,7 +169,9 @@ def sample_references(rng: np.random.Generator, cfg: GeneratorConfig) -> np.ndar
             for _ in range(60):
                 miss_dir = rng.uniform(0, 2 * np.pi)
                 miss = rng.uniform(0, cfg.miss_max) if k > 0 else 0.0
-                anchor = np.array([centre[0] + miss * math.cos(miss_dir), centre[1] + miss * math.sin(miss_dir), levels[k]])
+                anchor = np.array(
+                    [centre[0] + miss * math.cos(miss_dir), centre[1] + miss * math.sin(miss_dir), levels[k]]
+                )
                 vel = draw_velocity()
                 if aligned:
                     h = heading0 + rng.uniform(-0.35, 0.35)
@@ -189,7 +194,9 @@ def sample_references(rng: np.random.Generator, cfg: GeneratorConfig) -> np.ndar
             if _inside(path, lo, hi) and _compatible(path, paths, cfg):
                 break
         else:
-            raise InputError(f"cannot place {n} drones in the arena without conflicts; use fewer drones or a larger arena")
+            raise InputError(
+                f"cannot place {n} drones in the arena without conflicts; use fewer drones or a larger arena"
+            )
         paths.append(path)
     order = rng.permutation(n)
     return np.stack([paths[k] for k in order], axis=1)
@@ -221,11 +228,16 @@ def _chunk(args):
 
 def _chunks(cfg: GeneratorConfig, size: int):
     idx = list(range(cfg.sequences))
-    return [idx[k:k + size] for k in range(0, len(idx), size)]
+    return [idx[k : k + size] for k in range(0, len(idx), size)]
 
 
-def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = None, use_ray: bool = False,
-                     progress: bool = True, chunk_size: int = 10) -> DeviationDataset:
+def generate_dataset(
+    cfg: GeneratorConfig | None = None,
+    workers: int | None = None,
+    use_ray: bool = False,
+    progress: bool = True,
+    chunk_size: int = 10,
+) -> DeviationDataset:
     """Generate the dataset in parallel worker processes (or on a Ray cluster with use_ray)."""
     cfg = (cfg or GeneratorConfig()).validate()
     if use_ray:
@@ -242,8 +254,8 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
     bar = tqdm(total=cfg.sequences, desc="simulating", unit="seq", disable=not progress, file=sys.stderr)
 
     def store(first, f, r):
-        flown[first:first + len(f)] = f
-        refs[first:first + len(r)] = r
+        flown[first : first + len(f)] = f
+        refs[first : first + len(r)] = r
         bar.update(len(f))
 
     cfg_dict = cfg.to_dict()
@@ -267,8 +279,9 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
             from windres.sim import set_default_threads
 
             # The workers run side by side: one thread per simulation.
-            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                     initializer=set_default_threads, initargs=(1,)) as ex:
+            with ProcessPoolExecutor(
+                max_workers=workers, mp_context=mp.get_context("spawn"), initializer=set_default_threads, initargs=(1,)
+            ) as ex:
                 futures = [ex.submit(_chunk, (cfg_dict, c, False)) for c in chunks]
                 for fut in as_completed(futures):
                     store(*fut.result())
@@ -279,8 +292,10 @@ def generate_dataset(cfg: GeneratorConfig | None = None, workers: int | None = N
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m windres.predict.generate",
-                                description="Generate the simulated deviation dataset (docs/predictor.md).")
+    p = argparse.ArgumentParser(
+        prog="python -m windres.predict.generate",
+        description="Generate the simulated deviation dataset (docs/predictor.md).",
+    )
     p.add_argument("-o", "--output", required=True, help="output .npz file")
     p.add_argument("--sequences", type=int, default=500)
     p.add_argument("--drones", type=int, default=10)
@@ -289,8 +304,12 @@ def main(argv=None) -> int:
     p.add_argument("--arena", default="0,0,0,5,5,3", help="xmin,ymin,zmin,xmax,ymax,zmax (m)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-wind", action="store_true")
-    p.add_argument("--motion", choices=("constant", "rest-to-rest", "mixed"), default="constant",
-                   help="constant-velocity flights (default, the paper's), goTo-like rest-to-rest ones, or both")
+    p.add_argument(
+        "--motion",
+        choices=("constant", "rest-to-rest", "mixed"),
+        default="constant",
+        help="constant-velocity flights (default, the paper's), goTo-like rest-to-rest ones, or both",
+    )
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: min(2, CPUs))")
     p.add_argument("--ray", action="store_true", help="run on Ray (ray.init(); RAY_ADDRESS selects a cluster)")
     p.add_argument("--force", action="store_true", help="overwrite the output file")
@@ -304,17 +323,27 @@ def main(argv=None) -> int:
         arena = [float(v) for v in args.arena.split(",")]
         if len(arena) != 6:
             raise InputError(f"--arena needs 6 numbers, got {args.arena!r}")
-        cfg = GeneratorConfig(sequences=args.sequences, drones=args.drones, duration=args.duration, dt=args.dt,
-                              arena_min=tuple(arena[:3]), arena_max=tuple(arena[3:]), seed=args.seed,
-                              wind=not args.no_wind, motion=args.motion)
+        cfg = GeneratorConfig(
+            sequences=args.sequences,
+            drones=args.drones,
+            duration=args.duration,
+            dt=args.dt,
+            arena_min=tuple(arena[:3]),
+            arena_max=tuple(arena[3:]),
+            seed=args.seed,
+            wind=not args.no_wind,
+            motion=args.motion,
+        )
         ds = generate_dataset(cfg, workers=args.workers, use_ray=args.ray)
         ds.save(out)
     except InputError as exc:
         print(f"generate: error: {exc}", file=sys.stderr)
         return 2
     st = ds.deviation_stats()
-    print(f"wrote {out}: {st['sequences']} sequences, {st['drones']} drones, {st['drones_in_wind']} enter a wind field, "
-          f"mean deviation in wind {st['mean_deviation_in_wind']:.3f} m")
+    print(
+        f"wrote {out}: {st['sequences']} sequences, {st['drones']} drones, {st['drones_in_wind']} enter a wind field, "
+        f"mean deviation in wind {st['mean_deviation_in_wind']:.3f} m"
+    )
     return 0
 
 

@@ -1,5 +1,6 @@
 """ADE / FDE (metres) and the two baselines computed the same way: the nominal line (the intended
 path, no deviation) and constant-velocity extrapolation (Schöller et al. 2020)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -29,25 +30,38 @@ def constant_velocity_np(observed: np.ndarray, horizon: int, dt: float, window: 
 
 def summarize(pred: np.ndarray, truth: np.ndarray, mask: np.ndarray) -> dict:
     ade, fde = displacement_errors(pred, truth, mask)
-    return {"ade": float(ade.mean()) if ade.size else float("nan"),
-            "fde": float(fde.mean()) if fde.size else float("nan"), "drones": int(ade.size)}
+    return {
+        "ade": float(ade.mean()) if ade.size else float("nan"),
+        "fde": float(fde.mean()) if fde.size else float("nan"),
+        "drones": int(ade.size),
+    }
 
 
 def evaluate_methods(predictions: dict[str, np.ndarray], windows) -> dict:
     """{method: {"all": {...}, "in_wind": {...}}} for predictions (S, H, N, 3) on Windows, next to
     the nominal-line and constant-velocity baselines."""
-    preds = {"nominal line": windows.intended,
-             "constant velocity": constant_velocity_np(windows.observed, windows.future.shape[1], windows.dt)}
+    preds = {
+        "nominal line": windows.intended,
+        "constant velocity": constant_velocity_np(windows.observed, windows.future.shape[1], windows.dt),
+    }
     preds.update(predictions)
     mask = windows.mask
     wind = windows.mask & windows.in_wind
-    return {name: {"all": summarize(p, windows.future, mask), "in_wind": summarize(p, windows.future, wind)}
-            for name, p in preds.items()}
+    return {
+        name: {"all": summarize(p, windows.future, mask), "in_wind": summarize(p, windows.future, wind)}
+        for name, p in preds.items()
+    }
 
 
 def format_table(results: dict, title: str) -> str:
-    lines = [title, f"  {'method':<28} {'ADE all':>9} {'FDE all':>9} {'ADE wind':>9} {'FDE wind':>9}  drones (all / in wind)"]
+    lines = [
+        title,
+        f"  {'method':<28} {'ADE all':>9} {'FDE all':>9} {'ADE wind':>9} {'FDE wind':>9}  drones (all / in wind)",
+    ]
     for name, r in results.items():
         a, w = r["all"], r["in_wind"]
-        lines.append(f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f} " f" {a['drones']} / {w['drones']}")
+        lines.append(
+            f"  {name:<28} {a['ade']:9.4f} {a['fde']:9.4f} {w['ade']:9.4f} {w['fde']:9.4f} "
+            f" {a['drones']} / {w['drones']}"
+        )
     return "\n".join(lines)

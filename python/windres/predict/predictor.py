@@ -1,5 +1,6 @@
 """DeviationPredictor: the planner-facing interface of a trained model (torch.export archive or
 TorchScript), numpy in and out. The contract is documented in docs/predictor.md."""
+
 from __future__ import annotations
 
 from importlib import resources
@@ -49,14 +50,15 @@ class DeviationPredictor:
         self.rounds = int(metadata.get("averaging_rounds", 3))
 
     @classmethod
-    def load(cls, path) -> "DeviationPredictor":
+    def load(cls, path) -> DeviationPredictor:
         """A model file: a torch.export archive (.pt2) or a TorchScript file (.pt)."""
         module, meta = load_model(path)
         return cls(module, meta)
 
     @classmethod
-    def load_default(cls, uses_intended: bool = True, motion: str | None = None, format: str = "auto",
-                     trained_on: str | None = None) -> "DeviationPredictor":
+    def load_default(
+        cls, uses_intended: bool = True, motion: str | None = None, format: str = "auto", trained_on: str | None = None
+    ) -> DeviationPredictor:
         """A shipped model. By default (trained_on="real") the downwash response model fitted on the
         real Neural-Swarm flights (docs/predictor.md, section 6); trained_on="real-lstm" the
         intended-path LSTM fine-tuned on them jointly with simulated flights. trained_on="sim", or
@@ -73,8 +75,10 @@ class DeviationPredictor:
         if trained_on not in TRAINED_ON:
             raise InputError(f"trained_on must be one of {', '.join(TRAINED_ON)}, got {trained_on!r}")
         if trained_on != "sim" and (not uses_intended or motion is not None):
-            raise InputError("the models trained on real flights read the intended path and have no motion "
-                             "variants; pass trained_on='sim' for the simulation-only models")
+            raise InputError(
+                "the models trained on real flights read the intended path and have no motion "
+                "variants; pass trained_on='sim' for the simulation-only models"
+            )
         motion = motion or "constant"
         if motion not in ("constant", "mixed"):
             raise InputError(f"motion must be 'constant' or 'mixed', got {motion!r}")
@@ -96,9 +100,11 @@ class DeviationPredictor:
         if obs.ndim != 3 or obs.shape[2] != 3:
             raise InputError(f"observed must have shape (T_obs, n, 3), got {obs.shape}")
         if obs.shape[0] < self.observe_steps:
-            raise InputError(f"observed has {obs.shape[0]} samples; the model needs the last {self.observe_steps} "
-                             f"(every {self.dt} s)")
-        obs = obs[-self.observe_steps:]
+            raise InputError(
+                f"observed has {obs.shape[0]} samples; the model needs the last {self.observe_steps} "
+                f"(every {self.dt} s)"
+            )
+        obs = obs[-self.observe_steps :]
         if not np.all(np.isfinite(obs)):
             raise InputError("observed contains non-finite values")
         itd = None
@@ -110,8 +116,9 @@ class DeviationPredictor:
                 raise InputError("intended contains non-finite values")
         return obs, itd
 
-    def predict(self, observed: np.ndarray, intended: np.ndarray | None = None, seed: int = 0,
-                rounds: int | None = None) -> np.ndarray:
+    def predict(
+        self, observed: np.ndarray, intended: np.ndarray | None = None, seed: int = 0, rounds: int | None = None
+    ) -> np.ndarray:
         """observed (T_obs >= observe_steps, n, 3): positions every dt s, the last sample is now
         (only the last observe_steps are read); intended (T_future, n, 3) or None: the intended
         positions at now + dt, now + 2 dt, ... Returns the predicted positions (T_future, n, 3) at
@@ -134,8 +141,7 @@ class DeviationPredictor:
         from windres.predict.metrics import constant_velocity_np
 
         paths = use_itd if use_itd is not None else constant_velocity_np(obs[None], self.horizon_steps, self.dt)[0]
-        out = averaged_forward(self.module, obs, use_itd, paths, self.train_drones,
-                               int(rounds or self.rounds), seed)
+        out = averaged_forward(self.module, obs, use_itd, paths, self.train_drones, int(rounds or self.rounds), seed)
         return out[:H] if out.shape[0] >= H else self._extend(out, H)
 
     def _extend(self, out: np.ndarray, H: int) -> np.ndarray:
@@ -146,5 +152,7 @@ class DeviationPredictor:
         return np.concatenate([out, tail])
 
     def __repr__(self) -> str:
-        return (f"DeviationPredictor(dt={self.dt}, observe_steps={self.observe_steps}, horizon_steps={self.horizon_steps}, "
-                f"uses_intended={self.uses_intended}, train_drones={self.train_drones})")
+        return (
+            f"DeviationPredictor(dt={self.dt}, observe_steps={self.observe_steps}, horizon_steps={self.horizon_steps}, "
+            f"uses_intended={self.uses_intended}, train_drones={self.train_drones})"
+        )

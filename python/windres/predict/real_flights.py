@@ -9,6 +9,7 @@ its start time and duration are fitted to the horizontal progress (downwash push
 vertically), and the drone hovers in between. One window of `duration` seconds starts at each
 swap (the earliest drone's start), when it fits inside the flight.
 """
+
 from __future__ import annotations
 
 import os
@@ -103,16 +104,16 @@ def _fit_goto(t, p, a, b, prev_end, next_start):
         return None
     lo = max(prev_end, a - int(1.0 / dtm))
     hi = min(next_start, b + int(1.0 / dtm)) if next_start > b else b
-    tt = t[lo:hi + 1:4]
-    lam = (p[lo:hi + 1:4, :2] - s0[:2]) @ d / L2
+    tt = t[lo : hi + 1 : 4]
+    lam = (p[lo : hi + 1 : 4, :2] - s0[:2]) @ d / L2
     Ds = np.arange(1.5, 4.51, 0.05)
     t0s = np.arange(t[a] - 1.0, t[a] + 0.3, 0.02)
-    u = (tt[None, None, :] - t0s[None, :, None]) / Ds[:, None, None]      # (D, t0, samples)
+    u = (tt[None, None, :] - t0s[None, :, None]) / Ds[:, None, None]  # (D, t0, samples)
     err = np.square(_smooth_step(u) - lam[None, None, :]).sum(axis=2)
     i, j = np.unravel_index(int(np.argmin(err)), err.shape)
     # refine around the coarse optimum on all samples
-    tt = t[lo:hi + 1]
-    lam = (p[lo:hi + 1, :2] - s0[:2]) @ d / L2
+    tt = t[lo : hi + 1]
+    lam = (p[lo : hi + 1, :2] - s0[:2]) @ d / L2
     Ds = Ds[i] + np.arange(-0.05, 0.0501, 0.01)
     t0s = t0s[j] + np.arange(-0.03, 0.0301, 0.0025)
     u = (tt[None, None, :] - t0s[None, :, None]) / Ds[:, None, None]
@@ -142,7 +143,9 @@ def intended_path(t: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, list[float]
     return out, [f[0] for f in fits]
 
 
-def load_real_flights(root=None, duration: float = 5.0, dt: float = 0.01, profile: str = "crazyflie21") -> DeviationDataset:
+def load_real_flights(
+    root=None, duration: float = 5.0, dt: float = 0.01, profile: str = "crazyflie21"
+) -> DeviationDataset:
     """All windows of all flights under root (default: default_root())."""
     root = Path(root) if root is not None else default_root()
     flights = find_flights(root)
@@ -155,7 +158,7 @@ def load_real_flights(root=None, duration: float = 5.0, dt: float = 0.01, profil
         t_hi = min(lg[0][-1] for lg in logs)
         grid = np.arange(t_lo, t_hi + 1e-9, dt)
         pos, ref, starts = [], [], []
-        for (tl, pl) in logs:
+        for tl, pl in logs:
             pg = np.stack([np.interp(grid, tl, pl[:, c]) for c in range(3)], axis=1)
             rg, st = intended_path(grid, pg)
             pos.append(pg)
@@ -176,7 +179,7 @@ def load_real_flights(root=None, duration: float = 5.0, dt: float = 0.01, profil
             n = pos.shape[1]
             wp = np.zeros((T, N, 3), np.float32)
             wr = np.zeros((T, N, 3), np.float32)
-            wp[:, :n], wr[:, :n] = pos[k0:k0 + T], ref[k0:k0 + T]
+            wp[:, :n], wr[:, :n] = pos[k0 : k0 + T], ref[k0 : k0 + T]
             v = np.zeros(N, bool)
             v[:n] = True
             windows_p.append(wp)
@@ -187,6 +190,12 @@ def load_real_flights(root=None, duration: float = 5.0, dt: float = 0.01, profil
         raise InputError(f"no {duration} s swap windows found in the flights under {root}")
     P, R, V = np.stack(windows_p), np.stack(windows_r), np.stack(windows_v)
     W = wind_entries(P, V, dt, table=WindShapeTable(profile))
-    cfg = {"loader": "neural-swarm", "root": str(root), "duration": duration, "dt": dt, "windows": names,
-           "intended": "fitted 7th-order goTo polynomials between hovers"}
+    cfg = {
+        "loader": "neural-swarm",
+        "root": str(root),
+        "duration": duration,
+        "dt": dt,
+        "windows": names,
+        "intended": "fitted 7th-order goTo polynomials between hovers",
+    }
     return DeviationDataset(P, R, V, dt, W, "neural-swarm", cfg)

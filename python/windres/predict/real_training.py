@@ -8,6 +8,7 @@ the base model itself. `fine_tune_all` trains the model to ship on every flight 
 `cross_validate_response` and `fit_response_all` do the same for the downwash response model
 (fitted, not trained: ridge regression on the physics features).
 """
+
 from __future__ import annotations
 
 from dataclasses import replace
@@ -50,8 +51,14 @@ def fine_tune_config(base_meta: dict, epochs: int, seed: int) -> TrainConfig:
     return replace(cfg, **{key: m[key] for key in keys})
 
 
-def fine_tune(base_model, ds: DeviationDataset, flights: np.ndarray, train_flights: list[str], cfg: TrainConfig,
-              sim: DeviationDataset | None = None):
+def fine_tune(
+    base_model,
+    ds: DeviationDataset,
+    flights: np.ndarray,
+    train_flights: list[str],
+    cfg: TrainConfig,
+    sim: DeviationDataset | None = None,
+):
     """(model, history): base_model trained on train_flights (and the simulated sequences `sim`, if
     any: joint training keeps what the simulator taught), the epoch chosen on one real flight."""
     val_flight = train_flights[cfg.seed % len(train_flights)] if len(train_flights) > 1 else None
@@ -71,8 +78,16 @@ def evaluate_on(models: dict, ds: DeviationDataset, meta_model: dict) -> dict:
     return evaluate_methods({label: predict_windows(m, w) for label, m in models.items()}, w)
 
 
-def cross_validate(base_model, base_meta: dict, ds: DeviationDataset, k: int = 4, epochs: int = 30,
-                   seed: int = 0, log=print, sim: DeviationDataset | None = None) -> list[dict]:
+def cross_validate(
+    base_model,
+    base_meta: dict,
+    ds: DeviationDataset,
+    k: int = 4,
+    epochs: int = 30,
+    seed: int = 0,
+    log=print,
+    sim: DeviationDataset | None = None,
+) -> list[dict]:
     """One entry per fold: its test and training flights, the results of the fine-tuned model, the
     base model and both baselines on the test flights, and the in-wind ADE reduction of each model."""
     flights = flight_of_windows(ds)
@@ -84,18 +99,27 @@ def cross_validate(base_model, base_meta: dict, ds: DeviationDataset, k: int = 4
         model, history = fine_tune(base_model, ds, flights, train_flights, cfg, sim)
         test = ds.subset(np.flatnonzero(np.isin(flights, test_flights)))
         r = evaluate_on({"fine-tuned": model, BASE_LABEL: base_model}, test, base_meta["model"])
-        entry = {"fold": f + 1, "test_flights": test_flights, "train_flights": train_flights,
-                 "validation_flight": history["validation_flight"], "best_epoch": history["best_epoch"],
-                 "test_windows": int(test.num_sequences), "results": r,
-                 "in_wind_ade_reduction": improvement(r, "fine-tuned"),
-                 "base_in_wind_ade_reduction": improvement(r, BASE_LABEL)}
+        entry = {
+            "fold": f + 1,
+            "test_flights": test_flights,
+            "train_flights": train_flights,
+            "validation_flight": history["validation_flight"],
+            "best_epoch": history["best_epoch"],
+            "test_windows": int(test.num_sequences),
+            "results": r,
+            "in_wind_ade_reduction": improvement(r, "fine-tuned"),
+            "base_in_wind_ade_reduction": improvement(r, BASE_LABEL),
+        }
         out.append(entry)
         if log:
-            log(f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE fine-tuned "
-                f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, " f"base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
+            log(
+                f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE fine-tuned "
+                f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, "
+                f"base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
                 f"nominal {1000 * r['nominal line']['in_wind']['ade']:.1f}, "
                 f"CV {1000 * r['constant velocity']['in_wind']['ade']:.1f} "
-                f"({100 * entry['in_wind_ade_reduction']:.0f} % below the better baseline)")
+                f"({100 * entry['in_wind_ade_reduction']:.0f} % below the better baseline)"
+            )
     return out
 
 
@@ -115,8 +139,14 @@ def pooled(folds: list[dict]) -> dict:
     return out
 
 
-def fine_tune_all(base_model, base_meta: dict, ds: DeviationDataset, epochs: int = 30, seed: int = 0,
-                  sim: DeviationDataset | None = None):
+def fine_tune_all(
+    base_model,
+    base_meta: dict,
+    ds: DeviationDataset,
+    epochs: int = 30,
+    seed: int = 0,
+    sim: DeviationDataset | None = None,
+):
     """(model, history) fine-tuned on every flight (one held out for choosing the epoch)."""
     flights = flight_of_windows(ds)
     cfg = fine_tune_config(base_meta, epochs, seed)
@@ -126,8 +156,9 @@ def fine_tune_all(base_model, base_meta: dict, ds: DeviationDataset, epochs: int
 RESPONSE_LABEL = "downwash response"
 
 
-def cross_validate_response(ds: DeviationDataset, k: int = 4, seed: int = 0, lam: float = 10.0,
-                            constants: dict | None = None, log=print) -> list[dict]:
+def cross_validate_response(
+    ds: DeviationDataset, k: int = 4, seed: int = 0, lam: float = 10.0, constants: dict | None = None, log=print
+) -> list[dict]:
     """The downwash response model (windres.predict.downwash_response) fitted per fold on the
     other folds' flights and evaluated on the fold's flights, next to both baselines; the same
     folds as `cross_validate`. No epochs to choose, so no validation flight."""
@@ -144,15 +175,22 @@ def cross_validate_response(ds: DeviationDataset, k: int = 4, seed: int = 0, lam
         fit(model, make_windows(train_ds, model.dt, model.observe_steps, model.horizon_steps), lam)
         test = ds.subset(np.flatnonzero(np.isin(flights, test_flights)))
         r = evaluate_on({RESPONSE_LABEL: model}, test, model.config())
-        entry = {"fold": f + 1, "test_flights": test_flights, "train_flights": train_flights,
-                 "test_windows": int(test.num_sequences), "results": r,
-                 "in_wind_ade_reduction": improvement(r, RESPONSE_LABEL)}
+        entry = {
+            "fold": f + 1,
+            "test_flights": test_flights,
+            "train_flights": train_flights,
+            "test_windows": int(test.num_sequences),
+            "results": r,
+            "in_wind_ade_reduction": improvement(r, RESPONSE_LABEL),
+        }
         out.append(entry)
         if log:
-            log(f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE "
+            log(
+                f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE "
                 f"{1000 * r[RESPONSE_LABEL]['in_wind']['ade']:.1f} mm, nominal "
                 f"{1000 * r['nominal line']['in_wind']['ade']:.1f} ({100 * entry['in_wind_ade_reduction']:.0f} % below "
-                f"the better baseline)")
+                f"the better baseline)"
+            )
     return out
 
 

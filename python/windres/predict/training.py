@@ -5,6 +5,7 @@ positions over the horizon, valid drones only), so training minimises ADE direct
 augmented with a random rotation about the vertical axis and a random mirror image (downwash is
 symmetric about the vertical). The epoch with the lowest validation ADE is kept.
 """
+
 from __future__ import annotations
 
 import copy
@@ -28,7 +29,7 @@ class TrainConfig:
     weight_decay: float = 0.0
     grad_clip: float = 1.0
     val_fraction: float = 0.1
-    loss: str = "ade"            # "ade" (mean Euclidean error) or "mse" (squared error; 1 % of the
+    loss: str = "ade"  # "ade" (mean Euclidean error) or "mse" (squared error; 1 % of the
     #                              drones, the extreme sinks, make 60 % of it: it learns slower)
     seed: int = 0
     threads: int = 2
@@ -39,18 +40,26 @@ class TrainConfig:
     pair: int = 32
     attn: int = 32
     dt: float = 0.1
-    observe_steps: int = 6       # 0.5 s observed (t = 0 .. 0.5 s at dt = 0.1)
-    cv_window: int = 5           # observed-only model: its reference extrapolates the mean
+    observe_steps: int = 6  # 0.5 s observed (t = 0 .. 0.5 s at dt = 0.1)
+    cv_window: int = 5  # observed-only model: its reference extrapolates the mean
     #                              velocity of the whole observation (the CV baseline: last 0.1 s)
-    horizon_steps: int = 45      # the rest of the 5 s sequence
+    horizon_steps: int = 45  # the rest of the 5 s sequence
 
     def to_dict(self) -> dict:
         return asdict(self)
 
     def model_kwargs(self) -> dict:
-        return dict(hidden=self.hidden, embed=self.embed, pair=self.pair, attn=self.attn, dt=self.dt,
-                    observe_steps=self.observe_steps, horizon_steps=self.horizon_steps,
-                    uses_intended=self.uses_intended, cv_window=self.cv_window)
+        return dict(
+            hidden=self.hidden,
+            embed=self.embed,
+            pair=self.pair,
+            attn=self.attn,
+            dt=self.dt,
+            observe_steps=self.observe_steps,
+            horizon_steps=self.horizon_steps,
+            uses_intended=self.uses_intended,
+            cv_window=self.cv_window,
+        )
 
 
 def _rotation(rng: np.random.Generator, batch: int) -> np.ndarray:
@@ -86,8 +95,14 @@ def predict_windows(model, w: Windows, batch_size: int = 64) -> np.ndarray:
     return np.concatenate(outs) if outs else np.zeros_like(w.future)
 
 
-def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool = True, log=None,
-          init_model=None, val_ds: DeviationDataset | None = None):
+def train(
+    ds: DeviationDataset,
+    cfg: TrainConfig | None = None,
+    progress: bool = True,
+    log=None,
+    init_model=None,
+    val_ds: DeviationDataset | None = None,
+):
     """Train a SocialAttentionLSTM; returns (model, history) where history has per-epoch
     'train_loss' and 'val_ade' (metres), 'best_epoch', 'seconds'. init_model: continue from a copy
     of this model (fine-tuning; its architecture wins over cfg's). val_ds: validate on it and train
@@ -136,7 +151,7 @@ def train(ds: DeviationDataset, cfg: TrainConfig | None = None, progress: bool =
         order = rng.permutation(len(tr))
         losses = []
         for b in range(steps_per_epoch):
-            idx = torch.from_numpy(order[b * cfg.batch_size:(b + 1) * cfg.batch_size])
+            idx = torch.from_numpy(order[b * cfg.batch_size : (b + 1) * cfg.batch_size])
             obs, itd, fut, msk = T_obs[idx], T_itd[idx], T_fut[idx], T_msk[idx]
             if cfg.augment:
                 R = torch.from_numpy(_rotation(rng, len(idx)))

@@ -1,5 +1,6 @@
 """Cut dataset sequences into model windows: the observation (first `observe_steps` samples), the
 intended future path and the flown future, resampled to the model's sample period `dt`."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -12,18 +13,20 @@ from windres.predict.dataset import DeviationDataset
 
 @dataclass
 class Windows:
-    observed: np.ndarray   # (S, To, N, 3) flown positions at t = 0, dt, .., (To-1) dt
-    intended: np.ndarray   # (S, H, N, 3) reference positions at t = To dt, .., (To+H-1) dt
-    future: np.ndarray     # (S, H, N, 3) flown positions at the same times
-    mask: np.ndarray       # (S, N) bool
-    in_wind: np.ndarray    # (S, N) bool
+    observed: np.ndarray  # (S, To, N, 3) flown positions at t = 0, dt, .., (To-1) dt
+    intended: np.ndarray  # (S, H, N, 3) reference positions at t = To dt, .., (To+H-1) dt
+    future: np.ndarray  # (S, H, N, 3) flown positions at the same times
+    mask: np.ndarray  # (S, N) bool
+    in_wind: np.ndarray  # (S, N) bool
     dt: float
 
     def __len__(self) -> int:
         return self.observed.shape[0]
 
     def subset(self, idx) -> Windows:
-        return Windows(self.observed[idx], self.intended[idx], self.future[idx], self.mask[idx], self.in_wind[idx], self.dt)
+        return Windows(
+            self.observed[idx], self.intended[idx], self.future[idx], self.mask[idx], self.in_wind[idx], self.dt
+        )
 
 
 def resample(x: np.ndarray, src_dt: float, times: np.ndarray, axis: int = 1) -> np.ndarray:
@@ -43,8 +46,10 @@ def make_windows(ds: DeviationDataset, dt: float, observe_steps: int, horizon_st
     need = (total - 1) * dt
     have = (ds.num_samples - 1) * ds.dt
     if need > have + 1e-6:
-        raise InputError(f"the dataset's sequences last {have:.2f} s but the model needs {need:.2f} s "
-                         f"({observe_steps} + {horizon_steps} samples every {dt} s)")
+        raise InputError(
+            f"the dataset's sequences last {have:.2f} s but the model needs {need:.2f} s "
+            f"({observe_steps} + {horizon_steps} samples every {dt} s)"
+        )
     times = np.arange(total) * dt
     pos = resample(ds.positions, ds.dt, times)
     ref = resample(ds.references, ds.dt, times)

@@ -3,6 +3,7 @@
 A profile file describes one drone type; docs/profiles.md documents every key. `load_profile`
 returns the C++ `DroneProfile`; `profile_dict` the validated mapping that plan files embed.
 """
+
 from __future__ import annotations
 
 import json
@@ -29,7 +30,10 @@ def _read_file(path: Path) -> dict:
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
     except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise InputError(f"profile {path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'} " f"({str(exc).splitlines()[0]})") from None
+        raise InputError(
+            f"profile {path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'} "
+            f"({str(exc).splitlines()[0]})"
+        ) from None
     if not isinstance(data, dict):
         raise InputError(f"profile {path}: expected a mapping of keys (docs/profiles.md)")
     return data

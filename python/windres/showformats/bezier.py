@@ -6,6 +6,7 @@ polynomial of degree n <= 3 in s is exactly a Bezier curve of degree n, whose co
 from the power coefficients (the change of basis from powers of s to Bernstein polynomials). Higher
 degrees are split into cubic Hermite segments (position and velocity matched at both ends), halving
 until the sampled error is under the tolerance."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -54,9 +55,9 @@ def power_to_bezier(power: np.ndarray, degree: int) -> np.ndarray:
 def bezier_to_power(points: np.ndarray) -> np.ndarray:
     """Power coefficients in s (degree + 1, 3) of the Bezier curve with control points `points`."""
     n = len(points) - 1
-    return np.array([
-        comb(n, k) * sum((-1) ** (k - i) * comb(k, i) * points[i] for i in range(k + 1)) for k in range(n + 1)
-    ])
+    return np.array(
+        [comb(n, k) * sum((-1) ** (k - i) * comb(k, i) * points[i] for i in range(k + 1)) for k in range(n + 1)]
+    )
 
 
 def bezier_to_piece(segment: BezierSegment) -> Piece:

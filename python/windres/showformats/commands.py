@@ -1,5 +1,6 @@
 """The show formats' side of `windres export` and `windres import`: their options and what they do
 once the plan (or the show) is read. Kept apart from the verbs' own checks so each stays short."""
+
 from __future__ import annotations
 
 import argparse
@@ -15,11 +16,19 @@ IMPORT_FORMATS = ("skyc",)
 def add_export_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("show formats (skyc, crazyswarm2)")
     g.add_argument("--title", default=None, help="skyc: the show's title (default: windres plan: N drones)")
-    g.add_argument("--environment", choices=("indoor", "outdoor"), default="indoor",
-                   help="skyc: the show's environment type (default indoor)")
-    g.add_argument("--swarm", default=None, metavar="FILE",
-                   help="crazyswarm2: radio URI per drone, a swarm file as windres fly reads (default "
-                        "radio://R/80/2M/E7E7E7E7XX, XX the robot number in hex, 15 drones per radio R)")
+    g.add_argument(
+        "--environment",
+        choices=("indoor", "outdoor"),
+        default="indoor",
+        help="skyc: the show's environment type (default indoor)",
+    )
+    g.add_argument(
+        "--swarm",
+        default=None,
+        metavar="FILE",
+        help="crazyswarm2: radio URI per drone, a swarm file as windres fly reads (default "
+        "radio://R/80/2M/E7E7E7E7XX, XX the robot number in hex, 15 drones per radio R)",
+    )
 
 
 def export_show(plan, args: argparse.Namespace) -> int:
@@ -42,8 +51,11 @@ def _export_skyc(plan, args: argparse.Namespace) -> int:
         raise InputError(f"{out} is a directory; give the .skyc file to write")
     report = export_skyc(plan, out, title=args.title, environment=args.environment)
     if report.split_pieces:
-        print(f"{report.split_pieces} pieces of degree > 3 split into cubic segments, max error "
-              f"{report.max_split_error * 1000:.3f} mm", file=sys.stderr)
+        print(
+            f"{report.split_pieces} pieces of degree > 3 split into cubic segments, max error "
+            f"{report.max_split_error * 1000:.3f} mm",
+            file=sys.stderr,
+        )
     print(f"wrote {report.drones} drones ({report.segments} segments) to {out}")
     return 0
 
@@ -52,18 +64,24 @@ def _export_crazyswarm2(plan, args: argparse.Namespace) -> int:
     from windres.showformats import crazyswarm2
 
     uris = crazyswarm2.load_uris(args.swarm, plan.n) if args.swarm else None
-    paths, reports = crazyswarm2.export_crazyswarm2(plan, args.dir, force=args.force, uris=uris,
-                                                   allow_refit=args.refit, tolerance=args.tolerance)
+    paths, reports = crazyswarm2.export_crazyswarm2(
+        plan, args.dir, force=args.force, uris=uris, allow_refit=args.refit, tolerance=args.tolerance
+    )
     for r in reports:
         if r.n_pieces_out != r.n_pieces_in:
-            print(f"drone {r.drone}: refit {r.n_pieces_in} -> {r.n_pieces_out} pieces, max error {r.max_error:.4f} m",
-                  file=sys.stderr)
+            print(
+                f"drone {r.drone}: refit {r.n_pieces_in} -> {r.n_pieces_out} pieces, max error {r.max_error:.4f} m",
+                file=sys.stderr,
+            )
     body = plan.profile.get("body", {}) if isinstance(plan.profile, dict) else {}
     stacked = crazyswarm2.shared_ground_points(plan, 2 * float(body.get("radius", 0.05)))
     if stacked:
         i, j = stacked[0]
-        print(f"warning: {len(stacked)} pairs of drones start above one another (first: drones {i} and {j}); they "
-              "cannot take off vertically from the ground below their starts", file=sys.stderr)
+        print(
+            f"warning: {len(stacked)} pairs of drones start above one another (first: drones {i} and {j}); they "
+            "cannot take off vertically from the ground below their starts",
+            file=sys.stderr,
+        )
     n_csv = sum(1 for p in paths if p.suffix == ".csv")
     print(f"wrote crazyflies.yaml, show.yaml, fly_show.py and {n_csv} trajectories to {args.dir}")
     return 0

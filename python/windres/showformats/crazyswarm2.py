@@ -8,6 +8,7 @@
 Drones that share a start time share a group mask bit, so one broadcast starts them all; the
 Crazyflie has 8 group bits, given to the 8 most crowded start times, the rest are started one by
 one. See docs/show-tools.md."""
+
 from __future__ import annotations
 
 from collections import Counter
@@ -38,13 +39,21 @@ def default_uri(drone: int) -> str:
     return f"radio://{drone // DRONES_PER_RADIO}/80/2M/E7E7E7E7{drone + 1:02X}"
 
 
-def export_crazyswarm2(plan: TimedPlan, out_dir, force: bool = False, uris: dict[int, str] | None = None,
-                       allow_refit: bool = False, tolerance: float = DEFAULT_TOLERANCE):
+def export_crazyswarm2(
+    plan: TimedPlan,
+    out_dir,
+    force: bool = False,
+    uris: dict[int, str] | None = None,
+    allow_refit: bool = False,
+    tolerance: float = DEFAULT_TOLERANCE,
+):
     """Write the Crazyswarm2 folder; returns (written paths, fit reports)."""
     if uris is None:
         if plan.n > MAX_DEFAULT_ADDRESS:
-            raise InputError(f"{plan.n} drones need more radio addresses than the default E7E7E7E7XX scheme has "
-                             f"({MAX_DEFAULT_ADDRESS}); give them with --swarm FILE")
+            raise InputError(
+                f"{plan.n} drones need more radio addresses than the default E7E7E7E7XX scheme has "
+                f"({MAX_DEFAULT_ADDRESS}); give them with --swarm FILE"
+            )
         uris = {i: default_uri(i) for i in range(plan.n)}
     trajs, reports = plan_trajectories(plan, False, allow_refit, tolerance)  # checks the trajectory memory first
     out = prepare_output_dir(out_dir, force)
@@ -89,18 +98,22 @@ def _crazyflies_yaml(plan: TimedPlan, uris: dict[int, str]) -> str:
     config = {
         "fileversion": FILEVERSION,
         "robots": robots,
-        "robot_types": {ROBOT_TYPE: {
-            "motion_capture": {"enabled": True, "marker": "default_single_marker", "dynamics": "default"},
-            "big_quad": False,
-            "battery": {"voltage_warning": 3.8, "voltage_critical": 3.7},
-        }},
+        "robot_types": {
+            ROBOT_TYPE: {
+                "motion_capture": {"enabled": True, "marker": "default_single_marker", "dynamics": "default"},
+                "big_quad": False,
+                "battery": {"voltage_warning": 3.8, "voltage_critical": 3.7},
+            }
+        },
         "all": {
             "firmware_params": {"commander": {"enHighLevel": 1}, "stabilizer": {"estimator": 2, "controller": 2}},
             "broadcasts": {"num_repeats": 15, "delay_between_repeats_ms": 1},
         },
     }
-    head = ("# written by windres export --format crazyswarm2: robot cfK is plan drone K-1; initial_position is the\n"
-            "# ground point below the drone's start pose (it takes off vertically from there)\n")
+    head = (
+        "# written by windres export --format crazyswarm2: robot cfK is plan drone K-1; initial_position is the\n"
+        "# ground point below the drone's start pose (it takes off vertically from there)\n"
+    )
     return head + yaml.safe_dump(config, sort_keys=False)
 
 
@@ -114,8 +127,13 @@ def _show_yaml(plan: TimedPlan, masks: dict[int, int], starts: list) -> str:
             "trajectory": f"trajectories/{robot_name(i)}.csv" if plan.pieces[i] else None,
             "group_mask": masks[i],
         }
-    body = {"format": "windres.crazyswarm2-show", "version": 1, "makespan": float(plan.makespan), "robots": robots,
-            "starts": starts}
+    body = {
+        "format": "windres.crazyswarm2-show",
+        "version": 1,
+        "makespan": float(plan.makespan),
+        "robots": robots,
+        "starts": starts,
+    }
     return "# read by fly_show.py: times in seconds after the show start\n" + yaml.safe_dump(body, sort_keys=False)
 
 

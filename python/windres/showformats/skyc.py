@@ -2,6 +2,7 @@
 of timed points `[t, [x, y, z], [control points]]`; each point ends a straight (no control point),
 quadratic (one) or cubic (two) Bezier segment that starts at the previous point. Times are show
 seconds, shifted by the trajectory's `takeoffTime` when it has one. See docs/show-tools.md."""
+
 from __future__ import annotations
 
 import json
@@ -44,8 +45,7 @@ def export_skyc(plan: TimedPlan, path, title: str | None = None, environment: st
         segments += stats[0]
         split += stats[1]
         worst = max(worst, stats[2])
-        top = max(top, max(p[1][2] for p in trajectory["points"]),
-                  *(c[2] for p in trajectory["points"] for c in p[2]))
+        top = max(top, max(p[1][2] for p in trajectory["points"]), *(c[2] for p in trajectory["points"] for c in p[2]))
         settings = {"name": f"drone_{i:03d}", "home": [float(v) for v in plan.starts[i]], "trajectory": trajectory}
         yaw = _constant_yaw(plan, i)
         if yaw:
@@ -74,8 +74,10 @@ def _drone_trajectory(plan: TimedPlan, i: int):
     for k, piece in enumerate(plan.pieces[i]):
         begin = piece.coeffs[:3, 0]
         if np.max(np.abs(begin - at)) > CONTINUITY:
-            raise InputError(f"drone {i}: piece {k} starts {np.linalg.norm(begin - at):.6f} m away from where the "
-                             "drone is; .skyc segments are continuous")
+            raise InputError(
+                f"drone {i}: piece {k} starts {np.linalg.norm(begin - at):.6f} m away from where the "
+                "drone is; .skyc segments are continuous"
+            )
         segs = piece_to_bezier(piece)
         if len(segs) > 1:
             split += 1
@@ -154,9 +156,13 @@ def read_skyc(path, profile="crazyflie21") -> TimedPlan:
     names = [name for name, _ in tracks]
     plans = [_track_to_flight(segments, f"{path}: drone {i}") for i, (_, segments) in enumerate(tracks)]
     return TimedPlan(
-        starts=np.array([p[0] for p in plans]), goals=np.array([p[1] for p in plans]),
-        start_times=np.array([p[2] for p in plans]), pieces=[p[3] for p in plans],
-        profile=profile_dict(profile) if profile is not None else {}, method="imported", assign="identity",
+        starts=np.array([p[0] for p in plans]),
+        goals=np.array([p[1] for p in plans]),
+        start_times=np.array([p[2] for p in plans]),
+        pieces=[p[3] for p in plans],
+        profile=profile_dict(profile) if profile is not None else {},
+        method="imported",
+        assign="identity",
         extra={"source": {"format": "skyc", "file": path.name, "drones": names}},
     )
 
@@ -195,8 +201,11 @@ class _Archive:
             raise InputError(f"{self.path}: $ref chain from {base} is too deep (a cycle?)")
         if not isinstance(ref, str) or "#" in ref or "://" in ref:
             raise InputError(f"{self.path}: unsupported $ref {ref!r} in {base} (only files inside the archive)")
-        member = ref[len("zip:"):] if ref.startswith("zip:") else os.path.normpath(
-            os.path.join(os.path.dirname(base), ref)).replace(os.sep, "/")
+        member = (
+            ref[len("zip:") :]
+            if ref.startswith("zip:")
+            else os.path.normpath(os.path.join(os.path.dirname(base), ref)).replace(os.sep, "/")
+        )
         if member not in self.names:
             raise InputError(f"{self.path}: {base} refers to {ref!r}, which is not in the archive")
         return self.resolve(self.json(member), member, depth + 1)
@@ -224,8 +233,9 @@ def _drone_track(archive: _Archive, drone, index: int, where: str):
     segments = []
     for k in range(1, len(parsed)):
         if times[k] < times[k - 1]:
-            raise InputError(f"{where} point {k}: time {times[k]:g} s is before the previous point's "
-                             f"{times[k - 1]:g} s")
+            raise InputError(
+                f"{where} point {k}: time {times[k]:g} s is before the previous point's {times[k - 1]:g} s"
+            )
         ctrl = np.array([parsed[k - 1][1], *parsed[k][2], parsed[k][1]])
         segments.append((times[k - 1], times[k], ctrl))
     if not segments:
@@ -242,8 +252,10 @@ def _point(p, where: str):
     if not isinstance(ctrl, (list, tuple)):
         raise InputError(f"{where}: control points must be a list of [x, y, z]")
     if len(ctrl) > MAX_CONTROL_POINTS:
-        raise InputError(f"{where}: a segment with {len(ctrl)} control points is not supported "
-                         "(straight, quadratic and cubic segments have 0, 1 or 2)")
+        raise InputError(
+            f"{where}: a segment with {len(ctrl)} control points is not supported "
+            "(straight, quadratic and cubic segments have 0, 1 or 2)"
+        )
     return t, xyz, [_vector(c, where) for c in ctrl]
 
 
@@ -267,11 +279,13 @@ def _track_to_flight(segments, where: str):
     if not moving:
         return start, start, 0.0, []
     pieces = []
-    for t0, t1, ctrl in segments[moving[0]: moving[-1] + 1]:
+    for t0, t1, ctrl in segments[moving[0] : moving[-1] + 1]:
         if t1 == t0:
             if np.max(np.abs(ctrl - ctrl[0])) > SAME_POINT:
-                raise InputError(f"{where}: jumps {np.linalg.norm(ctrl[-1] - ctrl[0]):.3f} m at show time {t0:g} s "
-                                 "(a segment of 0 s); a drone cannot fly that")
+                raise InputError(
+                    f"{where}: jumps {np.linalg.norm(ctrl[-1] - ctrl[0]):.3f} m at show time {t0:g} s "
+                    "(a segment of 0 s); a drone cannot fly that"
+                )
             continue
         pieces.append(bezier_to_piece(BezierSegment(t1 - t0, ctrl if len(ctrl) > 1 else np.array([ctrl[0]] * 2))))
     return start, segments[moving[-1]][2][-1], float(segments[moving[0]][0]), pieces

@@ -4,6 +4,7 @@ a calibrated downwash model, a plan follower and the IM / BVC / APF baselines.
 The loops run in C++ (windres._core); this module converts profiles, plans and arrays.
 See docs/simulator.md for the equations and the calibration on real Crazyflie flights.
 """
+
 from __future__ import annotations
 
 from windres.sim.result import SimResult

@@ -3,6 +3,7 @@
 replayed as scripted drones from their logs; the lowest (cf50) is simulated: it tracks its
 recorded horizontal path at its hover set-point height, and its simulated sink is compared with
 the measured one (docs/simulator.md)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -47,7 +48,9 @@ def load_flight(data_dir=None) -> Flight:
     t0 = max(t[0] for t, _ in logs.values())
     t1 = min(t[-1] for t, _ in logs.values())
     times = np.arange(t0, t1, GRID_DT)
-    pos = np.stack([np.stack([np.interp(times, t, p[:, a]) for a in range(3)], axis=1) for t, p in logs.values()], axis=1)
+    pos = np.stack(
+        [np.stack([np.interp(times, t, p[:, a]) for a in range(3)], axis=1) for t, p in logs.values()], axis=1
+    )
     setpoint = float(np.median(pos[:, 0, 2]))
     dxy = np.linalg.norm(pos[:, 1, :2] - pos[:, 0, :2], axis=1)
     crossings = []
@@ -74,7 +77,8 @@ class CalibrationReport:
 
     def lines(self) -> list[str]:
         out = [
-            f"peak sink: measured {self.measured_peak:.3f} m, simulated {self.simulated_peak:.3f} m " f"(error {100 * self.peak_error:.1f}%)",
+            f"peak sink: measured {self.measured_peak:.3f} m, simulated {self.simulated_peak:.3f} m "
+            f"(error {100 * self.peak_error:.1f}%)",
             f"shape error (RMS over crossing windows / measured peak): {100 * self.shape_error:.1f}%",
         ]
         for k, (m, s) in enumerate(self.event_peaks):
@@ -89,7 +93,9 @@ def windows(times: np.ndarray, crossings: np.ndarray, before: float = 0.3, after
     return mask
 
 
-def run_calibration(flight: Flight | None = None, config=None, profile="crazyflie21", middle_simulated=False) -> CalibrationReport:
+def run_calibration(
+    flight: Flight | None = None, config=None, profile="crazyflie21", middle_simulated=False
+) -> CalibrationReport:
     """Replay cf51/cf52, simulate cf50 at its set-point height; compare the sinks."""
     from windres import _core
     from windres.sim.runner import default_config, sim_drone

@@ -1,5 +1,6 @@
 """SimResult: one simulation run as numpy arrays plus the safety and makespan metrics, with CSV
 (trajectories) and JSON (metrics) writers."""
+
 from __future__ import annotations
 
 import json
@@ -109,7 +110,14 @@ class SimResult:
             f"controller {self.controller}, {self.n} drones, dt {self.dt:g} s, simulated {self.end_time:.2f} s",
             f"makespan      {ms}" + (f" (plan {self.plan_makespan:.2f} s)" if self.plan_makespan is not None else ""),
             f"collisions    {self.collision_count}"
-            + ("" if not self.collisions else " (" + ", ".join(f"{c.i}-{c.j}@{c.t_begin:.2f}s" for c in self.collisions[:5]) + ("..." if len(self.collisions) > 5 else "") + ")"),
+            + (
+                ""
+                if not self.collisions
+                else " ("
+                + ", ".join(f"{c.i}-{c.j}@{c.t_begin:.2f}s" for c in self.collisions[:5])
+                + ("..." if len(self.collisions) > 5 else "")
+                + ")"
+            ),
             f"min separation {sep}",
             f"wind time     {float(np.sum(self.wind_time)):.2f} drone-s in others' wind buffers",
         ]

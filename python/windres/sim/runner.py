@@ -1,5 +1,6 @@
 """Entry points of the simulator: simulate (plans and baselines), fly_references (predictor
 training data), hover_wind_speeds (the calibrated model's anemometer grid)."""
+
 from __future__ import annotations
 
 import math
@@ -58,8 +59,11 @@ def _threads(value) -> int:
 
 
 def _skin(value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not (
-            math.isfinite(value) and value >= 0):
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float, np.integer, np.floating))
+        or not (math.isfinite(value) and value >= 0)
+    ):
         raise InputError(f"neighbor_skin must be a finite number of metres >= 0, got {value!r}")
     return float(value)
 
@@ -236,8 +240,17 @@ def _scripted(scripted, dt) -> dict:
     return out
 
 
-def simulate_references(references: np.ndarray, dt: float, *, scripted=None, profile="crazyflie21", wind: bool = True,
-                        noise_std: float = 0.0, seed: int = 0, **config) -> SimResult:
+def simulate_references(
+    references: np.ndarray,
+    dt: float,
+    *,
+    scripted=None,
+    profile="crazyflie21",
+    wind: bool = True,
+    noise_std: float = 0.0,
+    seed: int = 0,
+    **config,
+) -> SimResult:
     """Like fly_references, but returns the full SimResult (metrics included); drones whose index
     is in `scripted` (an iterable of indices) replay their reference exactly instead of tracking it."""
     core = _core()

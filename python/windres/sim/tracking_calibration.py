@@ -19,6 +19,7 @@ Two tracking models are fitted to the drones that are in no other drone's wind (
 
 The downwash error is that of the drones in another's wind, simulated the same way.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -33,13 +34,14 @@ SKIP = 0.5  # s: errors after the first 0.5 s (the predictor's observation), as 
 @dataclass
 class Drones:
     """Drones (window s, slot i) of a real-flight dataset, with their logs and references."""
+
     windows: np.ndarray  # (M,) window index
     slots: np.ndarray  # (M,) drone slot
 
     def __len__(self) -> int:
         return len(self.windows)
 
-    def take(self, keep: np.ndarray) -> "Drones":
+    def take(self, keep: np.ndarray) -> Drones:
         return Drones(self.windows[keep], self.slots[keep])
 
 
@@ -95,8 +97,9 @@ def simulator_gains(omega_h: float, zeta_h: float, omega_v: float = 4.0, zeta_v:
     return _core.TrackingGains.from_frequency(omega_h, zeta_h, omega_v, zeta_v)
 
 
-def fit_simulator_gains(ds, drones: Drones, omegas=(2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0),
-                        zetas=(0.3, 0.5, 0.7, 1.0, 1.4)):
+def fit_simulator_gains(
+    ds, drones: Drones, omegas=(2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0), zetas=(0.3, 0.5, 0.7, 1.0, 1.4)
+):
     """(omega_h, zeta_h, mean error): the simulator's horizontal gains that fit the drones best (grid)."""
     if not len(drones):
         raise InputError("no drones to fit the tracking on")
@@ -110,8 +113,9 @@ def fit_simulator_gains(ds, drones: Drones, omegas=(2.0, 3.0, 4.0, 6.0, 8.0, 12.
     return best
 
 
-def second_order(ref: np.ndarray, start: np.ndarray, dt: float, omega: float, zeta: float,
-                 ff_velocity: float, ff_acceleration: float) -> np.ndarray:
+def second_order(
+    ref: np.ndarray, start: np.ndarray, dt: float, omega: float, zeta: float, ff_velocity: float, ff_acceleration: float
+) -> np.ndarray:
     """(T, M, 3) response of a = f_a a_ref + w^2 (p_ref - p) + 2 zeta w (f_v v_ref - v) to the
     references ref (T, M, 3), starting at `start` (M, 3) at rest; semi-implicit Euler, step dt."""
     v_ref = np.gradient(ref, dt, axis=0)
@@ -146,8 +150,9 @@ def fit_second_order(ds, drones: Drones) -> tuple[tuple[float, ...], float]:
             return 1.0
         return float(mean_error(second_order(ref, log[0], ds.dt, w, z, fv, fa), log, ds.dt).mean())
 
-    res = minimize(cost, np.array(SECOND_ORDER_START), method="Nelder-Mead",
-                   options={"xatol": 1e-3, "fatol": 1e-7, "maxiter": 400})
+    res = minimize(
+        cost, np.array(SECOND_ORDER_START), method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-7, "maxiter": 400}
+    )
     return tuple(float(x) for x in res.x), float(res.fun)
 
 
@@ -156,10 +161,12 @@ def evaluate_tracking(ds, drones: Drones, fitted_gains: tuple, fitted_second_ord
     gains, and the fitted second-order response, on `drones`."""
     log = logged(ds, drones)
     ref = reference(ds, drones)
-    flown = {"reference (no tracking model)": ref,
-             "simulator, its gains": simulate(ds, drones),
-             "simulator, fitted gains": simulate(ds, drones, simulator_gains(*fitted_gains[:2])),
-             "second order, fitted": second_order(ref, log[0], ds.dt, *fitted_second_order)}
+    flown = {
+        "reference (no tracking model)": ref,
+        "simulator, its gains": simulate(ds, drones),
+        "simulator, fitted gains": simulate(ds, drones, simulator_gains(*fitted_gains[:2])),
+        "second order, fitted": second_order(ref, log[0], ds.dt, *fitted_second_order),
+    }
     return errors(flown, log, ds.dt)
 
 
@@ -184,19 +191,27 @@ def cross_validate(ds, k: int = 4, seed: int = 0, log=print) -> list[dict]:
         train = calm.take(~in_test[calm.windows])
         gains = fit_simulator_gains(ds, train)
         second, _ = fit_second_order(ds, train)
-        windy_of = {folder: windy.take(in_test[windy.windows] & (folders[windy.windows] == folder))
-                    for folder in sorted(set(folders.tolist()))}
-        entry = {"fold": f + 1, "test_flights": test_flights,
-                 "simulator_gains": {"omega_h": gains[0], "zeta_h": gains[1]},
-                 "second_order": dict(zip(("omega", "zeta", "ff_velocity", "ff_acceleration"), second)),
-                 "tracking": evaluate_tracking(ds, calm.take(in_test[calm.windows]), gains, second),
-                 "downwash": {folder: downwash_errors(ds, d, gains) for folder, d in windy_of.items()}}
+        windy_of = {
+            folder: windy.take(in_test[windy.windows] & (folders[windy.windows] == folder))
+            for folder in sorted(set(folders.tolist()))
+        }
+        entry = {
+            "fold": f + 1,
+            "test_flights": test_flights,
+            "simulator_gains": {"omega_h": gains[0], "zeta_h": gains[1]},
+            "second_order": dict(zip(("omega", "zeta", "ff_velocity", "ff_acceleration"), second)),
+            "tracking": evaluate_tracking(ds, calm.take(in_test[calm.windows]), gains, second),
+            "downwash": {folder: downwash_errors(ds, d, gains) for folder, d in windy_of.items()},
+        }
         out.append(entry)
         if log:
             t = entry["tracking"]
-            log(f"fold {f + 1}/{k}: gains w {gains[0]:.1f} zeta {gains[1]:.1f}; second order "
-                + ", ".join(f"{x:.2f}" for x in second) + "; held-out tracking error (mm): "
-                + ", ".join(f"{name} {1000 * v['error']:.1f}" for name, v in t.items()))
+            log(
+                f"fold {f + 1}/{k}: gains w {gains[0]:.1f} zeta {gains[1]:.1f}; second order "
+                + ", ".join(f"{x:.2f}" for x in second)
+                + "; held-out tracking error (mm): "
+                + ", ".join(f"{name} {1000 * v['error']:.1f}" for name, v in t.items())
+            )
     return out
 
 
@@ -205,8 +220,11 @@ def downwash_errors(ds, drones: Drones, gains: tuple) -> dict:
     if not len(drones):
         return {}
     log = logged(ds, drones)
-    flown = {"reference (no downwash)": reference(ds, drones), "simulator, its gains": simulate(ds, drones),
-             "simulator, fitted gains": simulate(ds, drones, simulator_gains(*gains[:2]))}
+    flown = {
+        "reference (no downwash)": reference(ds, drones),
+        "simulator, its gains": simulate(ds, drones),
+        "simulator, fitted gains": simulate(ds, drones, simulator_gains(*gains[:2])),
+    }
     return errors(flown, log, ds.dt)
 
 

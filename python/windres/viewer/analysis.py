@@ -1,4 +1,5 @@
 """What the viewer highlights: each drone's state over time and the closest approaches."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,5 +1,6 @@
 """Write a Scene as one self-contained HTML page: plotly.js (from the plotly package) and the scene
 are embedded, so the page opens without a network. Coordinates are stored in whole millimetres."""
+
 from __future__ import annotations
 
 import html
@@ -56,9 +57,16 @@ def _marker_groups(scene: Scene) -> list[dict]:
         chosen = [m for m in scene.markers if m.kind == kind]
         if chosen:
             places = np.array([m.place for m in chosen], dtype=float)
-            groups.append({"name": f"{name} ({len(chosen)})", "color": MARKER_COLORS[kind],
-                           "x": _mm(places[:, 0]), "y": _mm(places[:, 1]), "z": _mm(places[:, 2]),
-                           "text": [m.text for m in chosen]})
+            groups.append(
+                {
+                    "name": f"{name} ({len(chosen)})",
+                    "color": MARKER_COLORS[kind],
+                    "x": _mm(places[:, 0]),
+                    "y": _mm(places[:, 1]),
+                    "z": _mm(places[:, 2]),
+                    "text": [m.text for m in chosen],
+                }
+            )
     return groups
 
 
@@ -67,11 +75,11 @@ def render_html(scene: Scene) -> str:
     notes = "".join(f"<li>{html.escape(line)}</li>" for line in scene.notes)
     data = json.dumps(scene_payload(scene), separators=(",", ":")).replace("</", "<\\/")
     return (
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">"
+        '<!DOCTYPE html>\n<html><head><meta charset="utf-8">'
         f"<title>{html.escape(scene.title)}</title>"
         "<style>body{margin:0;font-family:sans-serif}#notes{margin:4px 12px;font-size:13px;color:#333}"
         "#notes li{display:inline;margin-right:18px}#plot{width:100vw;height:calc(100vh - 28px)}</style>"
-        f"</head><body><ul id=\"notes\">{notes}</ul><div id=\"plot\"></div>\n"
+        f'</head><body><ul id="notes">{notes}</ul><div id="plot"></div>\n'
         f"<script>{plotly_offline.get_plotlyjs()}</script>\n"
         f"<script>const WINDRES_SCENE = {data};</script>\n<script>{VIEWER_JS}</script>\n</body></html>\n"
     )

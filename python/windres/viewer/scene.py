@@ -1,5 +1,6 @@
 """A Scene: what the 3D viewer draws, taken from a plan or from a simulator run (with its plan).
 Frames are sampled evenly and their number is bounded, so the page stays small at 1,000 drones."""
+
 from __future__ import annotations
 
 import csv
@@ -58,19 +59,25 @@ def frame_times(duration: float, frames: int | None) -> np.ndarray:
     return np.linspace(0.0, max(duration, 1e-3), frames)
 
 
-def scene_from_plan(plan: TimedPlan, frames: int | None = None, check: bool = True, approaches: int = 5,
-                    title: str = "plan") -> Scene:
+def scene_from_plan(
+    plan: TimedPlan, frames: int | None = None, check: bool = True, approaches: int = 5, title: str = "plan"
+) -> Scene:
     """The plan's flights; with `check`, the validation's wind entries and overlaps are marked."""
     times = frame_times(plan.makespan, frames)
     dense = np.linspace(0.0, max(plan.makespan, 1e-3), MAX_APPROACH_SAMPLES)
     scene = Scene(
-        title=title, times=times, positions=plan.positions(times),
+        title=title,
+        times=times,
+        positions=plan.positions(times),
         states=plan_states(times, plan.start_times, plan.durations),
-        tracks=_tracks(plan), goals=np.asarray(plan.goals, dtype=float),
+        tracks=_tracks(plan),
+        goals=np.asarray(plan.goals, dtype=float),
         approaches=closest_approaches(dense, plan.positions(dense), approaches),
     )
-    scene.notes.append(f"{plan.n} drones, makespan {plan.makespan:.2f} s, "
-                       f"{int(np.sum(plan.start_times > 0))} delayed, {len(plan.paths)} detoured")
+    scene.notes.append(
+        f"{plan.n} drones, makespan {plan.makespan:.2f} s, "
+        f"{int(np.sum(plan.start_times > 0))} delayed, {len(plan.paths)} detoured"
+    )
     if check:
         scene.markers = _validation_markers(plan)
         scene.notes.append(_marker_note(scene.markers))
@@ -104,8 +111,9 @@ def _marker_note(markers: list[Marker]) -> str:
     return f"{wind} wind-buffer entries, {other} safety-buffer overlaps or collisions"
 
 
-def scene_from_run(run_csv, plan: TimedPlan | None = None, frames: int | None = None, approaches: int = 5,
-                   title: str = "run") -> Scene:
+def scene_from_run(
+    run_csv, plan: TimedPlan | None = None, frames: int | None = None, approaches: int = 5, title: str = "run"
+) -> Scene:
     """A simulator run (`windres simulate` CSV); with its plan, each drone's deviation from it and the
     plan's states; the run's metrics JSON (same name, .json), when there, marks its collisions."""
     run_times, run_pos = read_run(run_csv)
@@ -116,9 +124,10 @@ def scene_from_run(run_csv, plan: TimedPlan | None = None, frames: int | None = 
     times, positions = run_times[index], run_pos[index]
     sample = np.unique(np.linspace(0, len(run_times) - 1, MAX_APPROACH_SAMPLES).round().astype(int))
     scene = Scene(
-        title=title, times=times, positions=positions,
-        states=plan_states(times, plan.start_times, plan.durations) if plan is not None
-        else motion_states(positions),
+        title=title,
+        times=times,
+        positions=positions,
+        states=plan_states(times, plan.start_times, plan.durations) if plan is not None else motion_states(positions),
         tracks=run_pos[np.linspace(0, len(run_times) - 1, TRACK_POINTS).round().astype(int)].transpose(1, 0, 2),
         goals=np.asarray(plan.goals if plan is not None else run_pos[-1], dtype=float),
         approaches=closest_approaches(run_times[sample], run_pos[sample], approaches),
@@ -130,8 +139,9 @@ def scene_from_run(run_csv, plan: TimedPlan | None = None, frames: int | None = 
         scene.deviation = np.linalg.norm(positions - scene.planned, axis=2)
         full = np.linalg.norm(run_pos[sample] - plan.positions(run_times[sample]), axis=2).max(axis=0)
         worst = np.argsort(full)[::-1][:3]
-        scene.notes.append("largest deviations from the plan: "
-                           + ", ".join(f"drone {i} {full[i]:.3f} m" for i in worst))
+        scene.notes.append(
+            "largest deviations from the plan: " + ", ".join(f"drone {i} {full[i]:.3f} m" for i in worst)
+        )
     scene.notes.append(f"{len(scene.markers)} collisions")
     return scene
 

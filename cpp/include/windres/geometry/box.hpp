@@ -11,7 +11,9 @@ struct Box {
     return (p.array() >= low.array() - 1e-9).all() && (p.array() <= high.array() + 1e-9).all();
   }
   // Two boxes meet unless one lies strictly beyond the other on some axis.
-  bool meets(const Box& o) const { return (low.array() <= o.high.array()).all() && (o.low.array() <= high.array()).all(); }
+  bool meets(const Box& o) const {
+    return (low.array() <= o.high.array()).all() && (o.low.array() <= high.array()).all();
+  }
   void cover(const Box& o) {
     low = low.cwiseMin(o.low);
     high = high.cwiseMax(o.high);

@@ -39,8 +39,10 @@ Polytope sweep(const Polytope& p, const Eigen::Vector3d& d);
 // A buffer at one instant as FCL collision objects (one convex part per frustum of the shape).
 class BufferShape {
  public:
-  static BufferShape safety(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides = 32);
-  static BufferShape wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v, int sides = 32);
+  static BufferShape safety(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                            int sides = 32);
+  static BufferShape wind(const DroneProfile& profile, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                          int sides = 32);
   // Any solid swept with its centre along a -> b (e.g. a buffer's union over a time interval).
   static BufferShape swept(const VerticalSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                            bool cylinders_only, int sides = 32);
@@ -52,7 +54,8 @@ class BufferShape {
   bool overlaps_fcl(const BufferShape& other) const;  // always through FCL (cross-checked in tests)
 
  private:
-  BufferShape(const VerticalSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b, int sides, bool cylinders_only);
+  BufferShape(const VerticalSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b, int sides,
+              bool cylinders_only);
   const std::vector<std::shared_ptr<fcl::CollisionObject<double>>>& fcl_objects() const;  // built on first use
 
   std::vector<SweptFrustum> parts_;

@@ -30,10 +30,9 @@ struct RotorGeometry {
 class DroneProfile {
  public:
   DroneProfile() = default;
-  DroneProfile(std::string name, double body_radius, double body_height, double safety_radius,
-               double safety_height, MotionLimits limits, RotorGeometry rotor,
-               StoppingDistanceTable stopping, WindReadings wind_readings, double wind_threshold,
-               double wind_growth_per_speed);
+  DroneProfile(std::string name, double body_radius, double body_height, double safety_radius, double safety_height,
+               MotionLimits limits, RotorGeometry rotor, StoppingDistanceTable stopping, WindReadings wind_readings,
+               double wind_threshold, double wind_growth_per_speed);
 
   const std::string& name() const { return name_; }
   double body_radius() const { return body_radius_; }

@@ -14,7 +14,8 @@ inline PackedCell pack(const octomap::OcTreeKey& k) {
   return static_cast<PackedCell>(k[0]) | (static_cast<PackedCell>(k[1]) << 16) | (static_cast<PackedCell>(k[2]) << 32);
 }
 inline octomap::OcTreeKey unpack(PackedCell c) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(c & 0xffff), static_cast<octomap::key_type>((c >> 16) & 0xffff),
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(c & 0xffff),
+                            static_cast<octomap::key_type>((c >> 16) & 0xffff),
                             static_cast<octomap::key_type>((c >> 32) & 0xffff));
 }
 

@@ -71,7 +71,8 @@ class BasicReservationGrid {
                             bool keep_on_conflict = false) {
     return store_.at(cell).reserve(first, last, drone, kind, all, keep_on_conflict);
   }
-  ReservationResult reserve_tile(const octomap::OcTreeKey& cell, std::int64_t step, std::int32_t drone, ReservationKind kind) {
+  ReservationResult reserve_tile(const octomap::OcTreeKey& cell, std::int64_t step, std::int32_t drone,
+                                 ReservationKind kind) {
     return reserve(cell, step, step, drone, kind);
   }
   const CellReservations* find(const octomap::OcTreeKey& cell) const { return store_.find(cell); }

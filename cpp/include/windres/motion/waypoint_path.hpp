@@ -19,7 +19,8 @@ class WaypointPath {
 
   // The path through `waypoints` holding at each inner waypoint just long enough that every
   // segment leaves at a multiple of `step` (so its footprint is a straight line's, shifted).
-  static WaypointPath step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits, double step);
+  static WaypointPath step_aligned(const std::vector<Eigen::Vector3d>& waypoints, const MotionLimits& limits,
+                                   double step);
   // Does every segment leave at a multiple of `step`?
   bool aligned_to(double step) const;
   // When segment k leaves (local flight time, after the hold before it).

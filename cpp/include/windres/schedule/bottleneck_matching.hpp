@@ -25,12 +25,14 @@ struct BottleneckMatching {
 // rows[k] -> cols[k] with weights[k]; indices in [0, n). Duplicate edges are allowed. `initial`
 // (column of each row, -1 = none; kept where it is an edge) starts the search, e.g. the maximum
 // matching of an earlier call on fewer edges.
-BottleneckMatching bottleneck_matching(int n, const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& cols,
-                                       const std::vector<double>& weights, const std::vector<int>& initial = {});
+BottleneckMatching bottleneck_matching(int n, const std::vector<std::int64_t>& rows,
+                                       const std::vector<std::int64_t>& cols, const std::vector<double>& weights,
+                                       const std::vector<int>& initial = {});
 
 // A maximum matching of the edges with weight <= limit, grown from `initial` (column of each row,
 // -1 = unmatched).
 std::vector<int> maximum_matching(int n, const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& cols,
-                                  const std::vector<double>& weights, double limit, const std::vector<int>& initial = {});
+                                  const std::vector<double>& weights, double limit,
+                                  const std::vector<int>& initial = {});
 
 }  // namespace windres

@@ -29,7 +29,8 @@ class IntervalTrack {
   IntervalTrack(const DroneProfile& profile, const StraightLineMotion& m, double interval);
   // A sampled flight (positions every sample_dt from its start, linear between samples),
   // resampled at the interval; each piece is one linear segment plus its stopping distance.
-  IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt, double interval);
+  IntervalTrack(const DroneProfile& profile, const std::vector<Eigen::Vector3d>& positions, double sample_dt,
+                double interval);
   // A detour whose segments all leave on the interval grid: its segments' pieces in turn, the
   // drone hovering at each waypoint in between.
   IntervalTrack(const DroneProfile& profile, const WaypointPath& path, double interval);
@@ -58,7 +59,8 @@ class ExactPairCheck {
   // Does drone b starting `shift` grid steps after drone a ever clash with it?
   bool clash_at_shift(const IntervalTrack& a, const IntervalTrack& b, std::int64_t shift, Compatibility mode) const;
   // Tracks started `offset_a` and `offset_b` intervals after show time 0: first clash time or < 0.
-  double first_clash(const IntervalTrack& a, long offset_a, const IntervalTrack& b, long offset_b, Compatibility mode) const;
+  double first_clash(const IntervalTrack& a, long offset_a, const IntervalTrack& b, long offset_b,
+                     Compatibility mode) const;
   // First clash time of two flights with arbitrary start times (s), or a negative value.
   double first_clash(const StraightLineMotion& a, double start_a, const StraightLineMotion& b, double start_b,
                      Compatibility mode) const;

@@ -51,7 +51,8 @@ class Formation {
   std::optional<std::int64_t> brute_force_delay(int i, int j, Compatibility mode) const;
   // Grid validation; with exact_interval > 0 every clash the grid reports is confirmed with exact
   // geometry and dropped (counted in unconfirmed) when the buffers never really meet.
-  ValidationReport validate(const std::vector<double>& start_times, Compatibility mode, double exact_interval = 0.0) const;
+  ValidationReport validate(const std::vector<double>& start_times, Compatibility mode,
+                            double exact_interval = 0.0) const;
   Schedule schedule(const PairModes& modes, const ScheduleOptions& options) const {
     return optimize_schedule(delays(modes, options.exact_interval), durations(), grid_.step(), options);
   }

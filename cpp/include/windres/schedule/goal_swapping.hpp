@@ -34,7 +34,8 @@ double goal_swap_gain(const Formation& f, int a, int b, double t_a, double t_b, 
 // Algorithm 2 on `formation` (modified in place: it ends with the best assignment's motions).
 // goals: (m, 3) goal rows; assignment: goal row per drone, initially that of the formation;
 // bound: the compatibility of each pair follows the assignment (pairs wind-bound at their goals).
-GoalSwapResult optimize_by_goal_swapping(Formation& formation, const Formation::Points& goals, std::vector<int> assignment,
-                                         const PoseBoundPairs& bound, const GoalSwapOptions& options);
+GoalSwapResult optimize_by_goal_swapping(Formation& formation, const Formation::Points& goals,
+                                         std::vector<int> assignment, const PoseBoundPairs& bound,
+                                         const GoalSwapOptions& options);
 
 }  // namespace windres

@@ -44,7 +44,8 @@ class PairModes {
 // (goal swapping): drone pairs wind-bound at their starts, goal rows wind-bound at the goals.
 struct PoseBoundPairs {
   PoseBoundPairs(Compatibility base = Compatibility::Full) : base(base) {}  // NOLINT: converts implicitly
-  PoseBoundPairs(Compatibility base, std::vector<std::pair<int, int>> start_drones, std::vector<std::pair<int, int>> goal_rows)
+  PoseBoundPairs(Compatibility base, std::vector<std::pair<int, int>> start_drones,
+                 std::vector<std::pair<int, int>> goal_rows)
       : base(base), start_drones(std::move(start_drones)), goal_rows(std::move(goal_rows)) {}
   Compatibility base;
   std::vector<std::pair<int, int>> start_drones;

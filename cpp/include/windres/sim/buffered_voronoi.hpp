@@ -39,9 +39,11 @@ class BufferedVoronoi : public Controller {
   // Point of the polytope nearest to x (Dykstra); returns false if it did not converge.
   bool project(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b,
                Eigen::Vector3d& out) const;
-  static bool inside(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b, double tol);
+  static bool inside(const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b,
+                     double tol);
   // Largest s with s * dir inside (from the origin, assumed inside); +inf if unbounded.
-  static double ray_scale(const Eigen::Vector3d& dir, const std::vector<Eigen::Vector3d>& A, const std::vector<double>& b);
+  static double ray_scale(const Eigen::Vector3d& dir, const std::vector<Eigen::Vector3d>& A,
+                          const std::vector<double>& b);
 
  private:
   DroneParams drone_;

@@ -59,7 +59,8 @@ class DownwashModel {
   // table gives it within the tabulated depths, and beyond them the jet is slower than the cutoff
   // everywhere (the depths were chosen so: `reach_below`, `reach_above`), i.e. it is zero, as
   // air_velocity_exact gives there.
-  double air_z(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity, const Eigen::Vector3d& point) const {
+  double air_z(const Eigen::Vector3d& source, const Eigen::Vector3d& source_velocity,
+               const Eigen::Vector3d& point) const {
     const double x = table_position(source.z() - point.z());
     return in_table(x) ? tabulated_air_z(x, source, source_velocity, point) : 0.0;
   }

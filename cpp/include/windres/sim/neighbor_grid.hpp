@@ -34,7 +34,8 @@ class ColumnGrid {
   }
   template <class F>
   void for_each_in_box(double xlo, double xhi, double ylo, double yhi, F&& f) const {
-    for_each_in_box(xlo, xhi, ylo, yhi, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), f);
+    for_each_in_box(xlo, xhi, ylo, yhi, -std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity(), f);
   }
   // Calls f(i, j), i < j, exactly for the pairs whose coordinate differences are all <= r
   // (r <= cell()): each unordered pair once (half-shell of columns), for the pairs whose home
@@ -90,7 +91,8 @@ class ColumnGrid {
   }
   template <class F>
   static void emit(int a, int b, F& f) {
-    if (a < b) f(a, b); else f(b, a);
+    if (a < b) f(a, b);
+    else f(b, a);
   }
   double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0, inv_cell_ = 1.0;
   int nx_ = 0, ny_ = 0;

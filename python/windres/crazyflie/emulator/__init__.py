@@ -8,6 +8,7 @@ it, so the swarm runtime can be tested end to end through the real cflib stack w
 - `faults`: fault hooks (drop the link, stop answering, low battery)
 - `server`: one drone per UDP port, all served by one thread
 """
+
 from windres.crazyflie.emulator.server import EmulatedCrazyflie, EmulatorSwarm
 
 __all__ = ["EmulatedCrazyflie", "EmulatorSwarm"]

@@ -1,6 +1,7 @@
 """CRTP packet codec for the UDP link (cflib >= 0.1.32): one datagram is one CRTP packet, byte 0
 is the header (port in bits 7..4, two legacy bits 3..2 set, channel in bits 1..0), then 0..30
 payload bytes. No checksum, no extra framing."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

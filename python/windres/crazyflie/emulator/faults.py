@@ -1,4 +1,5 @@
 """Fault hooks of an emulated Crazyflie, set from a test or the `windres emulate` console."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

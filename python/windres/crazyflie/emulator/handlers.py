@@ -1,6 +1,7 @@
 """The emulated firmware: what each CRTP port answers, in the packet layouts cflib >= 0.1.32 sends
 and expects (platform/link service, log and param TOCs v2, memory subsystem with a trajectory
 memory, log blocks, param reads/writes, supervisor, high-level commander)."""
+
 from __future__ import annotations
 
 import errno
@@ -74,9 +75,14 @@ class Firmware:
         self._log_crc = toc_crc(LOG_VARS)
         self._param_crc = toc_crc(PARAM_VARS)
         self._ports = {
-            crtp.LINKCTRL: self._linkctrl, crtp.PLATFORM: self._platform, crtp.LOGGING: self._logging,
-            crtp.PARAM: self._param, crtp.MEM: self._mem, crtp.SETPOINT_HL: self._high_level,
-            crtp.SUPERVISOR: self._supervisor, crtp.LOCALIZATION: self._localization,
+            crtp.LINKCTRL: self._linkctrl,
+            crtp.PLATFORM: self._platform,
+            crtp.LOGGING: self._logging,
+            crtp.PARAM: self._param,
+            crtp.MEM: self._mem,
+            crtp.SETPOINT_HL: self._high_level,
+            crtp.SUPERVISOR: self._supervisor,
+            crtp.LOCALIZATION: self._localization,
         }
 
     # ---- entry points --------------------------------------------------------------------
@@ -135,11 +141,18 @@ class Firmware:
         resetting = self.estimator_reset_at is not None and self.now - self.estimator_reset_at < ESTIMATOR_CONVERGENCE_S
         var = 1.0 if resetting else 1e-4
         by_name = {
-            "stateEstimate.x": p.position[0], "stateEstimate.y": p.position[1], "stateEstimate.z": p.position[2],
-            "stateEstimate.vx": p.velocity[0], "stateEstimate.vy": p.velocity[1], "stateEstimate.vz": p.velocity[2],
+            "stateEstimate.x": p.position[0],
+            "stateEstimate.y": p.position[1],
+            "stateEstimate.z": p.position[2],
+            "stateEstimate.vx": p.velocity[0],
+            "stateEstimate.vy": p.velocity[1],
+            "stateEstimate.vz": p.velocity[2],
             "stateEstimate.yaw": math.degrees(p.yaw),
-            "kalman.varPX": var, "kalman.varPY": var, "kalman.varPZ": var,
-            "pm.vbat": self.battery_v, "pm.state": 3 if self.battery_v < 3.2 else 0,
+            "kalman.varPX": var,
+            "kalman.varPY": var,
+            "kalman.varPZ": var,
+            "pm.vbat": self.battery_v,
+            "pm.state": 3 if self.battery_v < 3.2 else 0,
             "supervisor.info": self.supervisor_bits(),
         }
         return [by_name[v.full_name] for v in LOG_VARS]
@@ -237,7 +250,7 @@ class Firmware:
             fmt = PARAM_TYPES[var.type_id]
             if pk.channel == 2:
                 if not var.read_only:
-                    (value,) = struct.unpack(fmt, d[2:2 + struct.calcsize(fmt)])
+                    (value,) = struct.unpack(fmt, d[2 : 2 + struct.calcsize(fmt)])
                     self.params[ident] = value
                     self._event(now, "param", name=var.full_name, value=value)
                     if var.full_name == "kalman.resetEstimation" and value:
@@ -260,13 +273,13 @@ class Firmware:
             chunk = d[5:]
             ok = mem_id == TRAJECTORY_MEM_ID and addr + len(chunk) <= len(self.memory)
             if ok:
-                self.memory[addr:addr + len(chunk)] = chunk
+                self.memory[addr : addr + len(chunk)] = chunk
             self._event(now, "mem_write", addr=addr, length=len(chunk), ok=ok)
             return [crtp.Packet(crtp.MEM, 2, struct.pack("<BIB", mem_id, addr, 0 if ok else errno.EIO))]
         if pk.channel == 1:  # read
             length = d[5]
             ok = mem_id == TRAJECTORY_MEM_ID and addr + length <= len(self.memory) and length <= 24
-            body = bytes(self.memory[addr:addr + length]) if ok else b""
+            body = bytes(self.memory[addr : addr + length]) if ok else b""
             return [crtp.Packet(crtp.MEM, 1, struct.pack("<BIB", mem_id, addr, 0 if ok else errno.EIO) + body)]
         return []
 
@@ -293,8 +306,9 @@ class Firmware:
                 _, group, relative, x, y, z, yaw, duration = struct.unpack("<BBBfffff", d[:23])
             at = p.position.tolist()
             ok = p.go_to(now, (x, y, z), yaw, duration, bool(relative))
-            self._event(now, "go_to", target=[x, y, z], yaw=yaw, duration=duration, relative=bool(relative), ok=ok,
-                        position=at)
+            self._event(
+                now, "go_to", target=[x, y, z], yaw=yaw, duration=duration, relative=bool(relative), ok=ok, position=at
+            )
         elif cmd == HL_DEFINE_TRAJECTORY:
             _, traj_id, location, ttype, offset, n = struct.unpack("<BBBBIB", d[:10])
             self.trajectories[traj_id] = (ttype, offset, n)
@@ -307,8 +321,16 @@ class Firmware:
             pieces = self.trajectory_pieces(traj_id)
             at = p.position.tolist()
             ok = pieces is not None and p.start_trajectory(now, pieces, scale, bool(relative), bool(reverse))
-            self._event(now, "start_trajectory", id=traj_id, time_scale=scale, relative=bool(relative),
-                        reversed=bool(reverse), ok=ok, position=at)
+            self._event(
+                now,
+                "start_trajectory",
+                id=traj_id,
+                time_scale=scale,
+                relative=bool(relative),
+                reversed=bool(reverse),
+                ok=ok,
+                position=at,
+            )
         return []
 
     def trajectory_pieces(self, traj_id: int):

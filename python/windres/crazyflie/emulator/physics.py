@@ -1,6 +1,7 @@
 """Simulated motion of an emulated Crazyflie: the high-level commander's planner (takeoff, land,
 go_to, uploaded Poly4D trajectories) with perfect tracking of its setpoint, motors that only turn
 when armed, and a floor at z = 0. Time is the host's monotonic clock."""
+
 from __future__ import annotations
 
 import math
@@ -116,7 +117,9 @@ class DronePhysics:
             target = self.position - self.offset + target
         return self._move(now, target, yaw, duration, "go_to")
 
-    def start_trajectory(self, now: float, pieces: list[Piece], time_scale: float, relative: bool, reverse: bool) -> bool:
+    def start_trajectory(
+        self, now: float, pieces: list[Piece], time_scale: float, relative: bool, reverse: bool
+    ) -> bool:
         if not self.flying or not pieces or time_scale <= 0:
             return False
         run = _TrajectoryRun(pieces, now, time_scale, np.zeros(3), reverse)
@@ -164,7 +167,15 @@ class DronePhysics:
             return False
         self.step(now)
         target[2] = max(target[2], 0.0)
-        self.plan = _Move(self.position - self.offset, target, self.yaw, self.yaw if yaw is None else float(yaw), now, float(duration), kind)
+        self.plan = _Move(
+            self.position - self.offset,
+            target,
+            self.yaw,
+            self.yaw if yaw is None else float(yaw),
+            now,
+            float(duration),
+            kind,
+        )
         self.flying = True
         return True
 

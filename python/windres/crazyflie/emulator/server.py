@@ -1,5 +1,6 @@
 """Emulated Crazyflies on UDP ports of 127.0.0.1, one drone per port, all served by one thread
 (a selector over the sockets; physics and log blocks are advanced between datagrams)."""
+
 from __future__ import annotations
 
 import logging
@@ -97,7 +98,8 @@ class EmulatorSwarm:
     def __init__(self, positions, host: str = "127.0.0.1", base_port: int = 0):
         positions = np.asarray(positions, dtype=float).reshape(-1, 3)
         self.drones = [
-            EmulatedCrazyflie(p, host, base_port + i if base_port else 0, name=f"cf{i}") for i, p in enumerate(positions)
+            EmulatedCrazyflie(p, host, base_port + i if base_port else 0, name=f"cf{i}")
+            for i, p in enumerate(positions)
         ]
         self._selector = selectors.DefaultSelector()
         for d in self.drones:

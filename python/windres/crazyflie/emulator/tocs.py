@@ -1,6 +1,7 @@
 """The log and param tables (TOCs) the emulated firmware exposes, with the type codes cflib's
 LogTocElement / ParamTocElement decode. Names are those of the real Crazyflie firmware, so a
 program written against a real drone finds the same variables here."""
+
 from __future__ import annotations
 
 import struct
