@@ -111,9 +111,8 @@ def plan(
         trial.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, index)]
         return validate(trial, sample_dt=CHECK_DT_SMOOTH).valid
 
-    attempt = _assigned_attempt(
+    context = _AttemptContext(
         problem,
-        goal_index,
         grid,
         bound,
         options,
@@ -123,10 +122,10 @@ def plan(
         detours,
         exact_interval,
         threads,
-        assign,
         # predictions are honoured by rescheduling start times, which smooth plans have not
         smooth_plan_valid if smooth and not predict else None,
     )
+    attempt = _assigned_attempt(context, goal_index, assign)
     formation, schedule, goal_index, swaps, detoured = (
         attempt.formation,
         attempt.schedule,
@@ -197,46 +196,34 @@ def _detoured_drones(attempt: _Attempt) -> list:
     return [] if attempt.detoured is None else attempt.detoured.detoured
 
 
-def _assigned_attempt(
-    problem,
-    goal_index,
-    grid,
-    bound,
-    options,
-    method,
-    swap_k_max,
-    seed,
-    detours,
-    exact_interval,
-    threads,
-    assign,
-    smooth_valid,
-) -> _Attempt:
+@dataclass
+class _AttemptContext:
+    """What every attempt at an assignment plans with."""
+
+    problem: Problem
+    grid: object
+    bound: object  # PoseBoundPairs
+    options: object  # ScheduleOptions
+    method: str
+    swap_k_max: int
+    seed: int
+    detours: bool
+    exact_interval: float
+    threads: int
+    smooth_valid: object  # (goal_index, pieces) -> bool, or None: no smooth trajectories
+
+
+def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
     also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
     detours, and may plan where the other finds no room)."""
+    problem = context.problem
     attempts, errors = [], []
     candidates = [(assign, goal_index)]
     for name, index in candidates:
         try:
-            attempts.append(
-                _attempt(
-                    problem,
-                    index,
-                    grid,
-                    bound,
-                    options,
-                    method,
-                    swap_k_max,
-                    seed,
-                    detours,
-                    exact_interval,
-                    threads,
-                    name,
-                    smooth_valid,
-                )
-            )
+            attempts.append(_attempt(context, index, name))
         except RuntimeError as exc:
             if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
                 raise
@@ -250,61 +237,43 @@ def _assigned_attempt(
     return min(attempts, key=lambda a: a.makespan)
 
 
-def _attempt(
-    problem,
-    goal_index,
-    grid,
-    bound,
-    options,
-    method,
-    swap_k_max,
-    seed,
-    detours,
-    exact_interval,
-    threads,
-    assign,
-    smooth_valid,
-) -> _Attempt:
-    formation = _core.Formation(problem.profile, problem.starts, problem.goals[goal_index], grid, threads)
+def _attempt(c: _AttemptContext, goal_index, assign) -> _Attempt:
+    """Straight flights with start times; where no ordering exists, smooth trajectories or the
+    sequential construction's detours."""
+    formation = _core.Formation(c.problem.profile, c.problem.starts, c.problem.goals[goal_index], c.grid, c.threads)
     try:
-        if method == "swap":
-            swaps = _core.optimize_by_goal_swapping(
-                formation,
-                problem.goals,
-                [int(g) for g in goal_index],
-                bound,
-                _core.GoalSwapOptions(swap_k_max, 40, int(seed), options),
-            )
-            return _Attempt(formation, swaps.schedule, np.asarray(swaps.assignment, dtype=int), assign, swaps=swaps)
-        return _Attempt(
-            formation, formation.schedule(bound.modes_for([int(g) for g in goal_index]), options), goal_index, assign
-        )
+        return _straight_attempt(c, formation, goal_index, assign)
     except RuntimeError as exc:
         if not str(exc).startswith("no valid ordering"):
             raise
-        if not detours:
+        if not c.detours:
             raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
-        if exact_interval <= 0:
+        if c.exact_interval <= 0:
             raise RuntimeError(
                 f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
                 "detour can still look blocked"
             ) from None
-    modes = bound.modes_for([int(g) for g in goal_index])
-    smooth = (
-        None
-        if smooth_valid is None
-        else plan_smooth(
-            problem,
-            problem.goals[goal_index],
-            modes,
-            room_of(problem),
-            seed,
-            lambda pieces: smooth_valid(goal_index, pieces),
-        )
-    )
-    if smooth is not None:
-        return _Attempt(formation, None, goal_index, assign, smooth=smooth)
-    detoured = plan_detoured(problem, problem.goals[goal_index], grid, modes, options, float(exact_interval), threads)
+    return _detoured_attempt(c, formation, goal_index, assign)
+
+
+def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:
+    rows = [int(g) for g in goal_index]
+    if c.method == "swap":
+        swap_options = _core.GoalSwapOptions(c.swap_k_max, 40, int(c.seed), c.options)
+        swaps = _core.optimize_by_goal_swapping(formation, c.problem.goals, rows, c.bound, swap_options)
+        return _Attempt(formation, swaps.schedule, np.asarray(swaps.assignment, dtype=int), assign, swaps=swaps)
+    return _Attempt(formation, formation.schedule(c.bound.modes_for(rows), c.options), goal_index, assign)
+
+
+def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:
+    goals = c.problem.goals[goal_index]
+    modes = c.bound.modes_for([int(g) for g in goal_index])
+    if c.smooth_valid is not None:
+        check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
+        smooth = plan_smooth(c.problem, goals, modes, room_of(c.problem), c.seed, check)
+        if smooth is not None:
+            return _Attempt(formation, None, goal_index, assign, smooth=smooth)
+    detoured = plan_detoured(c.problem, goals, c.grid, modes, c.options, float(c.exact_interval), c.threads)
     return _Attempt(formation, detoured.schedule, goal_index, assign, detoured=detoured)
 
 
