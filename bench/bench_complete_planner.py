@@ -216,6 +216,27 @@ def summarise_planar(rows: list) -> list[str]:
     return out
 
 
+def report(rows, large, planar) -> list[str]:
+    """The tables of the parts that ran."""
+    lines = []
+    if rows:
+        lines += [
+            "",
+            "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)",
+        ]
+        lines += summarise_random(rows)
+    if large:
+        lines += [
+            "",
+            "2. Random 100-drone transitions, interchangeable drones, 4.8 x 4.8 x 2.4 m (ratio: bottleneck bound)",
+        ]
+        lines += summarise_large(large)
+    if planar:
+        lines += ["", "3. Planar fixed roles and the line swap: windres (auto) vs ORCA, each against its own bound"]
+        lines += summarise_planar(planar)
+    return lines
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
@@ -252,19 +273,10 @@ def main() -> int:
         jobs = [(seed, roles, mode) for roles in ROLES for mode in modes for seed in range(args.scenes)]
         rows = list(pool.map(random_job, jobs, chunksize=2)) if "1" in parts else []
     lines = [
-        f"bench_complete_planner.py: {args.scenes} random scenes per kind of roles, {args.large} 100-drone scenes, "
-        f"{time.perf_counter() - t0:.0f} s with {args.workers} workers",
-        "",
-        "1. Random transitions, 5-40 drones, 5 x 5 x 3 m room ('before': start times only, full mode, Hungarian)",
+        f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}: {args.scenes} random scenes per kind "
+        f"of roles, {args.large} 100-drone scenes, {time.perf_counter() - t0:.0f} s with {args.workers} workers"
     ]
-    lines += summarise_random(rows)
-    lines += [
-        "",
-        "2. Random 100-drone transitions, interchangeable drones, 4.8 x 4.8 x 2.4 m (ratio to the bottleneck bound)",
-    ]
-    lines += summarise_large(large)
-    lines += ["", "3. Planar fixed roles and the line swap: windres (auto) vs ORCA, each against its own bound"]
-    lines += summarise_planar(planar)
+    lines += report(rows, large, planar)
     text = "\n".join(lines)
     print(text)
     Path(args.out + ".txt").write_text(text + "\n")
