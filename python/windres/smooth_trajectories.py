@@ -30,7 +30,6 @@ SWEEPS = 30
 ACCEPT = 0.5  # share of the margin every pair must clear at every sample (the exact check then decides)
 STALL_SWEEPS = 4  # a horizon is given up when its worst shortfall has not shrunk 10 % in this many sweeps
 POSE_HOLD = 0.5
-BOW = 0.0  # the initial guess bows to the right of each flight by this share of its length
 
 
 @dataclass
@@ -263,7 +262,8 @@ class _Triplets:
 
 class SmoothTrajectories:
     """One horizon's incremental sequential convex programme for n drones (starts, goals (n, 3)),
-    a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full)."""
+    a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full).
+    Set `verbose` to print each sweep's progress."""
 
     def __init__(self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=0.04):
         self.profile = profile
@@ -286,8 +286,9 @@ class SmoothTrajectories:
     # ---- iterate ----------------------------------------------------------------------------
     def initial(self) -> np.ndarray:
         """Accelerations of straight lines at a smooth pace over the horizon (limits ignored: the
-        first sweep enforces them), bowed to the right of each flight (drones meeting head-on then
-        start on opposite sides), with a seeded few centimetres more so that no two coincide."""
+        first sweep enforces them), each bowed a seeded few centimetres sideways so that no two
+        coincide (a head-on pair then has a side to pass on; a bow to the right of each flight,
+        tried too, did not help the line swap converge)."""
         rng = np.random.default_rng(self.seed)
         K = self.kin.K
         mid = (np.arange(K) + 0.5) / K
@@ -296,10 +297,7 @@ class SmoothTrajectories:
         a = np.zeros((self.n, K, 3))
         for i in range(self.n):
             d = self.goals[i] - self.starts[i]
-            right = np.array([d[1], -d[0], 0.0])
-            length = np.linalg.norm(right)
-            side = BOW * right if length > 1e-9 else np.zeros(3)
-            side += 0.05 * rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
+            side = 0.05 * rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
             a[i] = accel_shape[:, None] * d + bump[:, None] * side
         return a
 
