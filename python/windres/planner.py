@@ -14,7 +14,7 @@ from windres.grid_resolution import resolve
 from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
-from windres.smooth_detours import plan_smooth
+from windres.smooth_detours import CHECK_DT, plan_smooth
 from windres.timed_plan import Piece, TimedPlan
 from windres.validation import planned_flights, validate
 
@@ -22,7 +22,6 @@ from windres.validation import planned_flights, validate
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
 
 PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
-CHECK_DT_SMOOTH = 0.01  # s: smooth trajectories are checked with exact geometry this often before they are kept
 
 
 def pieces_of(motion) -> list[Piece]:
@@ -109,7 +108,7 @@ def plan(
         trial = _timed_plan(problem, problem.goals[index], grid, exact_interval, mode, method, assign, seed, index)
         trial.pieces = pieces
         trial.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, index)]
-        return validate(trial, sample_dt=CHECK_DT_SMOOTH).valid
+        return validate(trial, sample_dt=CHECK_DT).valid
 
     context = _AttemptContext(
         problem,
