@@ -201,13 +201,14 @@ class _DroneProgramme:
             eq_A, eq_b = self.eq.matrix(self.n_var)
             ge_A, ge_b = self.ge.matrix(self.n_var)
             top = sp.vstack([eq_A, -ge_A]).tocoo()
-            cone = self.cones.matrix(self.n_var)[0].tocoo()
+            cone_A, cone_b = self.cones.matrix(self.n_var)
+            cone = cone_A.tocoo()
             self._fixed = (
                 (top.row, top.col, top.data),
                 np.concatenate([eq_b, -ge_b]),
                 len(eq_b),
                 (cone.row, cone.col, cone.data),
-                self.cones.matrix(self.n_var)[1],
+                cone_b,
             )
         return self._fixed
 

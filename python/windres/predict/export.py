@@ -197,6 +197,22 @@ def _checked_metadata(path: Path, text: str) -> dict:
     return meta
 
 
+def _eval(self):
+    return self
+
+
+def _call_completed(self, observed, intended=None, mask=None):
+    """Both exported modules' call: the inputs completed as the TorchScript module completes them,
+    the module's own run without gradients (the exported parameters would otherwise track them),
+    the padding drones dropped."""
+    torch = require("torch", "predict")
+
+    N = observed.shape[2]
+    observed, intended, mask = _complete_inputs(self.config, observed, intended, mask)
+    with torch.no_grad():
+        return self._run(observed, intended, mask)[:, :, :N]
+
+
 class ExportedDeviationModule:
     """Called like the TorchScript module: (observed, intended or None, mask or None) -> (B, H, N, 3).
     Runs the exported encode once and the exported step once per future sample."""
@@ -207,18 +223,10 @@ class ExportedDeviationModule:
         self.step = step.module(check_guards=False)
         self.config = config
 
-    def eval(self):
-        return self
+    eval = _eval
+    __call__ = _call_completed
 
-    def __call__(self, observed, intended=None, mask=None):
-        torch = require("torch", "predict")
-
-        N = observed.shape[2]
-        observed, intended, mask = _complete_inputs(self.config, observed, intended, mask)
-        with torch.no_grad():  # inference only: the exported parameters would otherwise track gradients
-            return self._decode(observed, intended, mask)[:, :, :N]
-
-    def _decode(self, observed, intended, mask):
+    def _run(self, observed, intended, mask):
         torch = require("torch", "predict")
         H = intended.shape[1]
         h, c = self.encode(observed)
@@ -243,16 +251,11 @@ class ExportedForwardModule:
         self.forward = forward.module(check_guards=False)
         self.config = config
 
-    def eval(self):
-        return self
+    eval = _eval
+    __call__ = _call_completed
 
-    def __call__(self, observed, intended=None, mask=None):
-        torch = require("torch", "predict")
-
-        N = observed.shape[2]
-        observed, intended, mask = _complete_inputs(self.config, observed, intended, mask)
-        with torch.no_grad():
-            return self.forward(observed, intended, mask)[:, :, :N]
+    def _run(self, observed, intended, mask):
+        return self.forward(observed, intended, mask)
 
 
 def _complete_inputs(cfg: dict, observed, intended, mask):
