@@ -24,7 +24,7 @@ import argparse
 import json
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -237,6 +237,19 @@ def report(rows, large, planar) -> list[str]:
     return lines
 
 
+def run_jobs(pool, function, jobs, log) -> list:
+    """Every job's row, in the order of the jobs; each row is also appended to `log` (one JSON line)
+    as soon as it is done, so that a run stopped early keeps what it finished."""
+    futures = {pool.submit(function, job): k for k, job in enumerate(jobs)}
+    rows = [None] * len(jobs)
+    for future in as_completed(futures):
+        rows[futures[future]] = future.result()
+        if log is not None:
+            with open(log, "a") as f:
+                f.write(json.dumps(rows[futures[future]]) + "\n")
+    return rows
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
@@ -249,29 +262,19 @@ def main() -> int:
     )
     ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
+    ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
     args = ap.parse_args()
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
     parts, modes = args.parts.split(","), args.modes.split(",")
     with ProcessPoolExecutor(args.workers) as pool:
-        planar = list(pool.map(planar_job, list(planar_scenes()))) if "3" in parts else []
-        large = (
-            list(
-                pool.map(
-                    large_job,
-                    [
-                        (s, a, m)
-                        for s in range(args.large)
-                        for a in ("bottleneck", "hungarian")
-                        for m in ("auto", "partial")
-                    ],
-                )
-            )
-            if "2" in parts
-            else []
-        )
+        planar = run_jobs(pool, planar_job, list(planar_scenes()), args.log) if "3" in parts else []
+        large_jobs = [
+            (s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian") for m in ("auto", "partial")
+        ]
+        large = run_jobs(pool, large_job, large_jobs, args.log) if "2" in parts else []
         jobs = [(seed, roles, mode) for roles in ROLES for mode in modes for seed in range(args.scenes)]
-        rows = list(pool.map(random_job, jobs, chunksize=2)) if "1" in parts else []
+        rows = run_jobs(pool, random_job, jobs, args.log) if "1" in parts else []
     lines = [
         f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}: {args.scenes} random scenes per kind "
         f"of roles, {args.large} 100-drone scenes, {time.perf_counter() - t0:.0f} s with {args.workers} workers"

@@ -15,17 +15,13 @@ from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, com
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
 from windres.smooth_detours import CHECK_DT, plan_smooth
-from windres.timed_plan import Piece, TimedPlan
+from windres.timed_plan import TimedPlan, pieces_of
 from windres.validation import planned_flights, validate
 
 # The option vocabulary lives in windres.options; its names stay importable from here.
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
 
 PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
-
-
-def pieces_of(motion) -> list[Piece]:
-    return [Piece(float(d), np.array(c, dtype=float)) for d, c in motion.to_polynomial().pieces]
 
 
 def plan(
@@ -309,7 +305,7 @@ def _apply_detours(result: TimedPlan, problem: Problem, detoured, grid) -> None:
         if i in detoured.paths:
             waypoints, holds = detoured.paths[i]
             path = _core.WaypointPath(list(waypoints), problem.profile.limits, list(holds))
-            result.pieces.append([Piece(float(d), np.array(c, dtype=float)) for d, c in path.to_polynomial().pieces])
+            result.pieces.append(pieces_of(path))
         else:
             motion = _core.StraightLineMotion(problem.starts[i], result.goals[i], problem.profile.limits)
             result.pieces.append(pieces_of(motion))

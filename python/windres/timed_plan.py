@@ -49,6 +49,11 @@ class Piece:
         return Piece(duration, coeffs)
 
 
+def pieces_of(motion) -> list[Piece]:
+    """A core motion's polynomial pieces as Pieces."""
+    return [Piece(float(d), np.array(c, dtype=float)) for d, c in motion.to_polynomial().pieces]
+
+
 @dataclass
 class TimedPlan:
     """Assignment + start times + polynomial trajectories (docs/architecture.md section 4)."""
