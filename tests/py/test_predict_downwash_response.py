@@ -1,6 +1,7 @@
 """The downwash response model: its jet is the simulator's, it responds to changes of the air
-only, ridge regression recovers a response it was given, it saves and exports like the LSTM, and
-its cross-validation keeps every test flight out of the fit."""
+only, its push points away from the jet, ridge regression recovers a response it was given, it
+saves and exports like the LSTM, and its nested cross-validation keeps every outer test flight out
+of the choice and of the fit."""
 
 from __future__ import annotations
 
@@ -123,16 +124,69 @@ def test_saved_like_the_lstm(tmp_path, monkeypatch):
     assert not (tmp_path / "r.pt2").exists()
 
 
-def test_cross_validation_keeps_every_test_flight_out_of_the_fit():
-    from windres.predict.real_flights import load_real_flights
-    from windres.predict.real_training import RESPONSE_LABEL, cross_validate_response, pooled
+def test_the_push_points_away_from_the_jet_and_every_regressor_scripts():
+    # drone 0 sits 3 cm to +x of the centre of drone 1's jet, 0.3 m below: the push is +x, not y
+    model = DownwashResponseModel(**jet_constants(), push_shifts=[0], source_shifts=[0, -2], offset_taus=[1.0])
+    path = np.zeros((1, 51, 2, 3), np.float32)
+    path[..., 0, :] = [0.03, 0.0, 0.5]
+    path[..., 1, :] = [0.0, 0.0, 0.8]
+    obs, itd = torch.from_numpy(path[:, :6]), torch.from_numpy(path[:, 6:])
+    with torch.no_grad():
+        _, fxy = model.features(obs, itd, torch.ones(1, 2, dtype=torch.bool))
+    push = fxy[0, 0, :, :, 40]  # (drone, axis): after the 40 tracking columns
+    assert push[0, 0] > 0.1 and abs(push[0, 1]) < 1e-6 and torch.all(push[1] == 0)
+    assert fxy.shape[-1] == model.num_xy_features() == 40 + 1 + 2 + 4
+    rng = np.random.default_rng(0)
+    model.set_weights(rng.normal(0, 0.01, model.num_z_features() + 1), rng.normal(0, 0.01, model.num_xy_features() + 1))
+    from windres.predict.export import jit_script
 
-    real = load_real_flights()
-    folds = cross_validate_response(real, k=3, seed=1, log=None)
+    w = crossings(S=3)
+    o, i = torch.from_numpy(w.observed), torch.from_numpy(w.intended)
+    with torch.no_grad():
+        assert torch.allclose(jit_script(model)(o, i, None), model(o, i, None), atol=1e-6)
+    with pytest.raises(InputError, match="offset_taus must be > 0"):
+        DownwashResponseModel(offset_taus=[0.0])
+
+
+def test_nested_selection_never_sees_the_outer_test_flights(monkeypatch):
+    from windres.predict import response_selection as rs
+    from windres.predict.flight_cv import pooled
+    from windres.predict.real_flights import load_real_flights
+
+    sets = {name: rs.FEATURE_SETS[name] for name in ("jet", "jet+push")}
+    data = rs.CandidateData(load_real_flights(), feature_sets=sets)
+    candidates = [rs.Candidate(f, lam) for f in sets for lam in (1.0, 100.0)]
+    seen = []
+    scored = rs.CandidateData.in_wind_ade
+
+    def spy(self, c, idx, k, seed):
+        seen.append(set(self.flights[idx].tolist()))
+        return scored(self, c, idx, k, seed)
+
+    monkeypatch.setattr(rs.CandidateData, "in_wind_ade", spy)
+    folds = rs.nested_cross_validate(data, k=3, inner_k=2, seed=1, candidates=candidates, log=None)
+    assert len(seen) == 3 * len(candidates)
+    for n, fold in enumerate(folds):
+        assert not set(fold["test_flights"]) & set(fold["train_flights"])
+        for flights in seen[n * len(candidates) : (n + 1) * len(candidates)]:
+            assert flights == set(fold["train_flights"])  # the choice sees the training flights only
+        assert set(fold["inner_in_wind_ade"]) == {c.name for c in candidates}
+        best = min(fold["inner_in_wind_ade"], key=fold["inner_in_wind_ade"].get)
+        assert best == rs.Candidate(fold["chosen"]["features"], fold["chosen"]["lam"]).name
     tested = [f for fold in folds for f in fold["test_flights"]]
     assert sorted(tested) == sorted(set(tested)) and len(tested) == 12
-    for fold in folds:
-        assert not set(fold["test_flights"]) & set(fold["train_flights"])
     total = pooled(folds)
-    assert total[RESPONSE_LABEL]["all"]["drones"] == int(real.valid.sum())
-    assert total[RESPONSE_LABEL]["in_wind"]["ade"] < total["nominal line"]["in_wind"]["ade"]
+    assert total[rs.RESPONSE_LABEL]["all"]["drones"] == int(data.windows.mask.sum())
+    assert total[rs.RESPONSE_LABEL]["in_wind"]["ade"] < total["nominal line"]["in_wind"]["ade"]
+
+
+def test_a_fit_on_cached_regressors_equals_a_fit_on_the_windows():
+    from windres.predict.downwash_response import window_features
+
+    w = crossings(S=6)
+    model = DownwashResponseModel(**jet_constants(), push_shifts=[0, -3])
+    w.future = w.future + np.float32(0.01) * np.sin(np.arange(45) / 5.0)[None, :, None, None].astype(np.float32)
+    a = fit(DownwashResponseModel(**jet_constants(), push_shifts=[0, -3]), w, 10.0)
+    b = fit(model, w, 10.0, window_features(model, w))
+    assert torch.allclose(a.z_weights, b.z_weights) and torch.allclose(a.xy_weights, b.xy_weights)
+    assert a.z_weights.abs().max() > 0

@@ -145,6 +145,8 @@ def test_shipped_archive_predicts_like_the_torchscript_file(fixed_set):
 
 
 def test_the_default_model_is_the_downwash_response_fitted_on_real_flights_split_by_flight():
+    from windres.predict.response_selection import CANDIDATES
+
     pred = DeviationPredictor.load_default()
     assert DEFAULT_MODEL == REAL_MODEL and pred.uses_intended and pred.horizon_steps == 45
     meta = pred.metadata
@@ -153,32 +155,42 @@ def test_the_default_model_is_the_downwash_response_fitted_on_real_flights_split
     assert len(flights) == 12 and meta["dataset"]["source"] == "neural-swarm"
     tested = [f for fold in meta["split"]["cross_validation"] for f in fold["test_flights"]]
     assert sorted(tested) == sorted(flights)  # every flight is a test flight of exactly one fold
+    names = [c.name for c in CANDIDATES]
+    assert meta["split"]["candidates"] == names and set(meta["split"]["selection_in_wind_ade"]) == set(names)
+    chosen = min(names, key=meta["split"]["selection_in_wind_ade"].get)  # the shipped model is the choice
+    assert chosen.startswith(meta["train_config"]["features"] + ", penalty")
     cv = meta["metrics"]["real_flights_cross_validation"]
-    for fold in cv["folds"]:  # every fold's model beats both baselines on flights it was not fitted on
-        assert fold["in_wind_ade_reduction"] > 0.15
+    assert cv["nested"] and cv["inner_folds"] >= 2
+    for fold in cv["folds"]:  # every outer fold's model beats both baselines on flights it never saw
+        assert fold["in_wind_ade_reduction"] > 0.2
     lstm = DeviationPredictor.load_default(trained_on="real-lstm").metadata["metrics"]
-    assert cv["in_wind_ade_reduction"] > lstm["real_flights_cross_validation"]["in_wind_ade_reduction"] + 0.05
+    assert cv["in_wind_ade_reduction"] > lstm["real_flights_cross_validation"]["in_wind_ade_reduction"] + 0.1
 
 
-def test_the_default_model_beats_the_nominal_line_on_held_out_real_flights():
-    # the cross-validation rerun (a second): fitted on the other folds' flights, tested on each fold's;
-    # the figures of docs/predictor.md and of the shipped metadata
+def test_the_default_model_beats_both_baselines_on_held_out_real_flights():
+    # the nested cross-validation rerun on the shipped flights (data/neural-swarm): each outer fold's
+    # candidate chosen and fitted on the other folds' flights, tested on the fold's; the figures of
+    # docs/predictor.md and of the shipped metadata
     from windres.predict.evaluation import improvement
+    from windres.predict.flight_cv import pooled
     from windres.predict.real_flights import load_real_flights
-    from windres.predict.real_training import RESPONSE_LABEL, cross_validate_response, pooled
+    from windres.predict.response_selection import RESPONSE_LABEL, CandidateData, nested_cross_validate
 
     meta = DeviationPredictor.load_default().metadata
     real = load_real_flights()
     assert real.hash == meta["dataset"]["hash"]
     cfg = meta["train_config"]
-    folds = cross_validate_response(real, cfg["folds"], cfg["seed"], cfg["lam"], log=None)
+    folds = nested_cross_validate(CandidateData(real), cfg["folds"], cfg["inner_folds"], cfg["seed"], log=None)
     total = pooled(folds)
     assert total[RESPONSE_LABEL]["in_wind"]["drones"] == 51
-    assert improvement(total, RESPONSE_LABEL) > 0.28
-    assert total[RESPONSE_LABEL]["all"]["ade"] < 0.8 * total["nominal line"]["all"]["ade"]
-    assert improvement(total, RESPONSE_LABEL) == pytest.approx(
-        meta["metrics"]["real_flights_cross_validation"]["in_wind_ade_reduction"], abs=1e-4
-    )
+    assert improvement(total, RESPONSE_LABEL) >= 0.30  # the issue's target, on flights never seen
+    for name in ("nominal line", "constant velocity"):
+        for subset in ("all", "in_wind"):
+            for key in ("ade", "fde"):
+                assert total[RESPONSE_LABEL][subset][key] < 0.9 * total[name][subset][key]
+    shipped = meta["metrics"]["real_flights_cross_validation"]
+    assert improvement(total, RESPONSE_LABEL) == pytest.approx(shipped["in_wind_ade_reduction"], abs=1e-4)
+    assert [f["chosen"] for f in folds] == [f["chosen"] for f in shipped["folds"]]
 
 
 def test_the_lstm_fine_tuned_on_real_flights_split_by_flight():

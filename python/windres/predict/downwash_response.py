@@ -9,7 +9,11 @@ features are the change since now (t0). The vertical deviation is a linear filte
 changes over the last `lags` samples (the response of the closed loop to a thrust deficit); the
 horizontal deviation is a linear filter of the intended velocity and acceleration around t
 (`track_lags` samples back, `track_leads` ahead: how the drone lags or leads its set-point),
-with the same weights for x and y (rotation invariance).
+with the same weights for x and y (rotation invariance). Optional horizontal regressors (off by
+default; the shipped model's configuration names those it uses): the push of the jets above away
+from their centres (`push_shifts`), the horizontal velocity of the jets' sources (`source_shifts`),
+and the drone's own deviation and velocity deviation at t0, fading with time constants
+`offset_taus` (plus a constant).
 
     p_i(t) = ref_i(t) + (w_xy . F_xy_i(t), w_z . F_z_i(t) + b_z)
 
@@ -17,8 +21,6 @@ The module has the contract of SocialAttentionLSTM (forward(observed, intended, 
 written for torch.jit.script, and its whole forward exports as one program (no recurrent loop).
 `features` gives the regressors that `fit` (numpy ridge) solves for; `set_weights` loads them.
 """
-
-from __future__ import annotations
 
 import math
 
@@ -58,6 +60,12 @@ def _gradient(x: Tensor, dt: float) -> Tensor:
 
 
 class DownwashResponseModel(nn.Module):
+    # typed here for TorchScript, which cannot infer the type of an empty list (and reads these
+    # annotations as objects: this module has no `from __future__ import annotations`)
+    push_shifts: list[int]
+    source_shifts: list[int]
+    offset_taus: list[float]
+
     def __init__(
         self,
         dt: float = 0.1,
@@ -72,6 +80,9 @@ class DownwashResponseModel(nn.Module):
         cutoff_speed: float = 0.4,
         uses_intended: bool = True,
         cv_window: int = 1,
+        push_shifts: list[int] | None = None,
+        source_shifts: list[int] | None = None,
+        offset_taus: list[float] | None = None,
         kind: str = KIND,
     ):
         super().__init__()
@@ -91,6 +102,12 @@ class DownwashResponseModel(nn.Module):
         self.cutoff_speed = float(cutoff_speed)
         self.uses_intended = bool(uses_intended)
         self.cv_window = int(cv_window)
+        # samples relative to t (negative: back) of the push and source-velocity regressors
+        self.push_shifts = [int(k) for k in (push_shifts or [])]
+        self.source_shifts = [int(k) for k in (source_shifts or [])]
+        self.offset_taus = [float(x) for x in (offset_taus or [])]
+        if any(x <= 0 for x in self.offset_taus):
+            raise InputError(f"offset_taus must be > 0 s, got {self.offset_taus}")
         self.register_buffer("z_weights", torch.zeros(self.num_z_features() + 1))
         self.register_buffer("xy_weights", torch.zeros(self.num_xy_features() + 1))
 
@@ -98,7 +115,8 @@ class DownwashResponseModel(nn.Module):
         return 2 * self.lags
 
     def num_xy_features(self) -> int:
-        return 2 * (self.track_lags + self.track_leads)
+        offsets = 2 * (len(self.offset_taus) + 1) if len(self.offset_taus) > 0 else 0
+        return 2 * (self.track_lags + self.track_leads) + len(self.push_shifts) + len(self.source_shifts) + offsets
 
     def centreline(self, depth: Tensor) -> Tensor:
         """u_c(s) of the jet (m/s), s >= 0 below the source (docs/simulator.md section 2)."""
@@ -108,6 +126,11 @@ class DownwashResponseModel(nn.Module):
 
     def air(self, path: Tensor, vel: Tensor, mask: Tensor) -> Tensor:
         """(B, T, i, j): speed above the cutoff of j's jet at drone i (0 unless i is below j)."""
+        return self.jets(path, vel, mask)[0]
+
+    def jets(self, path: Tensor, vel: Tensor, mask: Tensor) -> tuple[Tensor, Tensor]:
+        """(air (B, T, i, j) as in `air`, offset (B, T, i, j, 2): drone i's horizontal offset from the
+        centre of j's jet at its depth, in jet half-widths)."""
         d = path.unsqueeze(2) - path.unsqueeze(3)  # [b, t, i, j] = p_j - p_i
         depth = torch.clamp(d[..., 2], min=0.0)
         lag = depth / torch.clamp(self.centreline(0.5 * depth), min=1e-3)  # the air's travel time
@@ -120,7 +143,8 @@ class DownwashResponseModel(nn.Module):
         n = path.shape[2]
         pairs = mask.unsqueeze(1) & mask.unsqueeze(2) & ~torch.eye(n, dtype=torch.bool, device=path.device).unsqueeze(0)
         keep = (d[..., 2] > 0.0) & pairs.unsqueeze(1)
-        return torch.where(keep, u, torch.zeros_like(u))
+        offset = -torch.stack([ox / half, oy / half], dim=-1)
+        return torch.where(keep, u, torch.zeros_like(u)), offset
 
     def _shifted(self, x: Tensor, shifts: list[int]) -> Tensor:
         """x (B, T, ...) at the future samples t + s for each shift s, clamped to the path; stacked last."""
@@ -134,7 +158,7 @@ class DownwashResponseModel(nn.Module):
         path = torch.cat([observed, ref], dim=1)  # (B, To + H, N, 3)
         vel = _gradient(path, self.dt)
         acc = _gradient(vel, self.dt)
-        u = self.air(path, vel, mask)
+        u, offset = self.jets(path, vel, mask)
         now = self.observe_steps - 1
         a1 = u.sum(-1)
         a2 = (u * u).sum(-1)
@@ -143,8 +167,26 @@ class DownwashResponseModel(nn.Module):
         back = [-k for k in range(self.lags)]
         fz = torch.cat([self._shifted(a1, back), self._shifted(a2, back)], dim=-1)
         track = [-k for k in range(self.track_lags)] + [k for k in range(1, self.track_leads + 1)]
-        fxy = torch.cat([self._shifted(vel[..., :2], track), self._shifted(acc[..., :2], track)], dim=-1)
-        return fz, fxy
+        groups = [self._shifted(vel[..., :2], track), self._shifted(acc[..., :2], track)]
+        if len(self.push_shifts) > 0:  # the jets push the drone away from their centres
+            groups.append(self._shifted((u.unsqueeze(-1) * offset).sum(3), self.push_shifts))
+        if len(self.source_shifts) > 0:  # the jets' sources drag their air along
+            groups.append(self._shifted((u.unsqueeze(-1) * vel[:, :, :, :2].unsqueeze(2)).sum(3), self.source_shifts))
+        if len(self.offset_taus) > 0:
+            groups.append(self._offsets(observed, ref))
+        return fz, torch.cat(groups, dim=-1)
+
+    def _offsets(self, observed: Tensor, ref: Tensor) -> Tensor:
+        """(B, H, N, 2, 2 (taus + 1)): the horizontal deviation and velocity deviation at t0 (the
+        reference extrapolated back one sample), times a constant and exp(-lead / tau) per tau."""
+        ref_now = 2.0 * ref[:, 0] - ref[:, 1]
+        dev = (observed[:, -1] - ref_now)[..., :2]
+        vel_dev = ((observed[:, -1] - observed[:, -2]) - (ref[:, 0] - ref_now))[..., :2] / self.dt
+        H = ref.shape[1]
+        lead = torch.arange(1, H + 1, dtype=ref.dtype, device=ref.device) * self.dt
+        fades = [torch.ones_like(lead)] + [torch.exp(-lead / tau) for tau in self.offset_taus]
+        fade = torch.stack(fades, dim=-1).view(1, H, 1, 1, len(fades))
+        return torch.cat([dev.unsqueeze(1).unsqueeze(-1) * fade, vel_dev.unsqueeze(1).unsqueeze(-1) * fade], dim=-1)
 
     def reference(self, observed: Tensor, intended: Tensor | None) -> Tensor:
         if self.uses_intended and intended is not None:
@@ -156,11 +198,15 @@ class DownwashResponseModel(nn.Module):
         if mask is None:
             mask = torch.ones(observed.shape[0], observed.shape[2], dtype=torch.bool, device=observed.device)
         fz, fxy = self.features(observed, ref, mask)
+        return ref + self.respond(fz, fxy)
+
+    def respond(self, fz: Tensor, fxy: Tensor) -> Tensor:
+        """The predicted deviation (B, H, N, 3) from the regressors of `features`."""
         nz = self.z_weights.shape[0] - 1
         nxy = self.xy_weights.shape[0] - 1
         dz = torch.matmul(fz, self.z_weights[:nz]) + self.z_weights[nz]
         dxy = torch.matmul(fxy, self.xy_weights[:nxy]) + self.xy_weights[nxy]
-        return ref + torch.cat([dxy, dz.unsqueeze(-1)], dim=-1)
+        return torch.cat([dxy, dz.unsqueeze(-1)], dim=-1)
 
     def set_weights(self, z_weights: np.ndarray, xy_weights: np.ndarray) -> None:
         """Load fitted weights (each with its intercept last)."""
@@ -186,29 +232,46 @@ class DownwashResponseModel(nn.Module):
             "cutoff_speed": self.cutoff_speed,
             "uses_intended": self.uses_intended,
             "cv_window": self.cv_window,
+            "push_shifts": list(self.push_shifts),
+            "source_shifts": list(self.source_shifts),
+            "offset_taus": list(self.offset_taus),
         }
 
 
 def _ridge(X: np.ndarray, y: np.ndarray, lam: float) -> np.ndarray:
-    """Least squares with an intercept (last, not penalised) and an L2 penalty lam on the rest."""
-    X = np.concatenate([X, np.ones((len(X), 1))], axis=1).astype(np.float64)
+    """Least squares with an intercept (last, not penalised) and an L2 penalty lam on the rest, each
+    column scaled to unit RMS for the penalty (regressors in m/s and in half-widths weigh alike);
+    the weights returned apply to the unscaled columns."""
+    X = X.astype(np.float64)
+    scale = np.sqrt(np.mean(X * X, axis=0))
+    scale[scale < 1e-12] = 1.0
+    X = np.concatenate([X / scale, np.ones((len(X), 1))], axis=1)
     pen = lam * np.eye(X.shape[1])
     pen[-1, -1] = 0.0
-    return np.linalg.solve(X.T @ X + pen, X.T @ y.astype(np.float64))
+    w = np.linalg.solve(X.T @ X + pen, X.T @ y.astype(np.float64))
+    w[:-1] /= scale
+    return w
 
 
-def fit(model: DownwashResponseModel, windows, lam: float = 10.0) -> DownwashResponseModel:
-    """Fit the model's weights on Windows (every valid drone, every future sample) by ridge
-    regression of the flown deviation from the intended path; returns the model."""
-    if lam < 0:
-        raise InputError(f"the ridge penalty must be >= 0, got {lam}")
-    if not windows.mask.any():
-        raise InputError("no drones to fit the downwash response on")
+def window_features(model: DownwashResponseModel, windows) -> tuple[np.ndarray, np.ndarray]:
+    """The model's regressors (F_z, F_xy) on Windows, as numpy arrays (one row per window: a subset
+    of windows is a subset of rows, so cross-validation computes them once)."""
     with torch.no_grad():
         fz, fxy = model.features(
             torch.from_numpy(windows.observed), torch.from_numpy(windows.intended), torch.from_numpy(windows.mask)
         )
-    fz, fxy = fz.numpy(), fxy.numpy()
+    return fz.numpy(), fxy.numpy()
+
+
+def fit(model: DownwashResponseModel, windows, lam: float = 10.0, features=None) -> DownwashResponseModel:
+    """Fit the model's weights on Windows (every valid drone, every future sample) by ridge
+    regression of the flown deviation from the intended path; returns the model. `features`: the
+    windows' `window_features`, where already computed."""
+    if lam < 0:
+        raise InputError(f"the ridge penalty must be >= 0, got {lam}")
+    if not windows.mask.any():
+        raise InputError("no drones to fit the downwash response on")
+    fz, fxy = features if features is not None else window_features(model, windows)
     dev = windows.future - windows.intended  # (S, H, N, 3)
     sel = np.broadcast_to(windows.mask[:, None, :], dev.shape[:3])
     wz = _ridge(fz[sel], dev[..., 2][sel], lam)

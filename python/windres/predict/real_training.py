@@ -5,8 +5,8 @@ the same air), so folds are made of whole flights. `cross_validate` fine-tunes a
 model once per fold on the other folds' flights (one of them held out for choosing the epoch) and
 evaluates it on the fold's flights, next to the nominal-line and constant-velocity baselines and
 the base model itself. `fine_tune_all` trains the model to ship on every flight the same way.
-`cross_validate_response` and `fit_response_all` do the same for the downwash response model
-(fitted, not trained: ridge regression on the physics features).
+The downwash response model (fitted, not trained) has its own cross-validation, nested, in
+`windres.predict.response_selection`; both share the fold loop of `windres.predict.flight_cv`.
 """
 
 from __future__ import annotations
@@ -15,32 +15,15 @@ from dataclasses import replace
 
 import numpy as np
 
-from windres.errors import InputError
 from windres.predict.dataset import DeviationDataset
 from windres.predict.evaluation import improvement
+from windres.predict.flight_cv import by_flight, flight_folds, flight_of_windows, pooled  # noqa: F401 (re-exported)
 from windres.predict.metrics import evaluate_methods
 from windres.predict.training import TrainConfig, predict_windows, train
 from windres.predict.windows import make_windows
 
 BASE_LABEL = "simulation-only model"
 LR, LR_FINAL = 5e-4, 5e-5  # fine-tuning: Adam, decayed exponentially over the epochs
-
-
-def flight_of_windows(ds: DeviationDataset) -> np.ndarray:
-    """The flight ("<folder>/<NN>") of every window of a real-flight dataset."""
-    names = ds.config.get("windows")
-    if not names or len(names) != ds.num_sequences:
-        raise InputError("the dataset does not name its windows' flights (load it with load_real_flights)")
-    return np.array([n.split("@")[0] for n in names])
-
-
-def flight_folds(flights: np.ndarray, k: int, seed: int = 0) -> list[list[str]]:
-    """The distinct flights shuffled (seeded) and dealt into k folds of near-equal size."""
-    names = sorted(set(flights.tolist()))
-    if not 2 <= k <= len(names):
-        raise InputError(f"--folds must be between 2 and the number of flights ({len(names)}), got {k}")
-    order = np.random.default_rng(seed).permutation(len(names))
-    return [sorted(names[i] for i in order[f::k]) for f in range(k)]
 
 
 def fine_tune_config(base_meta: dict, epochs: int, seed: int) -> TrainConfig:
@@ -91,52 +74,31 @@ def cross_validate(
     """One entry per fold: its test and training flights, the results of the fine-tuned model, the
     base model and both baselines on the test flights, and the in-wind ADE reduction of each model."""
     flights = flight_of_windows(ds)
-    folds = flight_folds(flights, k, seed)
     cfg = fine_tune_config(base_meta, epochs, seed)
-    out = []
-    for f, test_flights in enumerate(folds):
-        train_flights = [x for g, fold in enumerate(folds) if g != f for x in fold]
+
+    def fit_fold(train_idx, test_idx, train_flights):
         model, history = fine_tune(base_model, ds, flights, train_flights, cfg, sim)
-        test = ds.subset(np.flatnonzero(np.isin(flights, test_flights)))
-        r = evaluate_on({"fine-tuned": model, BASE_LABEL: base_model}, test, base_meta["model"])
-        entry = {
-            "fold": f + 1,
-            "test_flights": test_flights,
-            "train_flights": train_flights,
+        r = evaluate_on({"fine-tuned": model, BASE_LABEL: base_model}, ds.subset(test_idx), base_meta["model"])
+        return {
             "validation_flight": history["validation_flight"],
             "best_epoch": history["best_epoch"],
-            "test_windows": int(test.num_sequences),
             "results": r,
             "in_wind_ade_reduction": improvement(r, "fine-tuned"),
             "base_in_wind_ade_reduction": improvement(r, BASE_LABEL),
         }
-        out.append(entry)
-        if log:
-            log(
-                f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE fine-tuned "
-                f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, "
-                f"base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
-                f"nominal {1000 * r['nominal line']['in_wind']['ade']:.1f}, "
-                f"CV {1000 * r['constant velocity']['in_wind']['ade']:.1f} "
-                f"({100 * entry['in_wind_ade_reduction']:.0f} % below the better baseline)"
-            )
-    return out
 
+    def report(entry):
+        r = entry["results"]
+        log(
+            f"fold {entry['fold']}/{k}: test {', '.join(entry['test_flights'])}: in-wind ADE fine-tuned "
+            f"{1000 * r['fine-tuned']['in_wind']['ade']:.1f} mm, "
+            f"base {1000 * r[BASE_LABEL]['in_wind']['ade']:.1f}, "
+            f"nominal {1000 * r['nominal line']['in_wind']['ade']:.1f}, "
+            f"CV {1000 * r['constant velocity']['in_wind']['ade']:.1f} "
+            f"({100 * entry['in_wind_ade_reduction']:.0f} % below the better baseline)"
+        )
 
-def pooled(folds: list[dict]) -> dict:
-    """Drone-weighted means over the folds of every method's ADE / FDE (each drone is tested once)."""
-    methods = folds[0]["results"].keys()
-    out = {}
-    for name in methods:
-        out[name] = {}
-        for subset in ("all", "in_wind"):
-            n = np.array([f["results"][name][subset]["drones"] for f in folds], float)
-            agg = {"drones": int(n.sum())}
-            for key in ("ade", "fde"):
-                v = np.array([f["results"][name][subset][key] for f in folds], float)
-                agg[key] = float(np.nansum(v * n) / n.sum()) if n.sum() else float("nan")
-            out[name][subset] = agg
-    return out
+    return by_flight(flights, k, seed, fit_fold, report if log else None)
 
 
 def fine_tune_all(
@@ -151,52 +113,3 @@ def fine_tune_all(
     flights = flight_of_windows(ds)
     cfg = fine_tune_config(base_meta, epochs, seed)
     return fine_tune(base_model, ds, flights, sorted(set(flights.tolist())), cfg, sim)
-
-
-RESPONSE_LABEL = "downwash response"
-
-
-def cross_validate_response(
-    ds: DeviationDataset, k: int = 4, seed: int = 0, lam: float = 10.0, constants: dict | None = None, log=print
-) -> list[dict]:
-    """The downwash response model (windres.predict.downwash_response) fitted per fold on the
-    other folds' flights and evaluated on the fold's flights, next to both baselines; the same
-    folds as `cross_validate`. No epochs to choose, so no validation flight."""
-    from windres.predict.downwash_response import DownwashResponseModel, fit, jet_constants
-
-    flights = flight_of_windows(ds)
-    folds = flight_folds(flights, k, seed)
-    constants = constants or jet_constants()
-    out = []
-    for f, test_flights in enumerate(folds):
-        train_flights = [x for g, fold in enumerate(folds) if g != f for x in fold]
-        model = DownwashResponseModel(**constants)
-        train_ds = ds.subset(np.flatnonzero(np.isin(flights, train_flights)))
-        fit(model, make_windows(train_ds, model.dt, model.observe_steps, model.horizon_steps), lam)
-        test = ds.subset(np.flatnonzero(np.isin(flights, test_flights)))
-        r = evaluate_on({RESPONSE_LABEL: model}, test, model.config())
-        entry = {
-            "fold": f + 1,
-            "test_flights": test_flights,
-            "train_flights": train_flights,
-            "test_windows": int(test.num_sequences),
-            "results": r,
-            "in_wind_ade_reduction": improvement(r, RESPONSE_LABEL),
-        }
-        out.append(entry)
-        if log:
-            log(
-                f"fold {f + 1}/{k}: test {', '.join(test_flights)}: in-wind ADE "
-                f"{1000 * r[RESPONSE_LABEL]['in_wind']['ade']:.1f} mm, nominal "
-                f"{1000 * r['nominal line']['in_wind']['ade']:.1f} ({100 * entry['in_wind_ade_reduction']:.0f} % below "
-                f"the better baseline)"
-            )
-    return out
-
-
-def fit_response_all(ds: DeviationDataset, lam: float = 10.0, constants: dict | None = None):
-    """The downwash response model fitted on every flight of ds."""
-    from windres.predict.downwash_response import DownwashResponseModel, fit, jet_constants
-
-    model = DownwashResponseModel(**(constants or jet_constants()))
-    return fit(model, make_windows(ds, model.dt, model.observe_steps, model.horizon_steps), lam)
