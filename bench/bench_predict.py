@@ -9,6 +9,7 @@ the same run: the same averaging one subset at a time, and one forward pass over
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -65,7 +66,11 @@ def main() -> None:
     paths = itd
     t_loop = best_of(lambda: per_subset_forward(pred.module, obs, itd_in, paths, pred.train_drones, pred.rounds), 1)
     n, k, r = args.drones, pred.train_drones, pred.rounds
-    print(f"deviation predictor, {n} drones, {pred.horizon_steps} steps of {pred.dt} s, torch threads {args.threads}")
+    kind = pred.metadata.get("model", {}).get("kind", "social-attention-lstm")
+    print(
+        f"deviation predictor ({kind}), {n} drones, {pred.horizon_steps} steps of {pred.dt} s, "
+        f"torch threads {args.threads}"
+    )
     print(f"  {'method':<52} {'seconds':>9} {'ratio':>7}")
     print(
         f"  {'averaging, batched (' + str(n * r) + ' subsets of ' + str(k) + ', one call)':<52} {t_avg:9.3f} {1.0:7.2f}"
@@ -73,6 +78,7 @@ def main() -> None:
     print(f"  {'averaging, one subset at a time (baseline)':<52} {t_loop:9.3f} {t_loop / t_avg:7.2f}")
     print(f"  {'no averaging, one pass over all ' + str(n) + ' drones':<52} {t_one:9.3f} {t_one / t_avg:7.2f}")
     print(f"  target: batched averaging under 0.5 s -> {'met' if t_avg < 0.5 else 'NOT met'}")
+    print(f"  load average (1, 5, 15 min): {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":
