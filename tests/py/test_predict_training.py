@@ -125,3 +125,17 @@ def test_evaluate_predictor_reads_any_folder_of_neural_swarm_logs(tmp_path, caps
     assert real["nominal line"]["all"]["drones"] % 3 == 0 and real["nominal line"]["in_wind"]["drones"] > 0
     assert "real flights (Neural-Swarm" in capsys.readouterr().out
     assert cli(["evaluate-predictor", "--test-data", str(data), "--real-data", str(tmp_path / "none")]) == 2
+
+
+def test_evaluate_predictor_says_when_the_real_flights_are_the_ones_the_model_was_fitted_on(tmp_path, capsys):
+    data = synthetic(sequences=4, seconds=5.0).save(tmp_path / "d.npz")
+    out = tmp_path / "r.json"
+    assert cli(["evaluate-predictor", "--test-data", str(data), "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "fitted on 12 of these flights, so these figures are in-sample" in text
+    assert "nested cross-validation by flight" in text
+    assert len(json.loads(out.read_text())["real_flights"]["fitted_on"]) == 12
+    sim_only = tmp_path / "s.json"
+    assert cli(["evaluate-predictor", "--sim-only", "--test-data", str(data), "--json", str(sim_only)]) == 0
+    assert "in-sample" not in capsys.readouterr().out  # trained on simulated flights only
+    assert json.loads(sim_only.read_text())["real_flights"]["fitted_on"] == []

@@ -84,6 +84,36 @@ def run(args) -> int:
         print()
         print(report(r, f"real flights (Neural-Swarm, {real.num_sequences} swap windows), ADE/FDE in metres", label))
         out["real_flights"] = {"results": r, "in_wind_ade_reduction": improvement(r, label), "dataset_hash": real.hash}
+        seen = fitted_flights(pred.metadata, real)
+        out["real_flights"]["fitted_on"] = seen
+        if seen:
+            print(in_sample_note(pred.metadata, seen))
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
     return 0
+
+
+def fitted_flights(metadata: dict, real) -> list[str]:
+    """The flights of `real` the model was fitted or trained on (by name, or all of them where the
+    data set is the one the model's metadata records)."""
+    from windres.predict.flight_cv import flight_of_windows
+
+    data = metadata.get("dataset", {})
+    if data.get("source") != "neural-swarm":
+        return []
+    flights = sorted(set(flight_of_windows(real).tolist()))
+    if data.get("hash") == real.hash:
+        return flights
+    return sorted(set(flights) & set(data.get("flights", [])))
+
+
+def in_sample_note(metadata: dict, seen: list[str]) -> str:
+    cv = metadata.get("metrics", {}).get("real_flights_cross_validation", {})
+    note = f"  note: the model was fitted on {len(seen)} of these flights, so these figures are in-sample"
+    if "in_wind_ade_reduction" in cv:
+        kind = "nested cross-validation" if cv.get("nested") else "cross-validation"
+        note += (
+            f"; on flights it was not fitted on ({kind} by flight, in its metadata) it is "
+            f"{100 * cv['in_wind_ade_reduction']:.1f} % below the better baseline in the wind"
+        )
+    return note
