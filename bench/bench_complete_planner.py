@@ -250,6 +250,17 @@ def run_jobs(pool, function, jobs, log) -> list:
     return rows
 
 
+def print_logged(log) -> int:
+    """The tables of a --log file's rows (e.g. of a run stopped early), by the kind of each row."""
+    logged = [json.loads(line) for line in Path(log).read_text().splitlines() if line.strip()]
+    rows = [r for r in logged if "roles" in r]
+    large = [r for r in logged if "assign" in r]
+    planar = [r for r in logged if "scene" in r]
+    print(f"bench_complete_planner.py --from-log {log}: {len(logged)} rows")
+    print("\n".join(report(rows, large, planar)))
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
@@ -263,7 +274,10 @@ def main() -> int:
     ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
+    ap.add_argument("--from-log", default=None, help="only print the tables of the rows in this --log file")
     args = ap.parse_args()
+    if args.from_log:
+        return print_logged(args.from_log)
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
     parts, modes = args.parts.split(","), args.modes.split(",")
