@@ -24,7 +24,7 @@ bool spin_until(Ready&& ready) {
 
 int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
-WorkerTeam::WorkerTeam(int size) : size_(std::max(1, size)) {
+WorkerTeam::WorkerTeam(int size) : size_(std::max(1, size)), meetings_(size_) {
   threads_.reserve(size_ - 1);
   try {
     for (int m = 1; m < size_; ++m) threads_.emplace_back([this, m] { worker(m); });
@@ -45,9 +45,29 @@ void WorkerTeam::call(int member) noexcept {
   try {
     fn_(ctx_, member);
   } catch (...) {
-    std::lock_guard<std::mutex> lock(error_mutex_);
-    if (!error_) error_ = std::current_exception();
+    {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    failed_.store(true, std::memory_order_release);  // the others leave their meetings
   }
+}
+
+bool WorkerTeam::meet(int member) {
+  if (size_ == 1) return true;
+  std::atomic<std::uint64_t>& mine = meetings_[member].count;
+  const std::uint64_t count = mine.load(std::memory_order_relaxed) + 1;
+  mine.store(count, std::memory_order_release);  // publishes what this member wrote before
+  for (int other = 0; other < size_; ++other) {
+    if (other == member) continue;
+    const std::atomic<std::uint64_t>& theirs = meetings_[other].count;
+    auto came = [&] {
+      return theirs.load(std::memory_order_acquire) >= count || failed_.load(std::memory_order_acquire);
+    };
+    if (!spin_until(came))
+      while (!came()) std::this_thread::yield();  // a member was preempted: give it the core
+  }
+  return !failed_.load(std::memory_order_acquire);
 }
 
 void WorkerTeam::run_erased(Erased fn, void* ctx) {
@@ -57,6 +77,9 @@ void WorkerTeam::run_erased(Erased fn, void* ctx) {
   }
   fn_ = fn;
   ctx_ = ctx;
+  // The members are between jobs: none reads these until the generation bump publishes them.
+  failed_.store(false, std::memory_order_relaxed);
+  for (Meetings& m : meetings_) m.count.store(0, std::memory_order_relaxed);
   pending_.store(size_ - 1, std::memory_order_relaxed);
   generation_.fetch_add(1, std::memory_order_seq_cst);  // publishes fn_, ctx_ (release)
   if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();

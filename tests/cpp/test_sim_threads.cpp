@@ -98,6 +98,66 @@ TEST(worker_team, DealsEachTaskToOneMember) {
   }
 }
 
+// Members that meet after each round see every other member's writes of that round (each reads
+// the whole array its team wrote the round before), in one job of many rounds and in the next job.
+TEST(worker_team, MeetingsOrderTheRoundsOfAJob) {
+  for (int size : {1, 2, 3}) {
+    WorkerTeam team(size);
+    const int rounds = size <= 2 ? 20000 : 500;
+    std::vector<long> value[2] = {std::vector<long>(size, 0), std::vector<long>(size, 0)};
+    std::vector<long> wrong(size, 0);
+    auto job = [&](int m) {
+      for (int r = 1; r <= rounds; ++r) {
+        value[r & 1][m] = r;  // this round's entry; the last round's are read
+        long sum = 0;
+        for (long v : value[(r - 1) & 1]) sum += v;
+        if (sum != static_cast<long>(size) * (r - 1)) ++wrong[m];
+        if (!team.meet(m)) return;
+      }
+    };
+    for (int job_runs = 0; job_runs < 2; ++job_runs) {
+      for (auto& v : value) std::fill(v.begin(), v.end(), 0);
+      team.run(job);
+      for (int m = 0; m < size; ++m) {
+        EXPECT_EQ(wrong[m], 0) << size << " members, member " << m;
+        EXPECT_EQ(value[rounds & 1][m], rounds) << size << " members, member " << m;
+      }
+    }
+  }
+}
+
+// A member that throws in a job of meetings lets the others leave theirs; the error reaches the
+// caller, and the team meets normally in the next job.
+TEST(worker_team, AFailedMemberReleasesTheMeetings) {
+  WorkerTeam team(3);
+  std::vector<int> left(3, 0);
+  auto job = [&](int m) {
+    for (int r = 0; r < 100; ++r) {
+      if (m == 2 && r == 10) throw std::runtime_error("member two failed");
+      if (!team.meet(m)) {
+        left[m] = r;
+        return;
+      }
+    }
+  };
+  try {
+    team.run(job);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "member two failed");
+  }
+  for (int m : {0, 1}) {  // at the meeting member two never came to (or as they left the one before)
+    EXPECT_GE(left[m], 9) << "member " << m;
+    EXPECT_LE(left[m], 10) << "member " << m;
+  }
+  std::vector<int> met(3, 0);
+  auto fine = [&](int m) {
+    for (int r = 0; r < 50; ++r) met[m] += team.meet(m);
+  };
+  team.run(fine);
+  for (int m = 0; m < 3; ++m) EXPECT_EQ(met[m], 50) << "member " << m;
+}
+
 // parallel_for (the footprints, the exact check) runs every index once and reports a failure:
 // on one thread at once, on several after the other indices ran.
 TEST(worker_team, ParallelForRunsEveryIndexAndRethrows) {

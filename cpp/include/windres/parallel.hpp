@@ -1,10 +1,13 @@
 #pragma once
 // The core's one way to use threads: a fixed team of threads that runs jobs together, and
 // parallel_for on top of it. The calling thread is member 0. Between jobs the other members spin
-// for a short while and then sleep on a futex, so jobs in quick succession (the simulator runs one
-// per step) cost no system call and an idle team costs nothing. Jobs must partition their writes
-// by member: the team only orders them (everything a member wrote before the job ended is visible
-// to the caller when run() returns). Measurements of the team: bench/bench_worker_team.cpp.
+// for a short while and then sleep on a futex, so jobs in quick succession cost no system call and
+// an idle team costs nothing. Inside a job the members can meet (a barrier): a job that runs many
+// rounds (the simulator runs one job per run, meeting once per step) pays one exchange of cache
+// lines per round instead of a job's start and end. Jobs must partition their writes by member:
+// the team only orders them (everything a member wrote before the job ended, or before it came to
+// a meeting, is visible to the caller when run() returns, or to every member after the meeting).
+// Measurements of the team: bench/bench_worker_team.cpp.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -55,6 +58,10 @@ class WorkerTeam {
     };
     run(job);
   }
+  // Inside a job: waits until every member has come to as many meetings in this job as `member`
+  // (which must be the caller's own member number). False if a member's job threw: the others
+  // then leave the job (the error reaches the caller of run()).
+  bool meet(int member);
 
  private:
   using Erased = void (*)(void*, int);
@@ -66,6 +73,7 @@ class WorkerTeam {
   // by the caller (another): a line that crosses between cores is slow (see the bench).
   alignas(64) std::atomic<std::uint32_t> generation_{0};  // bumped once per job; 32 bits: a futex word
   bool stop_ = false;  // written before the last generation bump
+  std::atomic<bool> failed_{false};  // a member's job threw (reset when a job starts)
   Erased fn_ = nullptr;
   void* ctx_ = nullptr;
   int size_ = 1;
@@ -73,6 +81,12 @@ class WorkerTeam {
   std::atomic<int> sleepers_{0};
   alignas(64) std::mutex error_mutex_;
   std::exception_ptr error_;
+  // The meetings each member came to in this job, one cache line per member: a member writes only
+  // its own and reads the others'.
+  struct alignas(64) Meetings {
+    std::atomic<std::uint64_t> count{0};
+  };
+  std::vector<Meetings> meetings_;
   std::vector<std::thread> threads_;
 };
 

@@ -17,29 +17,21 @@ void sort_tail(std::vector<int>& list, std::size_t from) {
 NeighborLists::NeighborLists(const StepSettings& settings, const DownwashModel& model, const DroneParams& drone)
     : s_(settings), model_(model), drone_(drone) {}
 
-bool NeighborLists::decide_rebuild(const SwarmState& state, const Drift& drift) {
-  moved_far_ = 0.0;
-  if (!built_.p.empty()) {  // built before (a swarm of none rebuilds every step)
-    const double shift = std::max(s_.wake_lag * drift.turned, s_.shape_growth * std::sqrt(drift.sped));
-    if (2.0 * drift.moved + shift < s_.skin - kSkinSlack) {
-      moved_far_ = std::sqrt(drift.moved2);
-      return false;
-    }
-  }
-  ++builds_;
-  built_.p = state.p;
-  built_.v = state.v;
-  return true;
+bool NeighborLists::needs_rebuild(const Drift& drift) const {
+  if (s_.n == 0) return true;
+  const double shift = std::max(s_.wake_lag * drift.turned, s_.shape_growth * std::sqrt(drift.sped));
+  return !(2.0 * drift.moved + shift < s_.skin - kSkinSlack);
 }
 
 // Until the next build the cut stays below the bound that build_pairs sorts by: the smallest
-// separation only decreases, and moved_far < sqrt(3) skin / 2 (the rebuild rule keeps each
-// drone's displacement along every axis below skin / 2).
-double NeighborLists::pair_cut(double min_separation) const {
+// separation only decreases, and the farthest a drone moved, moved_far < sqrt(3) skin / 2 (the
+// rebuild rule keeps each drone's displacement along every axis below skin / 2).
+double NeighborLists::pair_cut(double min_separation, const Drift* drift) const {
+  const double moved_far = drift ? std::sqrt(drift->moved2) : 0.0;
   // Farther pairs are now farther apart than 2 moved_far less, hence than both the smallest
   // separation so far (capped at the separation radius: farther pairs are not booked; a pair at
   // exactly that distance may still tie) and the body-overlap distance.
-  return std::max(std::min(min_separation, s_.sep_r), s_.collide_reach) + 2.0 * moved_far_ + kSkinSlack;
+  return std::max(std::min(min_separation, s_.sep_r), s_.collide_reach) + 2.0 * moved_far + kSkinSlack;
 }
 
 void NeighborLists::source_reach(const Eigen::Vector3d& uj, SourceReach& s) const {
@@ -66,6 +58,9 @@ void NeighborLists::source_reach(const Eigen::Vector3d& uj, SourceReach& s) cons
 }
 
 void NeighborLists::build_shared(const SwarmState& state, int parts) {
+  ++builds_;
+  built_.p = state.p;
+  built_.v = state.v;
   grid_.build(state.p, s_.cell);  // positions as of this build: the reference of the skin
   grid_.split(parts, bounds_);
   if (!(s_.wind || s_.shape)) return;

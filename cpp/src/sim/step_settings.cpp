@@ -23,7 +23,7 @@ StepSettings::StepSettings(const Scenario& sc, const SimConfig& cfg, const Downw
   sep_r = std::max(cfg.separation_radius, std::max(collide_r, collide_h));
   // Grid mode keeps candidate lists (Verlet lists) built with a skin: every pair that can come
   // within reach before any drone has moved, or any source's velocity has changed, by more than
-  // the skin allows (NeighborLists::decide_rebuild), so they are rebuilt only every few steps.
+  // the skin allows (NeighborLists::needs_rebuild), so they are rebuilt only every few steps.
   skin = use_grid ? cfg.neighbor_skin : 0.0;
   cell = std::max(sep_r + skin, wind ? model.reach_radius_hover() : 0.0);
   if (wind)

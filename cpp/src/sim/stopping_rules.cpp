@@ -1,6 +1,5 @@
 #include "windres/sim/stopping_rules.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace windres::sim {
@@ -13,60 +12,55 @@ StoppingRules::StoppingRules(const Scenario& scenario, const SimConfig& config, 
   window_steps_ = std::max(1L, static_cast<long>(std::lround(cfg_.deadlock_window / cfg_.dt)));
 }
 
-bool StoppingRules::all_at_goal(const std::vector<Eigen::Vector3d>& p) const {
+bool StoppingRules::at_goal(const std::vector<Eigen::Vector3d>& p, int begin, int end) const {
   const double tol2 = cfg_.goal_tolerance * cfg_.goal_tolerance;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (int i = begin; i < end; ++i)
     if (!scripted_[i] && (p[i] - scenario_.goals[i]).squaredNorm() > tol2) return false;
   return true;
 }
 
-void StoppingRules::start(const std::vector<Eigen::Vector3d>& p) {
+Settling StoppingRules::start(const std::vector<Eigen::Vector3d>& p) {
   snapshot_ = p;
-  if (all_at_goal(p) && controller_.done(0.0)) {
-    in_period_ = true;
-    period_start_ = 0;
-  }
+  Settling settling;
+  if (at_goal(p, 0, static_cast<int>(p.size())) && controller_.done(0.0)) settling.in_period = true;
+  return settling;
 }
 
-// Whether the swarm has settled at its goals at step `step` (updates the settling period).
-bool StoppingRules::settled(long step, const std::vector<Eigen::Vector3d>& p) {
-  if (controller_.done(step * cfg_.dt) && all_at_goal(p)) {
-    if (!in_period_) {
-      in_period_ = true;
-      period_start_ = step;
+GoalProgress StoppingRules::observe(long step, const std::vector<Eigen::Vector3d>& p, int begin, int end) {
+  GoalProgress out;
+  const bool window_end = window_ends(step);
+  out.done = controller_.done(step * cfg_.dt);
+  if (out.done || window_end) out.at_goal = at_goal(p, begin, end);
+  if (window_end)
+    for (int i = begin; i < end; ++i)
+      if (!scripted_[i]) {
+        out.moved = std::max(out.moved, (p[i] - snapshot_[i]).norm());
+        snapshot_[i] = p[i];  // unused if the run stops here
+      }
+  return out;
+}
+
+Verdict StoppingRules::judge(long step, const GoalProgress& progress, Settling& settling) const {
+  if (step == 0) return {step < max_steps_, false};  // the first step: start() has seen the state
+  if (progress.done && progress.at_goal) {
+    if (!settling.in_period) {
+      settling.in_period = true;
+      settling.period_start = step;
     }
   } else {
-    in_period_ = false;
+    settling.in_period = false;
   }
-  return in_period_ && cfg_.stop_when_done && step - period_start_ >= settle_steps_;
+  if (settling.in_period && cfg_.stop_when_done && step - settling.period_start >= settle_steps_) return {false, false};
+  // A reactive controller made no progress over the window that ends here.
+  if (window_ends(step) && progress.moved < cfg_.deadlock_distance && !settling.in_period && !progress.at_goal)
+    return {false, true};
+  return {step < max_steps_, false};
 }
 
-// Whether a reactive controller made no progress over the window that ends at step `step`.
-bool StoppingRules::deadlocked(long step, const std::vector<Eigen::Vector3d>& p) {
-  if (!controller_.reactive() || step % window_steps_ != 0) return false;
-  double moved = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!scripted_[i]) moved = std::max(moved, (p[i] - snapshot_[i]).norm());
-  if (moved < cfg_.deadlock_distance && !in_period_ && !all_at_goal(p)) return true;
-  snapshot_ = p;
-  return false;
-}
-
-bool StoppingRules::goes_on(long step, const std::vector<Eigen::Vector3d>& p, RunResult& res) {
-  if (step == 0) return step < max_steps_;  // the first step: start() has seen the state
-  if (settled(step, p)) return false;
-  if (deadlocked(step, p)) {
-    res.deadlock = true;
-    res.deadlock_time = step * cfg_.dt;
-    return false;
-  }
-  return step < max_steps_;
-}
-
-void StoppingRules::finish(RunResult& res) const {
-  if (in_period_) {
+void StoppingRules::finish(const Settling& settling, RunResult& res) const {
+  if (settling.in_period) {
     res.reached = true;
-    res.makespan = period_start_ * cfg_.dt;
+    res.makespan = settling.period_start * cfg_.dt;
   } else if (!res.deadlock) {
     res.timed_out = true;
   }

@@ -44,22 +44,22 @@ class NeighborLists {
  public:
   NeighborLists(const StepSettings& settings, const DownwashModel& model, const DroneParams& drone);
 
-  // Whether the step from `state` rebuilds: when the skin may be used up, i.e. twice the largest
-  // displacement (per axis) since the last build plus the reach boxes' shift from the largest
-  // velocity change (`drift`, since the last build) could exceed it; always at the first call. A
-  // rebuild takes `state` as the new reference; otherwise moved_far() bounds how far any drone
-  // moved since the build.
-  bool decide_rebuild(const SwarmState& state, const Drift& drift);
-  // The shared part of a build: the grid and its cuts into `parts` cell ranges of about equal
-  // drone counts, every source's reach and their union.
+  // Whether a step rebuilds, `drift` since the last build: when the skin may be used up, i.e.
+  // twice the largest displacement (per axis) plus the reach boxes' shift from the largest
+  // velocity change could exceed it (a swarm of none rebuilds every step). The first step always
+  // builds. A function of the drift alone: every member of a team can ask at once.
+  bool needs_rebuild(const Drift& drift) const;
+  // A build at `state`, the new reference of the drift: its shared part, the grid and its cuts
+  // into `parts` cell ranges of about equal drone counts, every source's reach and their union.
   void build_shared(const SwarmState& state, int parts);
   // The lists of receivers [begin, end), and the near pairs of cell range `part`.
   void build_receivers(const SwarmState& state, int begin, int end, ReceiverLists& out) const;
   void build_pairs(const SwarmState& state, int part, double min_separation, NearPairs& out) const;
 
-  // Listed pairs that were farther apart at the build than this have no effect on this step's
-  // pair metrics (given the smallest separation booked so far).
-  double pair_cut(double min_separation) const;
+  // Listed pairs that were farther apart at the build than this have no effect on a step's pair
+  // metrics, given the smallest separation booked before it (or a larger value) and the `drift`
+  // since the build (null: the step rebuilds).
+  double pair_cut(double min_separation, const Drift* drift) const;
   // The state of the last build, against which the drift is measured.
   const SwarmState& reference() const { return built_; }
   long builds() const { return builds_; }
@@ -86,7 +86,6 @@ class NeighborLists {
   std::vector<SourceReach> reach_;
   Eigen::Vector3d reach_lo_ = Eigen::Vector3d::Zero(), reach_hi_ = Eigen::Vector3d::Zero();  // their union
   SwarmState built_;
-  double moved_far_ = 0.0;
   long builds_ = 0;
 };
 

@@ -1,11 +1,15 @@
 #pragma once
 // One simulation run, step by step. A step reads the current state and writes the next one:
 // the neighbour lists (rebuilt when the skin is used up), the pair metrics of the current state,
-// the controller's commands, the wind at every drone and the integration; then the pair metrics
-// are booked, the state recorded and the stopping rules asked. The swarm is cut into parts (a
-// range of drones with a range of the pairs), each stepped on its own; take_step() hands the parts
-// to the threads, and is the only code that knows about them. Every drone sums its sources in
-// index order and every pair is seen once, so the result does not depend on the thread count.
+// the controller's commands, the wind at every drone, the integration and what the stopping rules
+// need of the new state. The swarm is cut into parts (a range of drones with a range of the
+// pairs), each stepped on its own. The threads of a team step their parts and meet once per step;
+// after the meeting every thread plans the next step alike from what the parts found (the
+// stepping strategy: member_steps(), the only code that knows about the threads). The calling
+// thread also books the last step's pair metrics and records the state while the others step;
+// what only it can do before a step (a whole-swarm controller's commands, the shared part of a
+// list rebuild) costs that step a second meeting. Every drone sums its sources in index order
+// and every pair is booked once, in order, so the result does not depend on the thread count.
 #include <Eigen/Core>
 #include <memory>
 #include <random>
@@ -33,27 +37,53 @@ class Simulation {
   RunResult run();
 
  private:
+  // What every member of the team decides alike about the step from `step`, from what the parts
+  // found in the last one (and the calling thread booked before it).
+  struct Plan {
+    long step = 0;
+    bool advance = false;  // the step is taken (else only the final state's pair metrics)
+    bool deadlock = false;
+    bool rebuild = false;  // the step rebuilds the candidate lists
+    int diverged = -1;     // the first drone whose position stopped being finite in the last step
+    double min_separation = 0.0;  // booked two steps back: the lists' and the cut's bound (larger is safe)
+    double cut = 0.0;             // the pair cut (grid mode)
+    bool calling_thread_first = false;  // the calling thread has work before the step (a second meeting)
+    Settling settling;
+  };
+  // What a part's step leaves for the others, kept by the parity of the step (a step writes one
+  // while the last step's is read), on cache lines of its own.
+  struct alignas(64) PartStep {
+    std::vector<ClosePair> close;  // the part's pairs closer than the separation radius, at the step's state
+    RangeOutcome outcome;          // of its drones' step
+    GoalProgress progress;         // of its drones at the next state
+  };
   // Drones [begin, end) and their lists, one part of the pairs (of the grid's cells, or rows
-  // [row_begin, row_end) of the all-pairs triangle) with its close pairs this step, and what the
-  // drones' last step found.
-  struct Part {
+  // [row_begin, row_end) of the all-pairs triangle), and what its last two steps found.
+  struct alignas(64) Part {
     int begin = 0, end = 0;
     int row_begin = 0, row_end = 0;
     ReceiverLists lists;
     NearPairs near;
-    std::vector<ClosePair> close;
-    RangeOutcome outcome;
+    PartStep steps[2];
+  };
+  // What the calling thread shares in a step, by its parity.
+  struct alignas(64) Booked {
+    double min_separation = 0.0;
   };
   void make_parts(int threads);
-  void give_commands(long step);
-  bool prepare_lists();
-  void take_step(long step, bool advance);
-  void step_part(Part& part, int k, long step, bool advance, bool rebuild, double cut);
+  Plan first_plan();
+  Plan next_plan(const Plan& last) const;
+  void finish_plan(Plan& plan, const Drift* drift) const;
+  void member_steps(int member, Plan plan);
+  void prepare(const Plan& plan);
+  void step_part(Part& part, int k, const Plan& plan);
+  void keep_books(const Plan& plan);
+  void draw_noise(std::vector<Eigen::Vector3d>& noise);
   void book_pairs(long step);
-  void check_finite(long step) const;
   void reserve_recording();
-  void record(double t);
-  void finish(long steps);
+  void record(double t, const SwarmState& state);
+  void finish(const Plan& last);
+  const SwarmState& state(long step) const { return states_[step & 1]; }
 
   const Scenario& sc_;
   Controller& controller_;
@@ -68,15 +98,17 @@ class Simulation {
   PairBook pair_book_;
   std::unique_ptr<WorkerTeam> team_;
   std::vector<Part> parts_;
-  SwarmState now_, next_;
+  Booked booked_[2];
+  SwarmState states_[2];  // by the parity of the step: the state at step k is states_[k & 1]
   std::vector<Command> commands_;
-  std::vector<Eigen::Vector3d> noise_;      // of this step (empty without noise)
+  std::vector<Eigen::Vector3d> noise_[2];   // by the parity of the step (empty without noise)
   std::vector<double> air_;                 // vertical air velocity by drone, this step
   std::vector<Eigen::Vector3d> estimates_;  // of the external acceleration (disturbance rejection)
   std::vector<long> wind_steps_;            // steps each drone spent in a wind buffer
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   long record_every_ = 1;
+  Plan last_;  // the calling thread's plan of the final step
   RunResult res_;
 };
 

@@ -36,7 +36,8 @@ class Controller {
   virtual std::string name() const = 0;
   virtual void command(const WorldState& world, std::vector<Command>& out) = 0;
   // True once the controller has nothing more to do at time t (a plan's last flight has ended);
-  // reactive controllers are always "done" and rely on goal arrival.
+  // reactive controllers are always "done" and rely on goal arrival. The simulator asks while it
+  // steps parts of the swarm, possibly from several threads at once (never while command() runs).
   virtual bool done(double t) const {
     (void)t;
     return true;
