@@ -7,7 +7,12 @@ only what it loses to shared caches, not the time it waits for a core (with seve
 CPU time counts the spinning too, so only one-thread rates compare that way).
 
     .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6] [--n 100 1000]
-                                                               [--clock wall|cpu]
+                                                               [--clock wall|cpu] [--quiet-below 0.05]
+
+With --quiet-below only runs during which some task waited for a CPU less than that share of the
+time count (machine_quiet.py: on a shared machine two-thread rates mean something only from quiet
+runs); a build's turn is taken again, up to 40 times, until 4 of its runs were quiet. "kept" gives
+the quiet runs per build, "thrown" the others.
 
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
@@ -20,8 +25,12 @@ import os
 import statistics
 import subprocess
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import machine_quiet  # noqa: E402
 
 
 def seconds_for(n: int) -> float:
@@ -30,28 +39,43 @@ def seconds_for(n: int) -> float:
 
 
 def worker(scene: str, threads: int, repeats: int, n: int, clock: str) -> None:
-    """Runs in the child process: prints one rate per repeat."""
-    import time
-
-    sys.path.insert(0, HERE)
+    """Runs in the child process: prints one rate per repeat, with the share of its time during
+    which some task waited for a CPU."""
     import bench_sim
 
     seconds = seconds_for(n)
     refs = bench_sim.references(n, seconds, scene=scene)
     for _ in range(repeats):
         cpu = time.process_time()
-        res = bench_sim.run_once(refs, seconds, "grid", threads)
+        res, waited = machine_quiet.cpu_wait_share(lambda: bench_sim.run_once(refs, seconds, "grid", threads))
         cpu = time.process_time() - cpu  # the run includes converting the result: a little more than the loop
-        print(f"{seconds / (res.wall_seconds if clock == 'wall' else cpu):.3f}")
+        print(f"{seconds / (res.wall_seconds if clock == 'wall' else cpu):.3f} {waited:.4f}")
 
 
-def rates(package_dir: str, scene: str, threads: int, repeats: int, n: int, clock: str) -> list[float]:
+def rates(package_dir: str, scene: str, threads: int, repeats: int, n: int, clock: str) -> list[tuple[float, float]]:
+    """(rate, share of the time some task waited for a CPU) of each run of one turn."""
     env = dict(os.environ, PYTHONPATH=os.path.abspath(package_dir))
     args = ["--worker", scene, str(threads), str(repeats), str(n), clock]
     out = subprocess.run(
         [sys.executable, os.path.abspath(__file__), *args], env=env, capture_output=True, text=True, check=True
     ).stdout
-    return [float(x) for x in out.split()]
+    return [(float(r), float(w)) for r, w in (line.split() for line in out.splitlines() if line.strip())]
+
+
+def quiet_rates(package_dir: str, scene: str, threads: int, n: int, clock: str, limit: float):
+    """The rates of one turn's quiet runs (at least 4 unless 40 turns gave fewer), and how many
+    runs were thrown away."""
+    kept, thrown = [], 0
+    for _ in range(40):
+        for rate, waited in rates(package_dir, scene, threads, 4, n, clock):
+            if waited <= limit:
+                kept.append(rate)
+            else:
+                thrown += 1
+        if len(kept) >= 4:
+            break
+        time.sleep(1.0)  # let the other work pass
+    return kept, thrown
 
 
 def main() -> None:
@@ -67,6 +91,12 @@ def main() -> None:
         default="wall",
         help="rates per wall-clock second of the loop, or per CPU second of the process",
     )
+    ap.add_argument(
+        "--quiet-below",
+        type=float,
+        default=1.0,
+        help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
+    )
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):
@@ -77,19 +107,26 @@ def main() -> None:
     )
     print(
         f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
-        f"{'new/old':>8}"
+        f"{'new/old':>8} {'kept':>5} {'thrown':>6}"
     )
     for n in args.n:
         for scene in ("lattice", "show"):
             for threads in args.threads:
                 got = {"old": [], "new": []}
+                thrown = 0
                 for _ in range(args.rounds):
                     for name in ("old", "new"):
-                        got[name] += rates(getattr(args, name), scene, threads, 4, n, args.clock)
+                        kept, t = quiet_rates(getattr(args, name), scene, threads, n, args.clock, args.quiet_below)
+                        got[name] += kept
+                        thrown += t
                 o, m = got["old"], got["new"]
+                if not o or not m:
+                    print(f"{scene:>8} {n:>5} {threads:>7}  no quiet runs ({thrown} thrown)", flush=True)
+                    continue
                 print(
                     f"{scene:>8} {n:>5} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(m):9.0f} "
-                    f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x",
+                    f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x "
+                    f"{min(len(o), len(m)):>5} {thrown:>6}",
                     flush=True,
                 )
 

@@ -1,0 +1,36 @@
+"""Whether the machine was quiet while a benchmark ran: the share of the wall-clock time during
+which some task waited for a CPU (Linux pressure stall information, /proc/pressure/cpu, "some").
+With as many busy threads as cores, a run during which another process wanted a core shows up
+there; a two-thread timing means something only where that share was near zero, so benchmarks
+on a shared machine keep only the runs below a limit (--quiet-below)."""
+
+from __future__ import annotations
+
+import time
+
+PRESSURE = "/proc/pressure/cpu"
+
+
+def _waited_seconds() -> float | None:
+    """Seconds since boot during which some task waited for a CPU (None without the file)."""
+    try:
+        with open(PRESSURE) as f:
+            some = f.readline().split()
+        return int(some[-1].split("=")[1]) / 1e6
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def available() -> bool:
+    return _waited_seconds() is not None
+
+
+def cpu_wait_share(run):
+    """Calls run(); returns its result and the share (0-1) of its wall-clock time during which some
+    task waited for a CPU (0 where the machine does not say)."""
+    w0, t0 = _waited_seconds(), time.monotonic()
+    result = run()
+    w1, wall = _waited_seconds(), time.monotonic() - t0
+    if w0 is None or w1 is None or wall <= 0.0:
+        return result, 0.0
+    return result, (w1 - w0) / wall
