@@ -8,11 +8,14 @@ CPU time counts the spinning too, so only one-thread rates compare that way).
 
     .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6] [--n 100 1000]
                                                                [--clock wall|cpu] [--quiet-below 0.05]
+                                                               [--realtime]
 
 With --quiet-below only runs during which some task waited for a CPU less than that share of the
 time count (machine_quiet.py: on a shared machine two-thread rates mean something only from quiet
 runs); a build's turn is taken again, up to 40 times, until 4 of its runs were quiet. "kept" gives
-the quiet runs per build, "thrown" the others.
+the quiet runs per build, "thrown" the others. With --realtime (root) each timed simulation runs at
+real-time priority, ahead of the other processes (machine_quiet.realtime; the imports and the
+result's conversion do not), for a machine that is never quiet.
 
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
@@ -38,7 +41,7 @@ def seconds_for(n: int) -> float:
     return 10.0 if n <= 100 else 1000.0 / n
 
 
-def worker(scene: str, threads: int, repeats: int, n: int, clock: str) -> None:
+def worker(scene: str, threads: int, repeats: int, n: int, clock: str, realtime: bool) -> None:
     """Runs in the child process: prints one rate per repeat, with the share of its time during
     which some task waited for a CPU."""
     import bench_sim
@@ -47,28 +50,29 @@ def worker(scene: str, threads: int, repeats: int, n: int, clock: str) -> None:
     refs = bench_sim.references(n, seconds, scene=scene)
     for _ in range(repeats):
         cpu = time.process_time()
-        res, waited = machine_quiet.cpu_wait_share(lambda: bench_sim.run_once(refs, seconds, "grid", threads))
+        with machine_quiet.realtime(realtime):
+            res, waited = machine_quiet.cpu_wait_share(lambda: bench_sim.run_once(refs, seconds, "grid", threads))
         cpu = time.process_time() - cpu  # the run includes converting the result: a little more than the loop
         print(f"{seconds / (res.wall_seconds if clock == 'wall' else cpu):.3f} {waited:.4f}")
 
 
-def rates(package_dir: str, scene: str, threads: int, repeats: int, n: int, clock: str) -> list[tuple[float, float]]:
-    """(rate, share of the time some task waited for a CPU) of each run of one turn."""
+def rates(package_dir: str, scene: str, threads: int, n: int, clock: str, realtime: bool) -> list[tuple[float, float]]:
+    """(rate, share of the time some task waited for a CPU) of each of one turn's 4 runs."""
     env = dict(os.environ, PYTHONPATH=os.path.abspath(package_dir))
-    args = ["--worker", scene, str(threads), str(repeats), str(n), clock]
+    args = ["--worker", scene, str(threads), "4", str(n), clock, "rt" if realtime else "-"]
     out = subprocess.run(
         [sys.executable, os.path.abspath(__file__), *args], env=env, capture_output=True, text=True, check=True
     ).stdout
     return [(float(r), float(w)) for r, w in (line.split() for line in out.splitlines() if line.strip())]
 
 
-def quiet_rates(package_dir: str, scene: str, threads: int, n: int, clock: str, limit: float):
+def quiet_rates(package_dir: str, scene: str, threads: int, n: int, clock: str, limit: float, realtime: bool):
     """The rates of one turn's quiet runs (at least 4 unless 40 turns gave fewer), and how many
     runs were thrown away."""
     kept, thrown = [], 0
     for _ in range(40):
-        for rate, waited in rates(package_dir, scene, threads, 4, n, clock):
-            if waited <= limit:
+        for rate, waited in rates(package_dir, scene, threads, n, clock, realtime):
+            if limit >= 1.0 or waited <= limit:
                 kept.append(rate)
             else:
                 thrown += 1
@@ -97,6 +101,7 @@ def main() -> None:
         default=1.0,
         help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
     )
+    ap.add_argument("--realtime", action="store_true", help="time each simulation at real-time priority (root)")
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):
@@ -116,7 +121,8 @@ def main() -> None:
                 thrown = 0
                 for _ in range(args.rounds):
                     for name in ("old", "new"):
-                        kept, t = quiet_rates(getattr(args, name), scene, threads, n, args.clock, args.quiet_below)
+                        package = getattr(args, name)
+                        kept, t = quiet_rates(package, scene, threads, n, args.clock, args.quiet_below, args.realtime)
                         got[name] += kept
                         thrown += t
                 o, m = got["old"], got["new"]
@@ -132,7 +138,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 7 and sys.argv[1] == "--worker":
-        worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), sys.argv[6])
+    if len(sys.argv) == 8 and sys.argv[1] == "--worker":
+        worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), sys.argv[6], sys.argv[7] == "rt")
     else:
         main()

@@ -5,10 +5,11 @@ medians of the turns, their ratio, and the load average before and after (two th
 only on a machine whose other core is idle: with --quiet-below only runs during which some task
 waited for a CPU less than that share of the time count, machine_quiet.py). The automatic setting
 (sim::threads_for, kShareStepsFrom) should choose two threads from the smallest n whose ratio
-stays above 1.
+stays above 1. With --realtime (root) each timed simulation runs at real-time priority, ahead of
+the other processes (machine_quiet.realtime), for a machine that is never quiet.
 
     PYTHONPATH=python .venv/bin/python bench/bench_sim_threads.py [--n 8 16 24 32 48 64 100] [--turns 8]
-                                                                  [--quiet-below 0.02]
+                                                                  [--quiet-below 0.02] [--realtime]
 """
 
 from __future__ import annotations
@@ -34,13 +35,14 @@ def load_average() -> str:
         return "unknown"
 
 
-def rates(refs, seconds: float, threads: int, runs: int, limit: float) -> tuple[list[float], int]:
+def rates(refs, seconds: float, threads: int, runs: int, limit: float, realtime: bool) -> tuple[list[float], int]:
     """Simulated s per wall s of the simulation loop of the quiet ones among `runs` runs in a row,
     and how many were not quiet."""
     kept, thrown = [], 0
     for _ in range(runs):
-        res, waited = machine_quiet.cpu_wait_share(lambda: bench_sim.run_once(refs, seconds, "grid", threads))
-        if waited <= limit:
+        with machine_quiet.realtime(realtime):
+            res, waited = machine_quiet.cpu_wait_share(lambda: bench_sim.run_once(refs, seconds, "grid", threads))
+        if limit >= 1.0 or waited <= limit:
             kept.append(seconds / res.wall_seconds)
         else:
             thrown += 1
@@ -57,6 +59,7 @@ def main() -> None:
         default=1.0,
         help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
     )
+    ap.add_argument("--realtime", action="store_true", help="time each simulation at real-time priority (root)")
     args = ap.parse_args()
     share_from = next((n for n in range(1, 100000) if _core.sim_threads_for(0, n) > 1), None)
     print(f"load average before: {load_average()}; automatic setting: 2 threads from {share_from} drones on")
@@ -66,12 +69,12 @@ def main() -> None:
         for n in args.n:
             seconds = 10.0
             refs = bench_sim.references(n, seconds, scene=scene)
-            rates(refs, seconds, 2, 1, 1.0)  # warm up
+            rates(refs, seconds, 2, 1, 1.0, False)  # warm up
             runs = max(1, round(2000 / n / 10))  # about 20 ms of simulation per turn at the one-thread speed
             got, thrown = {1: [], 2: []}, 0
             for _ in range(args.turns * 20):  # turns with noisy runs are taken again
                 for threads in (1, 2):
-                    kept, t = rates(refs, seconds, threads, runs, args.quiet_below)
+                    kept, t = rates(refs, seconds, threads, runs, args.quiet_below, args.realtime)
                     got[threads] += kept
                     thrown += t
                 if min(len(got[1]), len(got[2])) >= args.turns * runs:

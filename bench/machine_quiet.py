@@ -1,11 +1,14 @@
-"""Whether the machine was quiet while a benchmark ran: the share of the wall-clock time during
-which some task waited for a CPU (Linux pressure stall information, /proc/pressure/cpu, "some").
-With as many busy threads as cores, a run during which another process wanted a core shows up
-there; a two-thread timing means something only where that share was near zero, so benchmarks
-on a shared machine keep only the runs below a limit (--quiet-below)."""
+"""Timing on a shared machine. Whether it was quiet while a benchmark ran: the share of the
+wall-clock time during which some task waited for a CPU (Linux pressure stall information,
+/proc/pressure/cpu, "some"). With as many busy threads as cores, a run during which another
+process wanted a core shows up there; a two-thread timing means something only where that share
+was near zero, so benchmarks keep only the runs below a limit (--quiet-below). Where the machine
+is never quiet, realtime() runs the timed block ahead of other processes (--realtime)."""
 
 from __future__ import annotations
 
+import contextlib
+import os
 import time
 
 PRESSURE = "/proc/pressure/cpu"
@@ -34,3 +37,21 @@ def cpu_wait_share(run):
     if w0 is None or w1 is None or wall <= 0.0:
         return result, 0.0
     return result, (w1 - w0) / wall
+
+
+@contextlib.contextmanager
+def realtime(enabled: bool = True):
+    """Runs the block at the lowest real-time priority (SCHED_FIFO 1, threads started in it
+    included; needs root or CAP_SYS_NICE): other processes then do not take its cores (Linux leaves
+    them 5 % of each second). Meant for the timed simulation alone: keep the block short."""
+    if not enabled:
+        yield
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(1))
+    except (AttributeError, PermissionError, OSError) as e:
+        raise SystemExit(f"error: --realtime needs SCHED_FIFO (root or CAP_SYS_NICE on Linux): {e}") from None
+    try:
+        yield
+    finally:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
