@@ -38,8 +38,8 @@ struct SimConfig {
   // may have used it up (moved, or changed velocity so that its wake swung, too far); 0 rebuilds
   // every step. Results do not depend on it, only the speed does.
   double neighbor_skin = 0.1;
-  // Threads that share each step (0: automatic, one per hardware thread for 32 drones or more).
-  // Results are identical for every thread count.
+  // Threads that share each step (0: automatic, one per hardware thread for kShareStepsFrom
+  // drones or more). Results are identical for every thread count.
   int threads = 0;
   // Disturbance rejection with the thrust reserve (docs/simulator.md): the drone's own motion
   // command stays within the profile's limits; on top, a first-order estimate (time constant
@@ -65,8 +65,8 @@ RunResult simulate(const Scenario& scenario, Controller& controller, const SimCo
 
 // Threads for a simulation of n drones with `requested` threads (0: automatic, one per hardware
 // thread up to 8 from kShareStepsFrom drones on, 1 below, where sharing a step did not pay in
-// bench/bench_sim.py; explicit counts are capped at n).
+// bench/bench_sim_threads.py, bench/results/sim_architecture.txt; explicit counts are capped at n).
 int threads_for(int requested, int drones);
-constexpr int kShareStepsFrom = 32;
+constexpr int kShareStepsFrom = 300;
 
 }  // namespace windres::sim
