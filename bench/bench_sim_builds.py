@@ -95,13 +95,7 @@ def main() -> None:
         default="wall",
         help="rates per wall-clock second of the loop, or per CPU second of the process",
     )
-    ap.add_argument(
-        "--quiet-below",
-        type=float,
-        default=1.0,
-        help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
-    )
-    ap.add_argument("--realtime", action="store_true", help="time each simulation at real-time priority (root)")
+    machine_quiet.add_options(ap)
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):

@@ -53,13 +53,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, nargs="+", default=[8, 16, 24, 32, 48, 64, 100], help="drone counts")
     ap.add_argument("--turns", type=int, default=8, help="turns per setting (runs of about 20 ms each)")
-    ap.add_argument(
-        "--quiet-below",
-        type=float,
-        default=1.0,
-        help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
-    )
-    ap.add_argument("--realtime", action="store_true", help="time each simulation at real-time priority (root)")
+    machine_quiet.add_options(ap)
     args = ap.parse_args()
     share_from = next((n for n in range(1, 100000) if _core.sim_threads_for(0, n) > 1), None)
     print(f"load average before: {load_average()}; automatic setting: 2 threads from {share_from} drones on")

@@ -24,6 +24,17 @@ def _waited_seconds() -> float | None:
         return None
 
 
+def add_options(parser) -> None:
+    """The two options of the benchmarks that time threads: --quiet-below and --realtime."""
+    parser.add_argument(
+        "--quiet-below",
+        type=float,
+        default=1.0,
+        help="count only runs during which some task waited for a CPU less than this share of the time (1: all)",
+    )
+    parser.add_argument("--realtime", action="store_true", help="time each simulation at real-time priority (root)")
+
+
 def available() -> bool:
     return _waited_seconds() is not None
 
