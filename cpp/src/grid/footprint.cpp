@@ -17,11 +17,21 @@ double dist_point_rect(const Eigen::Vector2d& p, const Eigen::Vector2d& lo, cons
   return std::hypot(dx, dy);
 }
 
-double dist_point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double sq_dist_point_rect(const Eigen::Vector2d& p, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return dx * dx + dy * dy;
+}
+
+double sq_dist_point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
   const double len2 = d.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * d - p).norm();
+  return (a + s * d - p).squaredNorm();
+}
+
+double dist_point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::sqrt(sq_dist_point_segment(p, a, b));
 }
 
 // Liang-Barsky: does segment a->b cross the rectangle?
@@ -65,31 +75,50 @@ bool swept_cylinder_overlaps_box(const Eigen::Vector3d& a, const Eigen::Vector3d
   const Eigen::Vector2d p1 = (a + s1 * (b - a)).head<2>();
   const Eigen::Vector2d rlo = lo.head<2>(), rhi = hi.head<2>();
   if (segment_hits_rect(p0, p1, rlo, rhi)) return true;
-  double d = std::min(dist_point_rect(p0, rlo, rhi), dist_point_rect(p1, rlo, rhi));
   const Eigen::Vector2d corners[4] = {rlo, {rhi.x(), rlo.y()}, rhi, {rlo.x(), rhi.y()}};
+  // Squared distances decide unless they lie within a relative 1e-9 of r^2 (far beyond rounding);
+  // there the distances themselves are compared, exactly as they always were.
+  double d2 = std::min(sq_dist_point_rect(p0, rlo, rhi), sq_dist_point_rect(p1, rlo, rhi));
+  for (const auto& c : corners) d2 = std::min(d2, sq_dist_point_segment(c, p0, p1));
+  const double r2 = r * r;
+  if (d2 > r2 * (1.0 + 1e-9)) return false;
+  if (d2 < r2 * (1.0 - 1e-9)) return true;
+  double d = std::min(dist_point_rect(p0, rlo, rhi), dist_point_rect(p1, rlo, rhi));
   for (const auto& c : corners) d = std::min(d, dist_point_segment(c, p0, p1));
   return d <= r;
 }
 
 void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b, std::vector<PackedCell>& out) {
+  cells_of_swept_cylinders(grid, solid.circumscribing_cylinders(0.5 * grid.cell_size()), a, b, out);
+}
+
+void cells_of_swept_cylinders(const GridSpec& grid, const std::vector<Frustum>& cylinders, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b, std::vector<PackedCell>& out) {
   const double cell = grid.cell_size();
   // Each cell of the cylinders' joint key box is tested once, against the cylinders whose own key
   // box holds it, until one overlaps it: the union of the cylinders' cells, without testing a cell
   // again for every thin slab that reaches it.
   struct Slab {
-    Frustum cylinder;
+    const Frustum* cylinder;
     octomap::OcTreeKey k0, k1;
+    double reach2;  // cells whose centre lies farther than this (squared, in xy) from a -> b cannot overlap
   };
-  std::vector<Slab> slabs;
+  thread_local std::vector<Slab> slabs;
+  thread_local std::vector<const Slab*> layer;
+  slabs.clear();
+  // A cell's points lie within half its xy diagonal of its centre; the margin of 1e-6 m keeps every
+  // cell the exact test could still find.
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * cell;
   octomap::OcTreeKey lo_key, hi_key;
-  for (const Frustum& cyl : solid.circumscribing_cylinders(0.5 * cell)) {
+  for (const Frustum& cyl : cylinders) {
     const double r = cyl.r_top;
     const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r,
                              std::min(a.z(), b.z()) + cyl.z_bottom);
     const Eigen::Vector3d hi(std::max(a.x(), b.x()) + r, std::max(a.y(), b.y()) + r,
                              std::max(a.z(), b.z()) + cyl.z_top);
-    const Slab slab{cyl, grid.key_of(lo), grid.key_of(hi)};
+    const double reach = r + half_diagonal + 1e-6;
+    const Slab slab{&cyl, grid.key_of(lo), grid.key_of(hi), reach * reach};
     for (int ax = 0; ax < 3; ++ax) {
       lo_key[ax] = slabs.empty() ? slab.k0[ax] : std::min(lo_key[ax], slab.k0[ax]);
       hi_key[ax] = slabs.empty() ? slab.k1[ax] : std::max(hi_key[ax], slab.k1[ax]);
@@ -97,7 +126,7 @@ void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, cons
     slabs.push_back(slab);
   }
   if (slabs.empty()) return;
-  std::vector<const Slab*> layer;
+  const Eigen::Vector2d a2 = a.head<2>(), b2 = b.head<2>();
   for (unsigned z = lo_key[2]; z <= hi_key[2]; ++z) {
     layer.clear();
     for (const Slab& s : slabs)
@@ -107,10 +136,12 @@ void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, cons
         const octomap::OcTreeKey k(x, y, z);
         const Eigen::Vector3d cmin = grid.cell_min(k);
         const Eigen::Vector3d cmax = cmin + Eigen::Vector3d::Constant(cell);
+        const double centre2 = sq_dist_point_segment(0.5 * (cmin + cmax).head<2>(), a2, b2);
         for (const Slab* sp : layer) {
           const Slab& s = *sp;
-          if (x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] &&
-              swept_cylinder_overlaps_box(a, b, s.cylinder.r_top, s.cylinder.z_bottom, s.cylinder.z_top, cmin, cmax)) {
+          if (x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] && centre2 <= s.reach2 &&
+              swept_cylinder_overlaps_box(a, b, s.cylinder->r_top, s.cylinder->z_bottom, s.cylinder->z_top, cmin,
+                                          cmax)) {
             out.push_back(pack(k));
             break;
           }
@@ -138,7 +169,7 @@ class RunBuilder {
         next_.push_back(open_[j]);
       } else {
         next_.push_back(Open{c, runs_.size()});
-        runs_.push_back(StepRun{c, step, step});
+        runs_.push_back(StepRun{c, static_cast<std::int32_t>(step), static_cast<std::int32_t>(step)});
       }
     }
     open_.swap(next_);
@@ -153,7 +184,8 @@ class RunBuilder {
         goal.erase(o.cell);
       }
     }
-    for (PackedCell c : goal) runs_.push_back(StepRun{c, flight_steps, StepRun::kAfterArrival});
+    for (PackedCell c : goal)
+      runs_.push_back(StepRun{c, static_cast<std::int32_t>(flight_steps), StepRun::kAfterArrival});
     std::unordered_set<PackedCell> start(start_cells.begin(), start_cells.end());
     for (auto& run : runs_)
       if (run.first == 0 && start.count(run.cell)) run.first = StepRun::kBeforeStart;
@@ -206,6 +238,10 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
 
   RunBuilder safety, wind;
   std::vector<PackedCell> cells;
+  const double slab = 0.5 * grid.cell_size();
+  const std::vector<Frustum> safety_cylinders = profile.safety_shape().circumscribing_cylinders(slab);
+  std::vector<Frustum> wind_cylinders;
+  double wind_speed = -1.0;  // the speed wind_cylinders were made for
   for (std::int64_t k = 0; k < fp.flight_steps; ++k) {
     const double t0 = k * dt, t1 = std::min((k + 1) * dt, T);
     // Over the step the buffers stay on the flight line: the centre moves from s(t0) to s(t1) and
@@ -215,11 +251,15 @@ Footprint compute_footprint(const DroneProfile& profile, const StraightLineMotio
     const Eigen::Vector3d a = motion.start() + u * motion.along(t0);
     const Eigen::Vector3d b = motion.start() + u * (motion.along(t1) + profile.stopping_distance(v_max, elevation));
     cells.clear();
-    cells_of_swept_solid(grid, profile.safety_shape(), a, b, cells);
+    cells_of_swept_cylinders(grid, safety_cylinders, a, b, cells);
     safety.add_step(k, cells);
     if (with_wind) {
+      if (v_max != wind_speed) {  // cruising, every step has the same shape
+        wind_cylinders = profile.wind_shape(v_max).circumscribing_cylinders(slab);
+        wind_speed = v_max;
+      }
       cells.clear();
-      cells_of_swept_solid(grid, profile.wind_shape(v_max), a, b, cells);
+      cells_of_swept_cylinders(grid, wind_cylinders, a, b, cells);
       wind.add_step(k, cells);
     }
   }

@@ -26,14 +26,11 @@ void finish_report(ValidationReport& report) {
   report.valid = report.violations.empty();
 }
 
-ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
-                                     const GridSpec& grid, Compatibility mode) {
+std::int64_t validation_horizon(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
+                                const GridSpec& grid) {
   if (footprints.size() != start_times.size())
     throw std::invalid_argument("validate: " + std::to_string(start_times.size()) + " start times for " +
                                 std::to_string(footprints.size()) + " drones");
-  ValidationReport report;
-  report.mode = mode;
-  // The window ends one step after every drone has arrived: from then on nothing moves.
   std::int64_t horizon = 0;
   for (std::size_t i = 0; i < footprints.size(); ++i) {
     if (!(start_times[i] >= 0.0) || !std::isfinite(start_times[i]))
@@ -41,6 +38,15 @@ ValidationReport validate_footprints(const std::vector<Footprint>& footprints, c
                                   std::to_string(start_times[i]) + " (must be finite and >= 0)");
     horizon = std::max(horizon, grid.step_ceil(start_times[i]) + footprints[i].flight_steps + 1);
   }
+  return horizon;
+}
+
+ValidationReport validate_footprints_reference(const std::vector<Footprint>& footprints,
+                                               const std::vector<double>& start_times, const GridSpec& grid,
+                                               Compatibility mode) {
+  const std::int64_t horizon = validation_horizon(footprints, start_times, grid);
+  ValidationReport report;
+  report.mode = mode;
 
   ReservationGrid reservations(grid);
   std::vector<ReservationResult> clashes;

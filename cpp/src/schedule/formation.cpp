@@ -169,7 +169,7 @@ void Formation::changed(int i) {
 
 ValidationReport Formation::validate(const std::vector<double>& start_times, Compatibility mode,
                                      double exact_interval) const {
-  ValidationReport report = validate_footprints(footprints_, start_times, grid_, mode);
+  ValidationReport report = validate_footprints(footprints_, start_times, grid_, mode, threads_);
   if (exact_interval <= 0.0) return report;
   const ExactPairCheck check(profile_, exact_interval, grid_.step());
   const std::vector<FlightShape> shapes = flights();

@@ -77,8 +77,8 @@ void collect(const std::vector<StepRun>& runs, int drone, BufferKind kind, std::
   for (std::size_t r = 0; r < runs.size();) {
     CellPresence p{runs[r].cell, drone, kind, runs[r].first, runs[r].last};
     for (++r; r < runs.size() && runs[r].cell == p.cell; ++r) {
-      p.first = std::min(p.first, runs[r].first);
-      p.last = std::max(p.last, runs[r].last);
+      p.first = std::min<std::int64_t>(p.first, runs[r].first);
+      p.last = std::max<std::int64_t>(p.last, runs[r].last);
     }
     out.push_back(p);
   }

@@ -16,13 +16,15 @@ namespace windres {
 
 enum class BufferKind : std::uint8_t { Safety = 0, Wind = 1 };
 
+// 16 bytes: a 16,000-drone show holds about 30 million runs while it is planned and validated.
 struct StepRun {
-  static constexpr std::int64_t kBeforeStart = std::numeric_limits<std::int32_t>::min();  // hovering at start
-  static constexpr std::int64_t kAfterArrival = std::numeric_limits<std::int32_t>::max();  // hovering at goal
+  static constexpr std::int32_t kBeforeStart = std::numeric_limits<std::int32_t>::min();  // hovering at start
+  static constexpr std::int32_t kAfterArrival = std::numeric_limits<std::int32_t>::max();  // hovering at goal
   PackedCell cell = 0;
-  std::int64_t first = 0;  // first local step (kBeforeStart: since forever)
-  std::int64_t last = 0;   // last local step (kAfterArrival: forever)
+  std::int32_t first = 0;  // first local step (kBeforeStart: since forever)
+  std::int32_t last = 0;   // last local step (kAfterArrival: forever)
 };
+static_assert(sizeof(StepRun) == 16);
 
 struct Footprint {
   std::int64_t flight_steps = 0;  // K = ceil(|Traj| / dt); the drone is at its goal from step K on
@@ -35,6 +37,10 @@ struct Footprint {
 // covered by circumscribing cylinders of at most half a cell in height), appended to `out`.
 void cells_of_swept_solid(const GridSpec& grid, const VerticalSolid& solid, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b, std::vector<PackedCell>& out);
+// The same for the solid's circumscribing cylinders (VerticalSolid::circumscribing_cylinders of half a
+// cell), made once by a caller that sweeps one shape over many steps.
+void cells_of_swept_cylinders(const GridSpec& grid, const std::vector<Frustum>& cylinders, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b, std::vector<PackedCell>& out);
 
 // Exact test: does the vertical cylinder (radius r, z in [z_lo, z_hi] relative to the moving centre)
 // swept with its centre along a -> b overlap the axis-aligned box [lo, hi]?

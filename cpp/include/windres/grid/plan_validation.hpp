@@ -33,8 +33,24 @@ void add_clash(ValidationReport& report, const Violation& v);
 // Sort violations and wind entries by time and set `valid`.
 void finish_report(ValidationReport& report);
 
+// The last global step validation looks at: one step after every drone has arrived (from then on
+// nothing moves). Throws for a start time that is negative or not finite, or a count mismatch.
+std::int64_t validation_horizon(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
+                                const GridSpec& grid);
+
+// Every run of every footprint reserved at its drone's start time; the clashes found by sorting the
+// runs of each slice of cells and sweeping them in time (grid/footprint_sweep.cpp): the slices are
+// checked in parallel and each holds about slice_runs runs (0: a million), so memory does not grow
+// with a reservation grid of every cell.
 ValidationReport validate_footprints(const std::vector<Footprint>& footprints, const std::vector<double>& start_times,
-                                     const GridSpec& grid, Compatibility mode);
+                                     const GridSpec& grid, Compatibility mode, int threads = 0,
+                                     std::size_t slice_runs = 0);
+
+// The same report from the plain reservation grid (a hash map of cells, each a list of
+// reservations checked one by one), kept as the reference the sweep is tested against.
+ValidationReport validate_footprints_reference(const std::vector<Footprint>& footprints,
+                                               const std::vector<double>& start_times, const GridSpec& grid,
+                                               Compatibility mode);
 
 ValidationReport validate_plan(const DroneProfile& profile, const std::vector<StraightLineMotion>& motions,
                                const std::vector<double>& start_times, const GridSpec& grid, Compatibility mode);
