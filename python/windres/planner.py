@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from windres import _core
+from windres import _core, derived_flights
 from windres.assignment import assign_goals
 from windres.detours import plan_detoured, room_of
 from windres.grid_resolution import resolve
@@ -146,6 +146,8 @@ def plan(
     result.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, goal_index)]
     if predict:
         schedule = _predict_or_keep(formation, result, schedule, options, predictor, seed, detoured)
+    if attempt.smooth is None and detoured is None:
+        derived_flights.hold(result, formation)  # windres.validate reuses its footprints while the plan is unchanged
     t3 = time.perf_counter()
     result.extra["planner"] = {
         "lower_bound": float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits))),

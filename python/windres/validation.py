@@ -3,11 +3,12 @@ their buffers apart (every drone's footprint reserved at its start time; incompa
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from windres import _core
+from windres import _core, derived_flights
 from windres.errors import InputError
 from windres.options import check_exact_interval, check_sample_dt, compatibility, grid_spec
 from windres.plan_checks import Finding, check_plan
@@ -45,6 +46,9 @@ class ValidationReport:
     feasibility: list[Finding] = field(default_factory=list)  # why the plan cannot be flown as written
     limits_checked: bool = True  # False: geometry only (limits="off")
     safety_checked: bool = True  # False: trajectories not finite, buffers could not be tested
+    # Seconds per stage: "feasibility" (plan_checks), "flights" (deriving the flights and footprints;
+    # 0 where the planner's were reused), "buffers" (the grid and the exact confirmation, or sampling)
+    seconds: dict = field(default_factory=dict)
 
     @property
     def first_violation(self) -> Violation | Finding | None:
@@ -141,7 +145,9 @@ def validate(
     mode = mode or plan.mode
     compat = _core.Compatibility.PARTIAL if mode == "auto" else compatibility(mode)
     profile = build_profile(plan.profile, "plan profile")
+    began = time.perf_counter()
     findings = check_plan(plan, profile.limits if limits else None, memory_bytes=memory_bytes)
+    seconds = {"feasibility": time.perf_counter() - began}
     unchecked = ValidationReport(
         False,
         mode,
@@ -150,11 +156,12 @@ def validate(
         safety_checked=False,
         relaxed=list(plan.relaxed) if mode == "auto" else [],
         method="none",
+        seconds=seconds,
     )
     if any(f.check == "finite" for f in findings):  # buffers of a trajectory that is nowhere cannot be placed
         return unchecked
     try:
-        report, method = _safety(plan, profile, compat, sample_dt, exact_interval)
+        report, method = _safety(plan, profile, compat, sample_dt, exact_interval, seconds)
     except ValueError as exc:
         if isinstance(exc, InputError) or not findings:
             raise
@@ -171,6 +178,7 @@ def validate(
         method=method,
         feasibility=findings,
         limits_checked=limits,
+        seconds=seconds,
     )
     if mode == "auto":
         _hold_unrelaxed_entries(out, plan.relaxed)
@@ -178,18 +186,27 @@ def validate(
     return out
 
 
-def _safety(plan: TimedPlan, profile, compat, sample_dt, exact_interval):
+def _safety(plan: TimedPlan, profile, compat, sample_dt, exact_interval, seconds: dict):
     """The core's buffer check: on the reservation grid for windres's own flights, else sampled."""
-    if sample_dt is None and is_planned_flight_plan(plan, profile):
+    began = time.perf_counter()
+    held = derived_flights.held(plan) if sample_dt is None else None
+    if held is not None or (sample_dt is None and is_planned_flight_plan(plan, profile)):
         interval = plan.grid.get("exact_interval", 0.02) if exact_interval is None else exact_interval
         check_exact_interval(interval)
-        flights = planned_flights(plan, profile, interval)
-        return flights.validate(list(map(float, plan.start_times)), compat, float(interval)), "grid"
+        # The planner's own footprints where it left them with this unchanged plan (windres.derived_flights)
+        flights = held if held is not None else planned_flights(plan, profile, interval)
+        seconds["flights"] = time.perf_counter() - began
+        report = flights.validate(list(map(float, plan.start_times)), compat, float(interval))
+        seconds["buffers"] = time.perf_counter() - began - seconds["flights"]
+        return report, "grid"
     sample_dt = 0.01 if sample_dt is None else sample_dt
     check_sample_dt(sample_dt)
     trajectories = trajectories_of(plan)
     start_times = list(map(float, plan.start_times))
-    return _core.validate_continuous(profile, trajectories, start_times, float(sample_dt), compat, True), "continuous"
+    seconds["flights"] = time.perf_counter() - began
+    report = _core.validate_continuous(profile, trajectories, start_times, float(sample_dt), compat, True)
+    seconds["buffers"] = time.perf_counter() - began - seconds["flights"]
+    return report, "continuous"
 
 
 def _hold_unrelaxed_entries(report: ValidationReport, relaxed: list) -> None:
