@@ -302,9 +302,19 @@ def _sample(pieces: _Pieces, arena) -> _Worst:
     return worst
 
 
+def _trimmed(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """c without its highest powers where every piece's coefficient is zero (windres's own flights
+    are quadratic): Horner's rule gives bit for bit the same values from the first nonzero power on,
+    as long as every time is finite (0 x inf would be nan)."""
+    if not np.all(np.isfinite(tau)):
+        return c
+    used = np.flatnonzero(np.any(c != 0, axis=(0, 1)))
+    return c[..., : max(int(used[-1]) + 1 if len(used) else 1, 3)]
+
+
 def _sample_batch(pieces: _Pieces, rows, count: int, arena, worst: _Worst) -> None:
     tau = np.linspace(0.0, 1.0, count)[None, :] * pieces.duration[rows, None]
-    pos, vel, acc = _kinematics(pieces.coeffs[rows], tau)
+    pos, vel, acc = _kinematics(_trimmed(pieces.coeffs[rows], tau), tau)
     bad = ~np.all(np.isfinite(pos) & np.isfinite(vel) & np.isfinite(acc), axis=2)  # (R, K)
     values = {"nonfinite": bad.astype(float)}
     if arena is not None:
