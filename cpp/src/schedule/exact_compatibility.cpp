@@ -203,6 +203,55 @@ std::int64_t refine_pair_delay(const ExactPairCheck& check, const IntervalTrack&
   return clashes.largest_below(top) + 1;
 }
 
+namespace {
+
+// The exact check's tracks of the drones, built when a pair first needs them and freed after the
+// last pair that does: pairs are refined in the order of their lower drone, so only the drones
+// whose pairs span the current one are held (a fifth of a 5,000-drone show instead of all of it;
+// each track holds an interval's segment and boxes, about 100 bytes per 0.02 s of flight).
+class LiveTracks {
+ public:
+  LiveTracks(const std::vector<FlightShape>& flights, const DroneProfile& profile, const ExactPairCheck& check,
+             const std::vector<char>& needs_wind, int threads)
+      : flights_(flights),
+        profile_(profile),
+        check_(check),
+        needs_wind_(needs_wind),
+        threads_(threads),
+        tracks_(flights.size()),
+        safety_(flights.size()),
+        wind_(flights.size()) {}
+  void build(const std::vector<int>& drones) {
+    std::vector<int> missing;
+    for (int d : drones)
+      if (!tracks_[d]) missing.push_back(d);
+    parallel_for(missing.size(), threads_, [&](std::size_t k) {
+      const int d = missing[k];
+      tracks_[d] = std::make_unique<IntervalTrack>(flights_[d].track(profile_, check_.interval()));
+      safety_[d] = std::make_unique<TrackBoxes>(check_, *tracks_[d], Compatibility::Partial);
+      if (needs_wind_[d]) wind_[d] = std::make_unique<TrackBoxes>(check_, *tracks_[d], Compatibility::Full);
+    });
+  }
+  void release(int d) { tracks_[d].reset(), safety_[d].reset(), wind_[d].reset(); }
+  const IntervalTrack& track(int d) const { return *tracks_[d]; }
+  const TrackBoxes& boxes(int d, Compatibility mode) const {
+    return mode == Compatibility::Full ? *wind_[d] : *safety_[d];
+  }
+
+ private:
+  const std::vector<FlightShape>& flights_;
+  const DroneProfile& profile_;
+  const ExactPairCheck& check_;
+  const std::vector<char>& needs_wind_;
+  int threads_;
+  std::vector<std::unique_ptr<IntervalTrack>> tracks_;
+  std::vector<std::unique_ptr<TrackBoxes>> safety_, wind_;
+};
+
+constexpr std::size_t kPairsPerRound = 4096;  // pairs refined together (in parallel) between builds and releases
+
+}  // namespace
+
 DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape>& flights, const DroneProfile& profile,
                           double step, const PairModes& modes, double interval, int threads,
                           const EarlierRefinement& reuse) {
@@ -210,8 +259,6 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
   if (static_cast<int>(flights.size()) != n) throw std::invalid_argument("refine_delays: one flight per drone needed");
   const ExactPairCheck check(profile, interval, step);
   std::vector<std::pair<int, int>> pairs;
-  std::vector<int> track_of(n, -1);
-  std::vector<int> involved;
   DelayMatrix out = grid;
   const bool can_reuse = reuse.grid && reuse.refined && reuse.changed && reuse.grid->size() == n;
   for (int i = 0; i < n; ++i)
@@ -222,31 +269,37 @@ DelayMatrix refine_delays(const DelayMatrix& grid, const std::vector<FlightShape
           continue;
         }
         pairs.emplace_back(i, j);
-        for (int d : {i, j})
-          if (track_of[d] < 0) {
-            track_of[d] = static_cast<int>(involved.size());
-            involved.push_back(d);
-          }
       }
   // Broad-phase boxes per mode: safety only for partial pairs, safety and wind for full ones.
-  std::vector<std::unique_ptr<IntervalTrack>> tracks(involved.size());
-  std::vector<std::unique_ptr<TrackBoxes>> safety_boxes(involved.size()), wind_boxes(involved.size());
-  std::vector<char> needs_wind(involved.size(), 0);
-  for (const auto& [i, j] : pairs)
-    if (modes.of(i, j) == Compatibility::Full) needs_wind[track_of[i]] = needs_wind[track_of[j]] = 1;
-  parallel_for(involved.size(), threads, [&](std::size_t k) {
-    tracks[k] = std::make_unique<IntervalTrack>(flights[involved[k]].track(profile, check.interval()));
-    safety_boxes[k] = std::make_unique<TrackBoxes>(check, *tracks[k], Compatibility::Partial);
-    if (needs_wind[k]) wind_boxes[k] = std::make_unique<TrackBoxes>(check, *tracks[k], Compatibility::Full);
+  std::vector<char> needs_wind(n, 0);
+  std::vector<std::size_t> last_use(n, 0);
+  std::stable_sort(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) {
+    return std::min(x.first, x.second) < std::min(y.first, y.second);
   });
-  std::vector<std::int64_t> refined(pairs.size());
-  parallel_for(pairs.size(), threads, [&](std::size_t k) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto [i, j] = pairs[k];
-    const Compatibility mode = modes.of(i, j);
-    const auto& boxes = mode == Compatibility::Full ? wind_boxes : safety_boxes;
-    const int a = track_of[i], b = track_of[j];
-    refined[k] = refine_pair_delay(check, *tracks[a], *boxes[a], *tracks[b], *boxes[b], grid.at(i, j), step, mode);
-  });
+    if (modes.of(i, j) == Compatibility::Full) needs_wind[i] = needs_wind[j] = 1;
+    last_use[i] = last_use[j] = k;
+  }
+  LiveTracks live(flights, profile, check, needs_wind, threads);
+  std::vector<std::int64_t> refined(pairs.size());
+  std::vector<int> drones;
+  for (std::size_t begin = 0; begin < pairs.size(); begin += kPairsPerRound) {
+    const std::size_t end = std::min(pairs.size(), begin + kPairsPerRound);
+    drones.clear();
+    for (std::size_t k = begin; k < end; ++k) drones.push_back(pairs[k].first), drones.push_back(pairs[k].second);
+    std::sort(drones.begin(), drones.end());
+    drones.erase(std::unique(drones.begin(), drones.end()), drones.end());
+    live.build(drones);
+    parallel_for(end - begin, threads, [&](std::size_t k) {
+      const auto [i, j] = pairs[begin + k];
+      const Compatibility mode = modes.of(i, j);
+      refined[begin + k] = refine_pair_delay(check, live.track(i), live.boxes(i, mode), live.track(j),
+                                             live.boxes(j, mode), grid.at(i, j), step, mode);
+    });
+    for (int d : drones)
+      if (last_use[d] < end) live.release(d);
+  }
   for (std::size_t k = 0; k < pairs.size(); ++k) out.set(pairs[k].first, pairs[k].second, refined[k]);
   out.finalize();
   return out;
