@@ -126,20 +126,30 @@ void cells_of_swept_cylinders(const GridSpec& grid, const std::vector<Frustum>& 
     slabs.push_back(slab);
   }
   if (slabs.empty()) return;
+  // The centres' squared xy distances from a -> b, once per column (every layer shares them).
   const Eigen::Vector2d a2 = a.head<2>(), b2 = b.head<2>();
+  const unsigned nx = hi_key[0] - lo_key[0] + 1u, ny = hi_key[1] - lo_key[1] + 1u;
+  thread_local std::vector<double> centre2;
+  centre2.resize(static_cast<std::size_t>(nx) * ny);
+  for (unsigned y = 0; y < ny; ++y)
+    for (unsigned x = 0; x < nx; ++x) {
+      const octomap::OcTreeKey k(lo_key[0] + x, lo_key[1] + y, lo_key[2]);
+      centre2[y * nx + x] = sq_dist_point_segment(grid.cell_center(k).head<2>(), a2, b2);
+    }
+  // Layers, rows, columns: the cells come out in the order of their packed keys.
   for (unsigned z = lo_key[2]; z <= hi_key[2]; ++z) {
     layer.clear();
     for (const Slab& s : slabs)
       if (z >= s.k0[2] && z <= s.k1[2]) layer.push_back(&s);
-    for (unsigned x = lo_key[0]; x <= hi_key[0]; ++x) {
-      for (unsigned y = lo_key[1]; y <= hi_key[1]; ++y) {
+    for (unsigned y = lo_key[1]; y <= hi_key[1]; ++y) {
+      for (unsigned x = lo_key[0]; x <= hi_key[0]; ++x) {
+        const double c2 = centre2[(y - lo_key[1]) * nx + (x - lo_key[0])];
         const octomap::OcTreeKey k(x, y, z);
         const Eigen::Vector3d cmin = grid.cell_min(k);
         const Eigen::Vector3d cmax = cmin + Eigen::Vector3d::Constant(cell);
-        const double centre2 = sq_dist_point_segment(0.5 * (cmin + cmax).head<2>(), a2, b2);
         for (const Slab* sp : layer) {
           const Slab& s = *sp;
-          if (x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] && centre2 <= s.reach2 &&
+          if (c2 <= s.reach2 && x >= s.k0[0] && x <= s.k1[0] && y >= s.k0[1] && y <= s.k1[1] &&
               swept_cylinder_overlaps_box(a, b, s.cylinder->r_top, s.cylinder->z_bottom, s.cylinder->z_top, cmin,
                                           cmax)) {
             out.push_back(pack(k));
@@ -158,7 +168,7 @@ namespace {
 class RunBuilder {
  public:
   void add_step(std::int64_t step, std::vector<PackedCell>& cells) {
-    std::sort(cells.begin(), cells.end());
+    if (!std::is_sorted(cells.begin(), cells.end())) std::sort(cells.begin(), cells.end());  // one sweep: sorted
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     next_.clear();
     std::size_t j = 0;
