@@ -100,14 +100,18 @@ std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rn
   throw std::runtime_error(msg.str());
 }
 
-// Can positions p < q of `order` be swapped without breaking a must-precede relation?
-bool swap_keeps_feasible(const DelayMatrix& d, const std::vector<int>& order, std::size_t p, std::size_t q) {
+// Can positions p < q of `order` be swapped without breaking a must-precede relation? Only a
+// constrained partner can be bound to x or y, so their partners placed between p and q are looked at,
+// not every drone in between (the same answer; at 16,000 drones a few dozen tests instead of thousands).
+bool swap_keeps_feasible(const DelayMatrix& d, const std::vector<int>& order, const std::vector<int>& pos,
+                         std::size_t p, std::size_t q) {
   const int x = order[p], y = order[q];
   if (must_precede(d, x, y)) return false;
-  for (std::size_t k = p + 1; k < q; ++k) {
-    const int z = order[k];
-    if (must_precede(d, x, z) || must_precede(d, z, y)) return false;
-  }
+  auto between = [&](int z) { return pos[z] > static_cast<int>(p) && pos[z] < static_cast<int>(q); };
+  for (int z : d.neighbours(x))
+    if (between(z) && must_precede(d, x, z)) return false;
+  for (int z : d.neighbours(y))
+    if (between(z) && must_precede(d, z, y)) return false;
   return true;
 }
 
@@ -187,7 +191,7 @@ Schedule optimize_schedule(const DelayMatrix& d, const std::vector<double>& dura
         if (p == q) continue;
         if (p > q) std::swap(p, q);
       }
-      if (!swap_keeps_feasible(d, order, p, q)) continue;
+      if (!swap_keeps_feasible(d, order, pos, p, q)) continue;
       std::swap(order[p], order[q]);
       pos[order[p]] = static_cast<int>(p);
       pos[order[q]] = static_cast<int>(q);
