@@ -53,3 +53,21 @@ def test_no_progress_when_not_a_terminal_or_quiet(tmp_path, run_cli):
     code, out = run_on_terminal(tmp_path, "plan", "s.csv", "g.csv", "-o", "quiet.json", "--quiet")
     assert code == 0 and "planned 12 drones" in out
     assert "stages" not in out
+
+
+def test_elapsed_time_ticks_during_a_long_stage(monkeypatch):
+    # One stage of a 16,000-drone plan lasts minutes: the bar's clock must move meanwhile.
+    import io
+    import time
+
+    from windres.cli import progress as progress_module
+
+    out = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", out)
+    monkeypatch.setattr(progress_module, "REFRESH_SECONDS", 0.05)
+    bar = progress_module.StageProgress(["first", "second"], enabled=True)
+    bar("first")
+    time.sleep(1.3)  # no stage begins meanwhile: only the ticker redraws
+    shown = out.getvalue()
+    bar.close()
+    assert "first" in shown and "00:01" in shown
