@@ -39,8 +39,13 @@ class Resolution:
         return f"{grid} (adapted: drones {self.spacing:.2f} m apart at the closest)"
 
 
+# Spacings read back from a CSV with 6 decimals come out a few micrometres short of the designed one:
+# within this fraction of a quantum they still round to it (1 m apart -> 0.2 m cells, not 0.15 m).
+ROUNDING_SLACK = 1e-4
+
+
 def _round_down(value: float, quantum: float, bounds: tuple[float, float]) -> float:
-    stepped = math.floor(value / quantum + 1e-9) * quantum
+    stepped = math.floor(value / quantum + ROUNDING_SLACK) * quantum
     return round(min(max(stepped, bounds[0]), bounds[1]), 10)
 
 

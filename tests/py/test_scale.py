@@ -106,6 +106,14 @@ def test_grid_adapts_to_the_spacing_and_keeps_what_the_user_gives():
     assert resolve(show, show, limits, 0.3, None).dt == 0.3  # a step follows the user's cell
 
 
+def test_a_spacing_read_back_from_a_csv_keeps_its_grid():
+    # Six decimals leave a 1 m show a few micrometres short: still 0.2 m cells; 0.99 m is 0.15 m.
+    limits = windres.load_profile("crazyflie21").limits
+    show = ground_grid(16, spacing=1.0)
+    for scale, cell in ((1 - 2e-6, 0.2), (0.99, 0.15)):
+        assert resolve(show * scale, show * scale + [0, 0, 2], limits, None, None).cell == cell
+
+
 def test_plan_on_the_adapted_grid_is_valid_exactly():
     s = ground_grid(36, spacing=1.0, z=0.5)
     g = s[::-1] + [0.3, 0.2, 1.5]
