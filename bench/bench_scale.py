@@ -1,27 +1,33 @@
 """Record-show scale: a ground grid 1 m apart flies to a sphere 1 m apart, n = 1,000, 5,000 and
-16,000 drones, default options (bottleneck assignment, adapted grid), crazyflie21, in the default
-auto mode and in partial mode.
+16,000 drones, default options (bottleneck assignment, adapted grid), crazyflie21, in partial mode
+(the main row) and in the default auto mode where it finishes within --limit.
 
-Each size runs in its own process (its own peak memory) under a time limit, and prints the seconds
-of each stage (assignment; footprints + delays + refinement + search + detours; validation;
-writing the plan file), the peak resident memory, makespan / bound and validity. Baseline, side by
-side at the smallest size in partial mode: the same pipeline on the fixed 0.1 m / 0.1 s grid of
-earlier versions.
+Each run is its own process (its own peak memory) under a time limit, and prints the seconds of
+each stage: the assignment; footprints + delays + schedule search (+ detours); validation's
+feasibility checks (plan_checks), its flights and footprints (0 where the planner's are reused) and
+its buffer check (reservation sweep + exact confirmation); writing and reading the plan file; then
+the peak resident memory, makespan / bound and validity.
 
-    python bench/bench_scale.py [--sizes 1000,5000,16000] [--modes auto,partial] [--limit 900] [--json out.json]
+Baseline, side by side in the same invocation: --baseline DIR runs the same pipeline with the
+windres package found in DIR (e.g. a copy of an earlier version's python/ folder), at the sizes of
+--baseline-sizes; which of the two runs first alternates from size to size.
+
+    python bench/bench_scale.py [--sizes 1000,5000,16000] [--modes partial,auto] [--limit 900]
+                                [--baseline DIR] [--baseline-sizes 1000,5000] [--json out.json]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing as mp
-import resource
-import tempfile
+import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 
 TARGETS = {1000: 5.0, 5000: 30.0, 16000: 120.0}  # seconds, plan + validate (issue 12)
+MEMORY_TARGET_MB = 8 * 1024  # at 16,000 drones
 
 
 def show(n: int):
@@ -35,116 +41,150 @@ def show(n: int):
     return starts, goals
 
 
-def one(n: int, mode: str, fixed_grid: bool, out) -> None:
+def peak_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def one(n: int, mode: str) -> dict:
+    """Plan, validate, write and read the show in this process."""
+    import tempfile
+
     import windres
+    from windres.timed_plan import TimedPlan
 
     starts, goals = show(n)
-    problem = windres.Problem(starts, goals)
-    grid = dict(cell=0.1, dt=0.1) if fixed_grid else {}
     t0 = time.perf_counter()
-    plan = windres.plan(problem, mode=mode, **grid)
+    plan = windres.plan(windres.Problem(starts, goals), mode=mode)
     t1 = time.perf_counter()
+    planned_mb = peak_mb()
     report = windres.validate(plan)
     t2 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         plan.save(Path(tmp) / "plan.json")
-    t3 = time.perf_counter()
+        t3 = time.perf_counter()
+        loaded = TimedPlan.load(Path(tmp) / "plan.json")
+        t4 = time.perf_counter()
     info = plan.extra["planner"]
-    out.put(
-        {
-            "n": n,
-            "mode": mode,
-            "grid": info["grid"],
-            "fixed_grid": fixed_grid,
-            "assign_s": info["seconds_assignment"],
-            "plan_s": info["seconds_planning"],
-            "plan_total_s": t1 - t0,
-            "validate_s": t2 - t1,
-            "write_s": t3 - t2,
-            "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-            "makespan": plan.makespan,
-            "bound": info["lower_bound"],
-            "valid": bool(report.valid),
-            "detoured": len(info["detoured_drones"]),
-        }
-    )
+    stages = getattr(report, "seconds", {}) or {}
+    return {
+        "n": n,
+        "mode": mode,
+        "grid": info["grid"],
+        "assign_s": info["seconds_assignment"],
+        "plan_s": info["seconds_planning"],
+        "plan_total_s": t1 - t0,
+        "validate_s": t2 - t1,
+        "feasibility_s": stages.get("feasibility"),
+        "flights_s": stages.get("flights"),
+        "buffers_s": stages.get("buffers"),
+        "write_s": t3 - t2,
+        "read_s": t4 - t3,
+        "plan_peak_mb": planned_mb,
+        "peak_mb": peak_mb(),
+        "makespan": plan.makespan,
+        "bound": info["lower_bound"],
+        "valid": bool(report.valid),
+        "violations": len(report.violations),
+        "wind_entries": len(report.wind_entries),
+        "unconfirmed": len(report.unconfirmed),
+        "read_back": bool(loaded.n == plan.n and (loaded.start_times == plan.start_times).all()),
+    }
 
 
-def run(n: int, mode: str, fixed_grid: bool, limit: float) -> dict:
-    queue = mp.get_context("fork").Queue()
-    proc = mp.get_context("fork").Process(target=one, args=(n, mode, fixed_grid, queue))
+def run(n: int, mode: str, limit: float, package_dir: str, label: str) -> dict:
+    """`one` in a fresh interpreter importing windres from package_dir."""
+    env = {**os.environ, "PYTHONPATH": package_dir}
+    cmd = [sys.executable, __file__, "--one", str(n), mode]
     t0 = time.perf_counter()
-    proc.start()
-    proc.join(limit)
-    if proc.is_alive():
-        proc.kill()
-        proc.join()
-        return {"n": n, "mode": mode, "fixed_grid": fixed_grid, "finished": False, "seconds": time.perf_counter() - t0}
-    if proc.exitcode != 0 or queue.empty():
-        return {
-            "n": n,
-            "mode": mode,
-            "fixed_grid": fixed_grid,
-            "finished": False,
-            "failed": True,
-            "exitcode": proc.exitcode,
-        }
-    return {**queue.get(), "finished": True}
+    head = {"n": n, "mode": mode, "code": label, "load": os.getloadavg()[0]}
+    try:
+        done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=limit)
+    except subprocess.TimeoutExpired:
+        return {**head, "finished": False, "seconds": time.perf_counter() - t0}
+    lines = [line for line in done.stdout.splitlines() if line.startswith("{")]
+    if done.returncode != 0 or not lines:
+        why = (done.stderr.strip().splitlines() or ["no output"])[-1]
+        return {**head, "finished": False, "failed": True, "exitcode": done.returncode, "why": why}
+    return {**head, **json.loads(lines[-1]), "finished": True}
+
+
+HEADER = (
+    f"{'n':>6} {'mode':>8} {'code':>5} {'assign':>7} {'plan':>6} {'check':>6} {'flight':>6} {'buffer':>6} "
+    f"{'write':>6} {'read':>5} {'total':>7} {'plan MB':>8} {'peak MB':>8} {'ratio':>6} {'valid':>6} {'met':>4} "
+    f"{'load':>5}"
+)
+
+
+def _s(v) -> str:
+    return "     -" if v is None else f"{v:>6.1f}"
 
 
 def row(r: dict) -> str:
-    label = f"{r['n']:>6} {r['mode']:>8} {'0.1/0.1' if r['fixed_grid'] else 'adapted':>8}"
+    label = f"{r['n']:>6} {r['mode']:>8} {r['code']:>5}"
     if not r["finished"]:
-        why = f"failed (exit {r.get('exitcode')})" if r.get("failed") else f"not finished in {r['seconds']:.0f} s"
-        return f"{label}  {why}"
+        why = f"failed (exit {r.get('exitcode')}: {r.get('why')})" if r.get("failed") else "not finished"
+        return f"{label}  {why} after {r.get('seconds', 0):.0f} s (load {r['load']:.1f})"
     total = r["plan_total_s"] + r["validate_s"]
     target = TARGETS.get(r["n"])
-    met = "" if r["fixed_grid"] or target is None else ("yes" if total < target else "NO")
+    memory_ok = r["n"] != 16000 or r["peak_mb"] < MEMORY_TARGET_MB
+    met = "" if target is None else ("yes" if total <= target and memory_ok else "NO")
     return (
-        f"{label} {r['assign_s']:>8.1f} {r['plan_s']:>8.1f} {r['validate_s']:>8.1f} {r['write_s']:>7.1f} "
-        f"{total:>8.1f} {r['peak_mb']:>8.0f} {r['makespan'] / r['bound']:>7.2f} {str(r['valid']):>6} {met:>5}"
+        f"{label} {r['assign_s']:>7.1f} {r['plan_s']:>6.1f} {_s(r['feasibility_s'])} {_s(r['flights_s'])} "
+        f"{_s(r['buffers_s'])} {r['write_s']:>6.1f} {r['read_s']:>5.1f} {total:>7.1f} {r['plan_peak_mb']:>8.0f} "
+        f"{r['peak_mb']:>8.0f} {r['makespan'] / r['bound']:>6.3f} {str(r['valid']):>6} {met:>4} {r['load']:>5.1f}"
+    )
+
+
+def compare(new: dict, base: dict) -> str:
+    """The two codes' results on the same show: the same plan and verdict, and the time ratio."""
+    if not (new.get("finished") and base.get("finished")):
+        return ""
+    same = all(new[k] == base[k] for k in ("makespan", "valid", "violations", "wind_entries", "unconfirmed"))
+    ratio = (base["plan_total_s"] + base["validate_s"]) / (new["plan_total_s"] + new["validate_s"])
+    return (
+        f"  n = {new['n']} {new['mode']}: plan + validate {ratio:.2f}x faster than the baseline, peak memory "
+        f"{new['peak_mb'] / base['peak_mb']:.2f}x; makespan, verdict, wind entries and unconfirmed clashes "
+        + ("identical" if same else f"DIFFER (makespan {new['makespan']} vs {base['makespan']})")
     )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,5000,16000")
-    ap.add_argument("--modes", default="auto,partial")
-    ap.add_argument("--limit", type=float, default=900.0, help="seconds per size before it is stopped")
+    ap.add_argument("--modes", default="partial,auto")
+    ap.add_argument("--limit", type=float, default=900.0, help="seconds per run before it is stopped")
+    ap.add_argument("--baseline", default=None, help="a folder holding an earlier windres package")
+    ap.add_argument("--baseline-sizes", default="1000,5000")
     ap.add_argument("--json", default=None)
-    ap.add_argument("--no-baseline", action="store_true", help="skip the fixed-grid run")
+    ap.add_argument("--one", nargs=2, metavar=("N", "MODE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
-    sizes = [int(s) for s in args.sizes.split(",")]
-    print(
-        f"{'n':>6} {'mode':>8} {'grid':>8} {'assign s':>8} {'plan s':>8} {'valid s':>8} {'write s':>7} {'total s':>8} "
-        f"{'peak MB':>8} {'ratio':>7} {'valid':>6} {'met':>5}"
-    )
+    if args.one:
+        print(json.dumps(one(int(args.one[0]), args.one[1])), flush=True)
+        return
+    import windres
+
+    current = str(Path(windres.__file__).resolve().parent.parent)
+    base_sizes = {int(s) for s in args.baseline_sizes.split(",")} if args.baseline else set()
+    print(HEADER, flush=True)
     results = []
-    for n in sizes:
+    for k, n in enumerate(int(s) for s in args.sizes.split(",")):
         for mode in args.modes.split(","):
-            results.append(run(n, mode, False, args.limit))
-            print(row(results[-1]), flush=True)
-            if n == min(sizes) and mode == "partial" and not args.no_baseline:
-                results.append(run(n, mode, True, args.limit))
-                print(row(results[-1]), flush=True)
-    base = next((r for r in results if r["fixed_grid"] and r["finished"]), None)
-    new = next(
-        (
-            r
-            for r in results
-            if base and not r["fixed_grid"] and r["finished"] and r["n"] == base["n"] and r["mode"] == base["mode"]
-        ),
-        None,
-    )
-    if base and new:
-        ratio = (base["plan_total_s"] + base["validate_s"]) / (new["plan_total_s"] + new["validate_s"])
-        print(
-            f"plan + validate at n = {new['n']}, {new['mode']} mode: fixed 0.1 m / 0.1 s grid "
-            f"/ adapted grid = {ratio:.2f}x"
-        )
+            codes = [("new", current)] + ([("base", args.baseline)] if n in base_sizes and mode == "partial" else [])
+            done = {}
+            for label, where in codes if k % 2 == 0 else codes[::-1]:
+                done[label] = run(n, mode, args.limit, where, label)
+                results.append(done[label])
+                print(row(done[label]), flush=True)
+            if "base" in done:
+                print(compare(done["new"], done["base"]), flush=True)
     print(
-        "total = plan (incl. assignment) + validate; ratio = makespan / bound (slowest straight flight of the "
-        "bottleneck assignment); targets: 1,000 <= 5 s, 5,000 < 30 s, 16,000 < 120 s and < 8 GB"
+        "seconds: assign = assignment; plan = footprints, delays, schedule search (and detours); validate = check "
+        "(feasibility) + flight (flights and footprints, 0 where the planner's are reused) + buffer (reservation "
+        "sweep + exact confirmation); total = plan incl. assignment + validate; plan MB = peak after planning; "
+        "ratio = makespan / bound (slowest straight flight of the bottleneck assignment); load = load average at "
+        "the start; targets: 1,000 <= 5 s, 5,000 < 30 s, 16,000 < 120 s and < 8 GB"
     )
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=1))
