@@ -37,12 +37,13 @@ def plan_figure(plan: TimedPlan, title: str | None = None):
     cmap = plt.get_cmap("viridis")
     t_max, scale_label = start_time_scale(plan.start_times)
     fig, (ax, az) = plt.subplots(1, 2, figsize=(12, 5.2))
+    durations = plan.durations  # once: it sums every drone's pieces
     for i in range(plan.n):
         colour = cmap(plan.start_times[i] / t_max)
         ax.plot(pos[:, i, 0], pos[:, i, 1], color=colour, lw=1.4)
         ax.plot(*plan.starts[i, :2], "o", color=colour, ms=4)
         ax.plot(*plan.goals[i, :2], "x", color=colour, ms=6)
-        flying = (times >= plan.start_times[i]) & (times <= plan.start_times[i] + plan.durations[i])
+        flying = (times >= plan.start_times[i]) & (times <= plan.start_times[i] + durations[i])
         az.plot(times, pos[:, i, 2], ":", color=colour, lw=0.8)
         az.plot(times[flying], pos[flying, i, 2], color=colour, lw=1.6)
     ax.set_aspect("equal")

@@ -84,7 +84,8 @@ def run(args) -> int:
         f"grid {plan.grid['cell']} m / {plan.grid['dt']} s\n"
     )
     per_drone = []
-    finish = plan.start_times + plan.durations
+    durations = plan.durations  # once: it sums every drone's pieces
+    finish = plan.start_times + durations
     for i in range(problem.n):
         s, g = plan.starts[i], plan.goals[i]
         per_drone.append(
@@ -93,7 +94,7 @@ def run(args) -> int:
                 f"({s[0]:.2f}, {s[1]:.2f}, {s[2]:.2f})",
                 f"({g[0]:.2f}, {g[1]:.2f}, {g[2]:.2f})",
                 float(plan.start_times[i]),
-                float(plan.durations[i]),
+                float(durations[i]),
                 float(finish[i]),
             ]
         )

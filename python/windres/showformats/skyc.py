@@ -40,8 +40,9 @@ def export_skyc(plan: TimedPlan, path, title: str | None = None, environment: st
         raise InputError(f"environment must be one of {', '.join(ENVIRONMENTS)}, got {environment!r}")
     drones, segments, split, worst = [], 0, 0, 0.0
     top = -math.inf
+    makespan = plan.makespan  # once: it sums every drone's pieces
     for i in range(plan.n):
-        trajectory, stats = _drone_trajectory(plan, i)
+        trajectory, stats = _drone_trajectory(plan, i, makespan)
         segments += stats[0]
         split += stats[1]
         worst = max(worst, stats[2])
@@ -62,8 +63,9 @@ def export_skyc(plan: TimedPlan, path, title: str | None = None, environment: st
     return SkycExport(plan.n, segments, split, worst)
 
 
-def _drone_trajectory(plan: TimedPlan, i: int):
-    """Trajectory object of drone i and (segments, split pieces, worst split error)."""
+def _drone_trajectory(plan: TimedPlan, i: int, makespan: float):
+    """Trajectory object of drone i, lasting until `makespan`, and (segments, split pieces, worst
+    split error)."""
     start = plan.starts[i]
     points = [[0.0, _xyz(start), []]]
     t = float(plan.start_times[i])
@@ -87,8 +89,8 @@ def _drone_trajectory(plan: TimedPlan, i: int):
             points.append([t, _xyz(seg.points[-1]), [_xyz(p) for p in seg.points[1:-1]]])
         if segs:
             at = segs[-1].points[-1]
-    if plan.makespan > t:
-        points.append([plan.makespan, _xyz(at), []])  # every trajectory lasts the whole show
+    if makespan > t:
+        points.append([makespan, _xyz(at), []])  # every trajectory lasts the whole show
     return {"version": 1, "points": points}, (len(points) - 1, split, worst)
 
 
