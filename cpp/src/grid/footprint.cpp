@@ -110,7 +110,7 @@ void cells_of_swept_cylinders(const GridSpec& grid, const std::vector<Frustum>& 
   // A cell's points lie within half its xy diagonal of its centre; the margin of 1e-6 m keeps every
   // cell the exact test could still find.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * cell;
-  octomap::OcTreeKey lo_key, hi_key;
+  octomap::OcTreeKey lo_key(0, 0, 0), hi_key(0, 0, 0);  // set from the first slab below
   for (const Frustum& cyl : cylinders) {
     const double r = cyl.r_top;
     const Eigen::Vector3d lo(std::min(a.x(), b.x()) - r, std::min(a.y(), b.y()) - r,
