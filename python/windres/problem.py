@@ -100,22 +100,35 @@ def _as_points(a: Any, what: str) -> np.ndarray:
 
 
 def _check_spacing(points: np.ndarray, profile, what: str) -> None:
-    """Two hovering drones whose safety cylinders overlap can never be separated safely."""
-    n = len(points)
-    if n < 2:
-        return
-    r2 = 2 * profile.safety_radius
-    h = profile.safety_height
-    for i in range(n - 1):
-        d = points[i + 1 :] - points[i]
-        close = (np.hypot(d[:, 0], d[:, 1]) < r2) & (np.abs(d[:, 2]) < h)
-        if np.any(close):
-            j = i + 1 + int(np.argmax(close))
-            dist = float(np.linalg.norm(points[j] - points[i]))
-            raise InputError(
-                f"{what}: drones {i} and {j} are {dist:.3f} m apart; their safety buffers overlap "
-                f"(need {r2:.3f} m horizontally or {h:.3f} m vertically)"
-            )
+    """Two hovering drones whose safety cylinders overlap can never be separated safely. Names the
+    first such pair (lowest drone, then lowest partner); candidates come from a k-d tree (pairs
+    within the cylinders' half diagonal), so a 16,000-drone show takes milliseconds, not seconds."""
+    i, j = closest_overlap(points, 2 * profile.safety_radius, profile.safety_height)
+    if i >= 0:
+        r2, h = 2 * profile.safety_radius, profile.safety_height
+        dist = float(np.linalg.norm(points[j] - points[i]))
+        raise InputError(
+            f"{what}: drones {i} and {j} are {dist:.3f} m apart; their safety buffers overlap "
+            f"(need {r2:.3f} m horizontally or {h:.3f} m vertically)"
+        )
+
+
+def closest_overlap(points: np.ndarray, across: float, up: float) -> tuple[int, int]:
+    """The first pair (i < j, lowest i then lowest j) closer than `across` horizontally and `up`
+    vertically, or (-1, -1)."""
+    from scipy.spatial import cKDTree
+
+    if len(points) < 2:
+        return -1, -1
+    pairs = cKDTree(points).query_pairs(math.hypot(across, up), output_type="ndarray")
+    if len(pairs) == 0:
+        return -1, -1
+    d = points[pairs[:, 1]] - points[pairs[:, 0]]
+    close = pairs[(np.hypot(d[:, 0], d[:, 1]) < across) & (np.abs(d[:, 2]) < up)]
+    if len(close) == 0:
+        return -1, -1
+    first = np.lexsort((close[:, 1], close[:, 0]))[0]
+    return int(close[first, 0]), int(close[first, 1])
 
 
 class Problem:
