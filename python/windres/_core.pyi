@@ -1055,9 +1055,23 @@ class StaticClearance:
         ...
     def __init__(self, profile: DroneProfile, interval: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    def arrival_clear(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
+        ...
+    def departure_clear(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
+        ...
     def flight_clash(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
         ...
     def hover_clash(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], mode: Compatibility) -> bool:
+        ...
+    def stranded_pairs(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], pairs: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 2]"], arriving: bool) -> list[bool]:
+        """
+        For each pair (i, j): under full compatibility, can neither drone arrive (leave) while the other hovers at its point?
+        """
+    @property
+    def approach_reach_xy(self) -> float:
+        ...
+    @property
+    def approach_reach_z(self) -> float:
         ...
     @property
     def hover_reach_xy(self) -> float:
@@ -1293,7 +1307,7 @@ def fit_wind_shape(readings: WindReadings, threshold: typing.SupportsFloat | typ
     """
     Smallest star-shaped cylinder + cone union containing every reading above the threshold
     """
-def maximum_matching(n: typing.SupportsInt | typing.SupportsIndex, rows: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], cols: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], limit: typing.SupportsFloat | typing.SupportsIndex = float('inf'), initial: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> list[int]:
+def maximum_matching(n: typing.SupportsInt | typing.SupportsIndex, rows: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], cols: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], limit: typing.SupportsFloat | typing.SupportsIndex = ..., initial: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> list[int]:
     """
     A maximum matching (column of each row, -1 = unmatched) of the edges with weight <= limit, grown from initial
     """

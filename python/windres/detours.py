@@ -14,8 +14,10 @@ from windres.errors import InputError
 
 # The static checks use intervals about this long, each a whole number of the refinement's: a longer
 # interval's swept buffers contain those of the shorter intervals inside it, so a flight clear here
-# is clear for the refinement too, at fewer tests.
-STATIC_CHECK_INTERVAL = 0.05
+# is clear for the refinement too. The refinement's own default: with 0.05 s, a slow last approach
+# beside a close goal pair looked blocked where the refinement finds it clear, and the construction
+# ran out of orders (fixed-role seeds 43 and 76 of bench/bench_complete_planner.py).
+STATIC_CHECK_INTERVAL = 0.02
 # Paths tried on the critical flights after the construction (each costs one rescheduling).
 SHORTENING_TRIALS = 16
 # Without an arena, detours stay within the poses' bounding box grown by this much sideways and

@@ -9,7 +9,7 @@ import numpy as np
 
 from windres import _core, derived_flights
 from windres.assignment import assign_goals
-from windres.detours import plan_detoured, room_of
+from windres.detours import clearance_of, plan_detoured, room_of
 from windres.grid_resolution import resolve
 from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
 from windres.problem import Problem
@@ -87,9 +87,14 @@ def plan(
     )
     resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
     grid = grid_spec(resolution.cell, resolution.dt)
-    clearance = _core.StaticClearance(problem.profile, float(exact_interval) or grid.dt, float(grid.dt))
+    # the construction's own checks: the pairs it is told are stranded are those it cannot order
+    clearance = (
+        clearance_of(problem.profile, grid, exact_interval)
+        if exact_interval > 0
+        else _core.StaticClearance(problem.profile, float(grid.dt), float(grid.dt))
+    )
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
-    bound = _core.PoseBoundPairs(compatibility(mode), at_start, at_goal)
+    bound = _core.PoseBoundPairs(compatibility(mode), _two(at_start), _two(at_goal))
     stage_begins = progress or (lambda stage: None)
     stage_begins(PLAN_STAGES[0])
     t_assign = time.perf_counter()
@@ -279,20 +284,24 @@ def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, lis
     (none in partial mode, which needs no relaxing; full mode refuses them)."""
     if mode == "partial":
         return [], []
-    at_start = wind_bound_pairs(problem.starts, clearance)
-    at_goal = wind_bound_pairs(problem.goals, clearance)
+    at_start = wind_bound_pairs(problem.starts, clearance, "start")
+    at_goal = wind_bound_pairs(problem.goals, clearance, "goal")
     if mode == "full" and (at_start or at_goal):
-        where, (lower, upper) = ("start", at_start[0]) if at_start else ("goal row", at_goal[0])
+        where, (lower, upper, stranded) = ("start", at_start[0]) if at_start else ("goal row", at_goal[0])
         points = problem.starts if at_start else problem.goals
         count = len(at_start) + len(at_goal)
         raise RuntimeError(
             f"full compatibility is impossible for drones {lower} and {upper}: "
-            f"{RelaxedPair(lower, upper, where).reason} "
+            f"{RelaxedPair(lower, upper, where, stranded).reason} "
             f"({_xyz(points[lower])} under {_xyz(points[upper])})"
-            + (f" and {count - 1} more pairs hover so" if count > 1 else "")
+            + (f" and {count - 1} more pairs like it" if count > 1 else "")
             + "; use --mode auto (mode='auto') to hold only such pairs to partial compatibility"
         )
     return at_start, at_goal
+
+
+def _two(pairs: list) -> list[tuple[int, int]]:
+    return [(p.lower, p.upper) for p in pairs]
 
 
 def _xyz(p) -> str:

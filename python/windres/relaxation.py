@@ -1,24 +1,39 @@
 """Compatibility per pair (mode 'auto'): full compatibility for every pair whose own start and goal
 poses allow it; a pair where one drone hovers inside the other's wind buffer at the start or at the
-goal can never be fully compatible (they hover so from the first instant or to the last), so that
-pair alone is held to partial compatibility."""
+goal can never be fully compatible (they hover so from the first instant or to the last), nor can a
+pair whose poses are clear at rest but so close that whichever drone leaves first (arrives second)
+enters the other's wind buffer, since any motion grows the buffers; that pair alone is held to
+partial compatibility."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from windres import _core
 
 
+class BoundPair(NamedTuple):
+    """Two poses (lower, upper) that no schedule keeps fully compatible; `stranded`: clear at rest,
+    but neither drone can leave first (at the starts) or arrive second (at the goals)."""
+
+    lower: int
+    upper: int
+    stranded: bool = False
+
+
 @dataclass(frozen=True)
 class RelaxedPair:
-    """Drones `lower` and `upper`: `lower` hovers inside `upper`'s wind buffer at `where`."""
+    """Drones `lower` and `upper`: `lower` hovers inside `upper`'s wind buffer at `where`, or
+    (`stranded`) neither can leave its start first / arrive at its goal second without entering the
+    other's wind buffer."""
 
     lower: int
     upper: int
     where: str  # "start" or "goal"
+    stranded: bool = False
 
     @property
     def drones(self) -> tuple[int, int]:
@@ -26,24 +41,40 @@ class RelaxedPair:
 
     @property
     def reason(self) -> str:
-        return f"drone {self.lower} hovers inside drone {self.upper}'s wind buffer at the {self.where}"
+        if not self.stranded:
+            return f"drone {self.lower} hovers inside drone {self.upper}'s wind buffer at the {self.where}"
+        which = "leaves its start first" if self.where == "start" else "arrives at its goal second"
+        return (
+            f"drones {self.lower} and {self.upper} hover so close at the {self.where} that whichever "
+            f"{which} enters the other's wind buffer"
+        )
 
     def to_json(self) -> dict:
         return {"drones": list(self.drones), "reason": self.reason}
 
 
-def wind_bound_pairs(points: np.ndarray, clearance) -> list[tuple[int, int]]:
-    """Pairs of poses (lower, upper) that clash under full compatibility (their safety buffers are
-    apart, as Problem checks, so the clash is the lower one inside the upper one's wind buffer)."""
+def wind_bound_pairs(points: np.ndarray, clearance, where: str) -> list[BoundPair]:
+    """Pairs of poses (lower, upper) that clash under full compatibility at rest (their safety
+    buffers are apart, as Problem checks, so the clash is the lower one inside the upper one's wind
+    buffer), and the stranded pairs: clear at rest, but at `where` = "start" neither drone can
+    leave first, at "goal" neither can arrive second (StaticClearance's slow short flights)."""
     from scipy.spatial import cKDTree
 
     radius = float(np.hypot(clearance.hover_reach_xy, clearance.hover_reach_z))
-    out = []
-    for i, j in sorted(cKDTree(points).query_pairs(radius)):
-        if clearance.hover_clash(points[i], points[j], _core.Compatibility.FULL):
-            lower, upper = (i, j) if points[i, 2] <= points[j, 2] else (j, i)
-            out.append((lower, upper))
-    return out
+    near = sorted(cKDTree(points).query_pairs(float(np.hypot(clearance.approach_reach_xy, clearance.approach_reach_z))))
+    out, rest = [], []
+    for i, j in near:
+        lower, upper = (i, j) if points[i, 2] <= points[j, 2] else (j, i)
+        dist = float(np.linalg.norm(points[i] - points[j]))
+        if dist <= radius and clearance.hover_clash(points[i], points[j], _core.Compatibility.FULL):
+            out.append(BoundPair(lower, upper))
+        else:
+            rest.append((lower, upper))
+    if rest:
+        pairs = np.array(rest, dtype=np.int32)
+        stranded = clearance.stranded_pairs(points, pairs, arriving=where == "goal")
+        out += [BoundPair(int(lo), int(up), True) for (lo, up), s in zip(pairs, stranded) if s]
+    return sorted(out)
 
 
 def relaxed_pairs(at_start: list, at_goal_rows: list, goal_index: np.ndarray) -> list[RelaxedPair]:
@@ -52,10 +83,11 @@ def relaxed_pairs(at_start: list, at_goal_rows: list, goal_index: np.ndarray) ->
     drone i flies to goal row goal_index[i]."""
     drone_at = {int(row): i for i, row in enumerate(goal_index)}
     found: dict[tuple[int, int], RelaxedPair] = {}
-    for lower, upper in at_start:
-        found.setdefault(RelaxedPair(lower, upper, "start").drones, RelaxedPair(lower, upper, "start"))
-    for lower, upper in at_goal_rows:
+    for lower, upper, stranded in at_start:
+        pair = RelaxedPair(lower, upper, "start", stranded)
+        found.setdefault(pair.drones, pair)
+    for lower, upper, stranded in at_goal_rows:
         if lower in drone_at and upper in drone_at:
-            pair = RelaxedPair(drone_at[lower], drone_at[upper], "goal")
+            pair = RelaxedPair(drone_at[lower], drone_at[upper], "goal", stranded)
             found.setdefault(pair.drones, pair)
     return [found[k] for k in sorted(found)]

@@ -139,6 +139,54 @@ TEST(StaticClearance, AgreesWithThePairCheckAndTheFlightLine) {
   EXPECT_FALSE(c.hover_clash(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 1.5), Compatibility::Partial));
 }
 
+TEST(StaticClearance, AnUpperDroneCloseBesideALowerOneCanNeitherArriveNorLeave) {
+  const DroneProfile profile = fixtures::test_profile();
+  const StaticClearance c(profile, 0.02, 0.1);
+  const Eigen::Vector3d low(2, 2, 1);
+  // The nearest pose 0.3 m up that is clear of the lower drone at rest: the upper drone's wind
+  // grows as soon as it moves, so it can neither arrive there nor leave while the lower one hovers;
+  // the lower one can. A little farther out, both can.
+  const double dz = 0.3;
+  double gap = 0.0;
+  while (c.hover_clash(low, low + Eigen::Vector3d(gap, 0, dz), Compatibility::Full)) gap += 0.002;
+  const Eigen::Vector3d up = low + Eigen::Vector3d(gap, 0, dz), far = low + Eigen::Vector3d(gap + 0.15, 0, dz);
+  EXPECT_FALSE(c.arrival_clear(up, low, Compatibility::Full));
+  EXPECT_FALSE(c.departure_clear(up, low, Compatibility::Full));
+  EXPECT_TRUE(c.arrival_clear(low, up, Compatibility::Full));
+  EXPECT_TRUE(c.departure_clear(low, up, Compatibility::Full));
+  EXPECT_TRUE(c.arrival_clear(far, low, Compatibility::Full));
+  EXPECT_TRUE(c.departure_clear(far, low, Compatibility::Full));
+  // Partial compatibility only keeps the safety buffers apart: the upper drone's wind does not count.
+  EXPECT_TRUE(c.arrival_clear(up, low, Compatibility::Partial));
+  EXPECT_GT(c.approach_reach_xy(), gap);
+}
+
+TEST(SequentialLegs, TheDroneThatCannotArriveSecondArrivesFirst) {
+  const DroneProfile profile = fixtures::test_profile();
+  const StaticClearance c(profile, 0.02, 0.1);
+  // An upper goal beside a lower one, as close as the lower drone can still arrive under it while
+  // the upper drone cannot arrive above it (its wind grows as it moves).
+  const Eigen::Vector3d low(2.5, 2.5, 1.0);
+  std::optional<Eigen::Vector3d> up;
+  for (double dx = 0.0; dx < 0.6 && !up; dx += 0.005) {
+    const Eigen::Vector3d q = low + Eigen::Vector3d(dx, 0, 0.5);
+    if (!c.hover_clash(low, q, Compatibility::Full) && c.arrival_clear(low, q, Compatibility::Full) &&
+        !c.arrival_clear(q, low, Compatibility::Full))
+      up = q;
+  }
+  ASSERT_TRUE(up.has_value());
+  // Drone 0 (the lower goal) comes first in index order and has the shorter flight.
+  const std::vector<Eigen::Vector3d> starts{{2.5, 1.5, 1.0}, {*up + Eigen::Vector3d(0, 2.0, 0.5)}};
+  const std::vector<Eigen::Vector3d> goals{low, *up};
+  const SequentialLegs seq = sequential_legs(c, starts, goals, Compatibility::Full, kRoom);
+  std::vector<std::size_t> arrival(2);
+  for (std::size_t k = 0; k < seq.legs.size(); ++k)
+    if ((seq.legs[k].waypoints.back() - goals[seq.legs[k].drone]).norm() < 1e-12) arrival[seq.legs[k].drone] = k;
+  EXPECT_LT(arrival[1], arrival[0]);
+  const LegPlan plan = schedule_legs(profile, seq, Compatibility::Full, starts, goals);
+  EXPECT_TRUE(plan.formation.validate(plan.start_times, Compatibility::Full, 0.02).valid);
+}
+
 TEST(PathSearch, GoesAroundAParkedDroneAndStaysInTheRoom) {
   const DroneProfile profile = fixtures::test_profile();
   const StaticClearance c(profile, 0.05, 0.1);

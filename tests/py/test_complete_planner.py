@@ -12,7 +12,9 @@ from conftest import write_csv
 import windres
 from windres import _core
 from windres.assignment import assign_goals, bottleneck_assignment, flight_times
+from windres.detours import clearance_of
 from windres.formations import random_formation
+from windres.options import grid_spec
 
 ROOM = (0, 0, 0, 5, 5, 3)
 
@@ -102,6 +104,57 @@ def test_stacked_poses_relax_only_their_pairs_in_auto_mode_and_full_mode_refuses
     assert report.valid and report.relaxed == plan.relaxed
     assert windres.validate(plan, sample_dt=0.002).valid
     assert not windres.validate(plan, "full").valid  # the relaxed pairs do meet wind buffers
+
+
+def side_by_side_goals():
+    # Goals 0.22 m apart at one height: clear at rest, but whichever drone arrives second enters the
+    # other's wind buffer (any motion grows the buffers).
+    return np.array([[1.0, 1.0, 1.0], [4.0, 4.0, 1.0]]), np.array([[2.5, 2.5, 1.0], [2.72, 2.5, 1.0]])
+
+
+def test_goals_that_strand_each_other_are_relaxed_in_auto_mode_and_refused_in_full_mode():
+    s, g = side_by_side_goals()
+    problem = windres.Problem(s, g, arena=ROOM)
+    with pytest.raises(
+        RuntimeError,
+        match=r"full compatibility is impossible for drones 0 and 1: drones 0 and 1 hover so close at the goal row "
+        r"that whichever arrives at its goal second enters the other's wind buffer .*use --mode auto",
+    ):
+        windres.plan(problem, assign="identity", mode="full")
+    plan = windres.plan(problem, assign="identity")
+    assert [r["drones"] for r in plan.relaxed] == [[0, 1]]
+    assert "arrives at its goal second" in plan.relaxed[0]["reason"]
+    assert_flyable(plan)
+
+
+def test_the_upper_of_a_close_goal_pair_arrives_first():
+    # The upper goal 0.76 m above and 0.2 m beside the lower one: the upper drone cannot arrive beside
+    # the lower one without blowing on it; the lower one can arrive under the upper one. The lower
+    # drone's flight is the shorter, so without the order it would arrive first.
+    s = np.array([[2.5, 1.0, 1.0], [2.7, 4.5, 2.5]])
+    g = np.array([[2.5, 2.5, 1.0], [2.7, 2.5, 1.76]])
+    problem = windres.Problem(s, g, arena=ROOM)
+    clearance = clearance_of(problem.profile, grid_spec(0.1, 0.1), 0.02)
+    full = _core.Compatibility.FULL
+    assert not clearance.arrival_clear(g[1], g[0], full) and clearance.arrival_clear(g[0], g[1], full)
+    plan = windres.plan(problem, assign="identity")
+    assert plan.relaxed == []
+    assert_flyable(plan)
+    times = np.arange(0.0, plan.makespan + 0.01, 0.01)
+    arrived = np.linalg.norm(plan.positions(times) - g, axis=2) < 1e-6
+    first_arrival = [times[np.argmax(arrived[:, i])] for i in range(2)]
+    assert first_arrival[1] < first_arrival[0]
+
+
+def test_close_goal_pairs_no_longer_leave_the_construction_without_an_order():
+    # A random scene (bench/bench_complete_planner.py, fixed roles, seed 43) that the construction
+    # refused while it did not know which of two close goals must be taken first.
+    rng = np.random.default_rng(43)
+    n = int(rng.integers(5, 41))
+    s, g = (random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35) for _ in range(2))
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=False)
+    assert plan.extra["planner"]["detoured_drones"], "the scene must need what it tests"
+    assert_flyable(plan)
 
 
 def test_auto_mode_holds_unrelaxed_pairs_to_full_compatibility():

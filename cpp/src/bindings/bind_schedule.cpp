@@ -34,12 +34,35 @@ void bind_schedule(py::module_& m) {
            py::keep_alive<1, 2>())
       .def_property_readonly("hover_reach_xy", &StaticClearance::hover_reach_xy)
       .def_property_readonly("hover_reach_z", &StaticClearance::hover_reach_z)
+      .def_property_readonly("approach_reach_xy", &StaticClearance::approach_reach_xy)
+      .def_property_readonly("approach_reach_z", &StaticClearance::approach_reach_z)
       .def("hover_clash", &StaticClearance::hover_clash, py::arg("p"), py::arg("q"), py::arg("mode"))
       .def(
           "flight_clash",
           [](const StaticClearance& c, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q,
              Compatibility mode) { return c.flight_clash(StraightLineMotion(a, b, c.profile().limits()), q, mode); },
-          py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"));
+          py::arg("a"), py::arg("b"), py::arg("q"), py::arg("mode"))
+      .def("arrival_clear", &StaticClearance::arrival_clear, py::arg("p"), py::arg("q"), py::arg("mode"))
+      .def("departure_clear", &StaticClearance::departure_clear, py::arg("p"), py::arg("q"), py::arg("mode"))
+      .def(
+          "stranded_pairs",
+          [](const StaticClearance& c, const Formation::Points& points,
+             const Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>& pairs, bool arriving) {
+            std::vector<bool> out(pairs.rows());
+            for (Eigen::Index k = 0; k < pairs.rows(); ++k) {
+              const int i = pairs(k, 0), j = pairs(k, 1);
+              if (i < 0 || j < 0 || i >= points.rows() || j >= points.rows())
+                throw std::invalid_argument("stranded_pairs: a pair names a point that does not exist");
+              const Eigen::Vector3d p = points.row(i).transpose(), q = points.row(j).transpose();
+              const Compatibility full = Compatibility::Full;
+              out[k] = arriving ? !c.arrival_clear(p, q, full) && !c.arrival_clear(q, p, full)
+                                : !c.departure_clear(p, q, full) && !c.departure_clear(q, p, full);
+            }
+            return out;
+          },
+          py::arg("points"), py::arg("pairs"), py::arg("arriving"),
+          "For each pair (i, j): under full compatibility, can neither drone arrive (leave) while the other hovers "
+          "at its point?");
 
   m.def(
       "find_path",

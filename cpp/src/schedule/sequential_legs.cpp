@@ -30,7 +30,8 @@ class Construction {
         opt_(opt),
         pos_(starts),
         done_(starts.size(), false),
-        parks_(starts.size(), 0) {}
+        parks_(starts.size(), 0),
+        arrives_after_(arrival_order(c, goals, modes)) {}
 
   // `first`: drones flown before all others, each as soon as it can be (earlier attempts' stuck
   // ones); `make_way`: (drone, drone in its way): the second parks before it takes its goal, and
@@ -103,11 +104,31 @@ class Construction {
 
   Stuck stuck() const { return Stuck{candidates(), stuck_message(), blocker()}; }
 
-  // May drone e fly to its goal now (it is not making way for a drone still on its way)?
+  // May drone e fly to its goal now (it is not making way for a drone still on its way, and no
+  // drone that could not arrive beside it is still to come)?
   bool may_take_goal(int e) const {
+    auto arrived = [&](int d) { return done_[d]; };
+    if (!std::all_of(arrives_after_[e].begin(), arrives_after_[e].end(), arrived)) return false;
     const auto it = waits_for_.find(e);
     if (it == waits_for_.end()) return true;
-    return std::all_of(it->second.begin(), it->second.end(), [&](int d) { return done_[d]; });
+    return std::all_of(it->second.begin(), it->second.end(), arrived);
+  }
+
+  // For each drone e, the drones d that can arrive at their goals only before e arrives at its
+  // own: every slow last flight into d's goal meets e hovering at its goal, but e can arrive
+  // beside d. (A drone that reached its goal cannot leave it again, so the order is forced.)
+  static std::vector<std::vector<int>> arrival_order(const StaticClearance& c,
+                                                     const std::vector<Eigen::Vector3d>& goals,
+                                                     const PairModes& modes) {
+    const int n = static_cast<int>(goals.size());
+    std::vector<std::vector<int>> after(n);
+    for (int d = 0; d < n; ++d)
+      for (int e = 0; e < n; ++e) {
+        if (e == d || (goals[d] - goals[e]).norm() > c.reach_xy() + c.reach_z()) continue;
+        const Compatibility m = modes.of(d, e);
+        if (!c.arrival_clear(goals[d], goals[e], m) && c.arrival_clear(goals[e], goals[d], m)) after[e].push_back(d);
+      }
+    return after;
   }
 
   // Drone d flies to a parking spot, which stays held for the others from now on.
@@ -340,6 +361,7 @@ class Construction {
   std::vector<std::pair<int, Eigen::Vector3d>> ghosts_;
   std::map<int, std::size_t> lattice_failed_at_;  // drone -> legs flown when its lattice search failed
   std::map<int, std::vector<int>> waits_for_;  // drone -> the drones that must arrive before it takes its goal
+  std::vector<std::vector<int>> arrives_after_;  // drone -> the drones whose arrival beside it is impossible
   std::vector<int> parks_first_;               // drones making way: they park before they take their goals
   SequentialLegs out_;
 };
