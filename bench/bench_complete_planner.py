@@ -261,6 +261,24 @@ def print_logged(log) -> int:
     return 0
 
 
+def used_the_construction(row: dict) -> bool:
+    """Was this row's scene refused, or planned by the sequential construction (not straight lines
+    with start times, not smooth trajectories)?"""
+    return not row["planned"] or (not row["smooth"] and (row["detoured"] > 0 or row["parked"] > 0))
+
+
+def rerun_construction_rows(pool, previous: Path, log) -> tuple[list, str]:
+    """Part 1 of a previous run's results with only the rows that used the construction run again
+    (for a change confined to the construction); the header line says how many and from where."""
+    rows = json.loads(previous.read_text())["random"]
+    again = [k for k, r in enumerate(rows) if used_the_construction(r)]
+    fresh = run_jobs(pool, random_job, [(rows[k]["seed"], rows[k]["roles"], rows[k]["mode"]) for k in again], log)
+    for k, row in zip(again, fresh):
+        rows[k] = row
+    note = f"{len(again)} of {len(rows)} rows run again (those refused or planned by the construction in {previous})"
+    return rows, note
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
@@ -275,12 +293,27 @@ def main() -> int:
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
     ap.add_argument("--from-log", default=None, help="only print the tables of the rows in this --log file")
+    ap.add_argument(
+        "--rerun-construction",
+        default=None,
+        metavar="RESULTS_JSON",
+        help="part 1 only: run again the rows of this results file that were refused or planned by the "
+        "sequential construction, keep the others (for a change confined to the construction)",
+    )
     args = ap.parse_args()
     if args.from_log:
         return print_logged(args.from_log)
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
     parts, modes = args.parts.split(","), args.modes.split(",")
+    if args.rerun_construction:
+        with ProcessPoolExecutor(args.workers) as pool:
+            rows, note = rerun_construction_rows(pool, Path(args.rerun_construction), args.log)
+        text = "\n".join([f"bench_complete_planner.py --rerun-construction: {note}"] + report(rows, [], []))
+        print(text)
+        Path(args.out + ".txt").write_text(text + "\n")
+        Path(args.out + ".json").write_text(json.dumps({"random": rows, "large": [], "planar": []}, indent=1))
+        return 0
     with ProcessPoolExecutor(args.workers) as pool:
         planar = run_jobs(pool, planar_job, list(planar_scenes()), args.log) if "3" in parts else []
         large_jobs = [

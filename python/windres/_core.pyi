@@ -147,6 +147,10 @@ class DelayMatrix:
     @staticmethod
     def _pybind11_conduit_v1_(*args, **kwargs):
         ...
+    def must_precede_pairs(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (i, j) rows: drone i must fly before drone j (delta_ji does not exist), over constrained pairs only
+        """
     def to_numpy(self) -> numpy.typing.NDArray[numpy.int64]:
         ...
     @property
@@ -1078,6 +1082,12 @@ class StaticClearance:
         ...
     @property
     def hover_reach_z(self) -> float:
+        ...
+    @property
+    def reach_xy(self) -> float:
+        ...
+    @property
+    def reach_z(self) -> float:
         ...
 class StoppingDistanceTable:
     """

@@ -12,12 +12,14 @@ import numpy as np
 from windres import _core
 from windres.errors import InputError
 
-# The static checks use intervals about this long, each a whole number of the refinement's: a longer
-# interval's swept buffers contain those of the shorter intervals inside it, so a flight clear here
-# is clear for the refinement too. The refinement's own default: with 0.05 s, a slow last approach
-# beside a close goal pair looked blocked where the refinement finds it clear, and the construction
-# ran out of orders (fixed-role seeds 43 and 76 of bench/bench_complete_planner.py).
-STATIC_CHECK_INTERVAL = 0.02
+# The static checks use intervals at least this long, each a whole number of the refinement's: a
+# longer interval's swept buffers contain those of the shorter intervals inside it, so a flight clear
+# here is clear for the refinement too. The construction is greedy, and each resolution leads it to
+# a different order: it runs at 50 ms first (fewer tests), and at the refinement's 20 ms when it
+# runs out of orders there (with 50 ms a slow last approach beside a close goal looks blocked where
+# the refinement finds it clear: fixed-role seeds 43 and 76 of bench/bench_complete_planner.py; 20 ms
+# alone loses seed 171).
+STATIC_CHECK_INTERVALS = (0.05, 0.02)
 # Paths tried on the critical flights after the construction (each costs one rescheduling).
 SHORTENING_TRIALS = 16
 # Without an arena, detours stay within the poses' bounding box grown by this much sideways and
@@ -34,6 +36,7 @@ class DetouredFlights:
     schedule: object  # the legs' Schedule (lower_bound, evaluations, ...)
     detoured: list
     parked: list
+    kind: str = "construction"  # or "pose-clear" (windres.pose_clear_detours)
 
 
 def room_of(problem) -> tuple[np.ndarray, np.ndarray]:
@@ -44,12 +47,12 @@ def room_of(problem) -> tuple[np.ndarray, np.ndarray]:
     return low - np.array([ROOM_MARGIN, ROOM_MARGIN, 0.0]), high + ROOM_MARGIN
 
 
-def clearance_of(profile, grid, exact_interval: float):
+def clearance_of(profile, grid, exact_interval: float, at_least: float = STATIC_CHECK_INTERVALS[-1]):
     """Static checks over intervals that nest the refinement's: the refinement cuts a grid step into
     `fine` intervals; the static check into the largest divisor of `fine` that keeps its intervals
-    at least STATIC_CHECK_INTERVAL long (at least one per step)."""
+    at least `at_least` long (at least one per step)."""
     fine = max(1, int(np.ceil(grid.dt / float(exact_interval) - 1e-9)))
-    most = max(1, int(grid.dt / STATIC_CHECK_INTERVAL + 1e-9))
+    most = max(1, int(grid.dt / at_least + 1e-9))
     per_step = max(q for q in range(1, fine + 1) if fine % q == 0 and q <= most)
     return _core.StaticClearance(profile, grid.dt / per_step, grid.dt)
 
@@ -61,9 +64,7 @@ def plan_detoured(
     if exact_interval <= 0:
         raise InputError("detours need the exact refinement (exact_interval > 0)")
     low, high = room_of(problem)
-    sequence = _core.sequential_legs(
-        clearance_of(problem.profile, grid, exact_interval), problem.starts, goals, modes, low, high
-    )
+    sequence = _sequence(problem, goals, grid, modes, exact_interval, low, high)
     legs = [_LegView(leg.drone, [np.asarray(w, float) for w in leg.waypoints]) for leg in sequence.legs]
     # Drones already on their goals fly no leg, but they hover in everyone's way: they stay in the
     # legs' formation so that every rescheduling sees them.
@@ -92,6 +93,17 @@ def plan_detoured(
     shortening = _Shortening(formation, legs, leg_modes, options, problem.profile.limits, (low, high), sample_dt)
     schedule = shortening.run(schedule, SHORTENING_TRIALS)
     return _join_legs(problem, legs, legs_of, formation, schedule, grid)
+
+
+def _sequence(problem, goals, grid, modes, exact_interval, low, high):
+    """The construction's legs at the first static-check resolution that finds an order."""
+    for k, interval in enumerate(STATIC_CHECK_INTERVALS):
+        clearance = clearance_of(problem.profile, grid, exact_interval, interval)
+        try:
+            return _core.sequential_legs(clearance, problem.starts, goals, modes, low, high)
+        except RuntimeError:
+            if k == len(STATIC_CHECK_INTERVALS) - 1:
+                raise
 
 
 class _Shortening:

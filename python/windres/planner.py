@@ -12,6 +12,7 @@ from windres.assignment import assign_goals
 from windres.detours import clearance_of, plan_detoured, room_of
 from windres.grid_resolution import resolve
 from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
+from windres.pose_clear_detours import plan_pose_clear
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
 from windres.smooth_detours import CHECK_DT, plan_smooth
@@ -22,6 +23,12 @@ from windres.validation import planned_flights, validate
 __all__ = ["ASSIGNMENTS", "METHODS", "MODES", "assign_goals", "compatibility", "grid_spec", "plan"]
 
 PLAN_STAGES = ("assigning goals", "footprints, delays, schedule")
+# Smooth trajectories solve one convex programme per drone per sweep: tens of seconds at 100 drones
+# (bench/results/complete_planner.txt); larger transitions go to the pose-clear detours directly.
+SMOOTH_MAX_DRONES = 150
+# Up to this many drones the sequential construction also runs after the pose-clear detours (a
+# second or two there) and the shorter plan is kept; above, only where the pose-clear ones fail.
+COMPARE_MAX_DRONES = 100
 
 
 def plan(
@@ -158,6 +165,7 @@ def plan(
         "independent_pairs": independent_pairs,
         "detoured_drones": _detoured_drones(attempt),
         "parked_drones": [] if detoured is None else detoured.parked,
+        "detours": None if detoured is None else detoured.kind,
         "smooth": None
         if attempt.smooth is None
         else {"horizon": attempt.smooth.horizon, "tried": [list(t) for t in attempt.smooth.tried]},
@@ -268,15 +276,32 @@ def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
 
 
 def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:
-    goals = c.problem.goals[goal_index]
+    """Smooth trajectories (up to SMOOTH_MAX_DRONES), else the pose-clear detours and, up to
+    COMPARE_MAX_DRONES or where those fail, the sequential construction: the shorter plan."""
+    problem = c.problem
+    goals = problem.goals[goal_index]
     modes = c.bound.modes_for([int(g) for g in goal_index])
-    if c.smooth_valid is not None:
+    if c.smooth_valid is not None and problem.n <= SMOOTH_MAX_DRONES:
         check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
-        smooth = plan_smooth(c.problem, goals, modes, room_of(c.problem), c.seed, check)
+        smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check)
         if smooth is not None:
             return _Attempt(formation, None, goal_index, assign, smooth=smooth)
-    detoured = plan_detoured(c.problem, goals, c.grid, modes, c.options, float(c.exact_interval), c.threads)
-    return _Attempt(formation, detoured.schedule, goal_index, assign, detoured=detoured)
+    clearance = clearance_of(problem.profile, c.grid, c.exact_interval)
+    sample_dt = formation.check_interval(c.exact_interval)
+    candidates = []
+    posed = plan_pose_clear(problem, goals, formation, modes, c.options, clearance, room_of(problem), sample_dt)
+    if posed is not None:
+        candidates.append(posed)
+    if posed is None or problem.n <= COMPARE_MAX_DRONES:
+        try:
+            candidates.append(
+                plan_detoured(problem, goals, c.grid, modes, c.options, float(c.exact_interval), c.threads)
+            )
+        except RuntimeError:
+            if not candidates:
+                raise
+    best = min(candidates, key=lambda d: d.schedule.makespan)
+    return _Attempt(formation, best.schedule, goal_index, assign, detoured=best)
 
 
 def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, list]:

@@ -157,6 +157,55 @@ def test_close_goal_pairs_no_longer_leave_the_construction_without_an_order():
     assert_flyable(plan)
 
 
+def _pose_clear(problem, goals):
+    from windres.detours import room_of
+    from windres.grid_resolution import resolve
+    from windres.pose_clear_detours import plan_pose_clear
+
+    res = resolve(problem.starts, goals, problem.profile.limits, None, None)
+    grid = grid_spec(res.cell, res.dt)
+    formation = _core.Formation(problem.profile, problem.starts, goals, grid, 1)
+    modes = _core.PairModes(_core.Compatibility.FULL)
+    options = _core.ScheduleOptions(40, 5, 0, True, 0.02)
+    clearance = clearance_of(problem.profile, grid, 0.02)
+    flights = plan_pose_clear(
+        problem, goals, formation, modes, options, clearance, room_of(problem), formation.check_interval(0.02)
+    )
+    return flights, formation, modes
+
+
+def test_drones_on_cycles_are_those_that_must_fly_before_each_other():
+    from windres.pose_clear_detours import drones_on_cycles
+
+    s, g = parked_on_path()
+    s = np.vstack([s, [[4.5, 4.5, 1.0]]])  # a third drone far away, on no cycle
+    g = np.vstack([g, [[4.5, 4.0, 1.0]]])
+    problem = windres.Problem(s, g, arena=ROOM)
+    formation = _core.Formation(problem.profile, s, g, grid_spec(0.1, 0.1), 1)
+    delays = formation.delays(_core.PairModes(_core.Compatibility.FULL), 0.02)
+    assert drones_on_cycles(delays).tolist() == [0, 1]
+
+
+def test_pose_clear_detours_take_only_the_drones_on_cycles_round_the_others_poses():
+    s, g = parked_on_path()
+    problem = windres.Problem(s, g, arena=ROOM)
+    flights, formation, modes = _pose_clear(problem, g)
+    assert flights is not None and flights.kind == "pose-clear"
+    assert flights.detoured == [0]  # drone 1 does not move; drone 0 goes round it
+    assert formation.validate(np.asarray(flights.start_steps) * formation.grid.dt, modes.base, 0.02).valid
+    waypoints, holds = flights.paths[0]
+    assert np.allclose(waypoints[0], s[0]) and np.allclose(waypoints[-1], g[0]) and len(waypoints) > 2
+
+
+def test_pose_clear_detours_give_up_and_restore_the_straight_lines_when_no_detour_is_clear():
+    # A head-on swap in a corridor as narrow as the drones: no standard detour fits.
+    s = np.array([[0.5, 0.5, 1.0], [2.5, 0.5, 1.0]])
+    problem = windres.Problem(s, s[::-1].copy(), arena=(0, 0.45, 0.95, 3, 0.55, 1.05))
+    flights, formation, _ = _pose_clear(problem, problem.goals)
+    assert flights is None
+    np.testing.assert_allclose(formation.durations, _core.straight_line_durations(s, s[::-1], problem.profile.limits))
+
+
 def test_auto_mode_holds_unrelaxed_pairs_to_full_compatibility():
     # A plan whose wind entries are between unrelaxed pairs is refused in auto mode, accepted in partial.
     s = np.array([[0.0, 1.0, 1.5], [1.5, 0.0, 2.0]])

@@ -1,4 +1,5 @@
 // Scheduling bindings: the Formation (motions + footprints), delays, Algorithm 1.
+#include <array>
 #include <cmath>
 
 #include <pybind11/eigen.h>
@@ -34,6 +35,8 @@ void bind_schedule(py::module_& m) {
            py::keep_alive<1, 2>())
       .def_property_readonly("hover_reach_xy", &StaticClearance::hover_reach_xy)
       .def_property_readonly("hover_reach_z", &StaticClearance::hover_reach_z)
+      .def_property_readonly("reach_xy", &StaticClearance::reach_xy)
+      .def_property_readonly("reach_z", &StaticClearance::reach_z)
       .def_property_readonly("approach_reach_xy", &StaticClearance::approach_reach_xy)
       .def_property_readonly("approach_reach_z", &StaticClearance::approach_reach_z)
       .def("hover_clash", &StaticClearance::hover_clash, py::arg("p"), py::arg("q"), py::arg("mode"))
@@ -159,14 +162,28 @@ void bind_schedule(py::module_& m) {
   py::class_<DelayMatrix>(m, "DelayMatrix", "delta_ij in grid steps; -1 where it does not exist")
       .def_property_readonly("size", &DelayMatrix::size)
       .def_property_readonly("constrained_pairs", &DelayMatrix::constrained_pairs)
-      .def("to_numpy", [](const DelayMatrix& d) {
-        const py::ssize_t n = d.size();
-        py::array_t<std::int64_t> out({n, n});
-        auto a = out.mutable_unchecked<2>();
-        for (py::ssize_t i = 0; i < n; ++i)
-          for (py::ssize_t j = 0; j < n; ++j) a(i, j) = d.exists(i, j) ? d.at(i, j) : -1;
-        return out;
-      });
+      .def("to_numpy",
+           [](const DelayMatrix& d) {
+             const py::ssize_t n = d.size();
+             py::array_t<std::int64_t> out({n, n});
+             auto a = out.mutable_unchecked<2>();
+             for (py::ssize_t i = 0; i < n; ++i)
+               for (py::ssize_t j = 0; j < n; ++j) a(i, j) = d.exists(i, j) ? d.at(i, j) : -1;
+             return out;
+           })
+      .def(
+          "must_precede_pairs",
+          [](const DelayMatrix& d) {
+            std::vector<std::array<int, 2>> pairs;  // i must fly before j: delta_ji does not exist
+            for (int i = 0; i < d.size(); ++i)
+              for (int j : d.neighbours(i))
+                if (!d.exists(j, i)) pairs.push_back({i, j});
+            py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
+            auto a = out.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < pairs.size(); ++k) a(k, 0) = pairs[k][0], a(k, 1) = pairs[k][1];
+            return out;
+          },
+          "(i, j) rows: drone i must fly before drone j (delta_ji does not exist), over constrained pairs only");
 
   py::class_<GoalSwapOptions>(m, "GoalSwapOptions")
       .def(py::init([](int k_max, int candidates, std::uint64_t seed, ScheduleOptions schedule) {
