@@ -94,7 +94,7 @@ def plan(
     )
     resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
     grid = grid_spec(resolution.cell, resolution.dt)
-    # the construction's own checks: the pairs it is told are stranded are those it cannot order
+    # the finest of the construction's checks: the pairs relaxed as stranded are those it cannot order
     clearance = (
         clearance_of(problem.profile, grid, exact_interval)
         if exact_interval > 0

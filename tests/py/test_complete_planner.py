@@ -88,43 +88,47 @@ def test_detoured_plan_flies_in_the_simulator_without_collision(smooth):
     assert run.min_separation > 2 * windres.load_profile("crazyflie21").safety_radius
 
 
-def test_stacked_poses_relax_only_their_pairs_in_auto_mode_and_full_mode_refuses():
-    s, g = stacked()
-    problem = windres.Problem(s, g, arena=ROOM)
-    with pytest.raises(
-        RuntimeError,
-        match=r"full compatibility is impossible for drones 0 and 1: drone 0 hovers inside "
-        r"drone 1's wind buffer at the start .*use --mode auto",
-    ):
-        windres.plan(problem, assign="identity", mode="full")
-    plan = windres.plan(problem, assign="identity")
-    assert [r["drones"] for r in plan.relaxed] == [[0, 1], [1, 2]]
-    assert "wind buffer at the start" in plan.relaxed[0]["reason"]
-    report = windres.validate(plan)
-    assert report.valid and report.relaxed == plan.relaxed
-    assert windres.validate(plan, sample_dt=0.002).valid
-    assert not windres.validate(plan, "full").valid  # the relaxed pairs do meet wind buffers
-
-
 def side_by_side_goals():
     # Goals 0.22 m apart at one height: clear at rest, but whichever drone arrives second enters the
     # other's wind buffer (any motion grows the buffers).
     return np.array([[1.0, 1.0, 1.0], [4.0, 4.0, 1.0]]), np.array([[2.5, 2.5, 1.0], [2.72, 2.5, 1.0]])
 
 
-def test_goals_that_strand_each_other_are_relaxed_in_auto_mode_and_refused_in_full_mode():
-    s, g = side_by_side_goals()
+@pytest.mark.parametrize(
+    "scene, refusal, relaxed, reason",
+    [
+        (
+            stacked,
+            r"drone 0 hovers inside drone 1's wind buffer at the start",
+            [[0, 1], [1, 2]],
+            "wind buffer at the start",
+        ),
+        (
+            side_by_side_goals,
+            r"drones 0 and 1 hover so close at the goal row that whichever arrives at its goal second enters the "
+            r"other's wind buffer",
+            [[0, 1]],
+            "arrives at its goal second",
+        ),
+    ],
+)
+def test_poses_no_schedule_keeps_apart_relax_only_their_pairs_in_auto_mode_and_full_mode_refuses(
+    scene, refusal, relaxed, reason
+):
+    s, g = scene()
     problem = windres.Problem(s, g, arena=ROOM)
     with pytest.raises(
-        RuntimeError,
-        match=r"full compatibility is impossible for drones 0 and 1: drones 0 and 1 hover so close at the goal row "
-        r"that whichever arrives at its goal second enters the other's wind buffer .*use --mode auto",
+        RuntimeError, match=r"full compatibility is impossible for drones 0 and 1: " + refusal + r" .*use --mode auto"
     ):
         windres.plan(problem, assign="identity", mode="full")
     plan = windres.plan(problem, assign="identity")
-    assert [r["drones"] for r in plan.relaxed] == [[0, 1]]
-    assert "arrives at its goal second" in plan.relaxed[0]["reason"]
+    assert [r["drones"] for r in plan.relaxed] == relaxed
+    assert reason in plan.relaxed[0]["reason"]
+    report = windres.validate(plan)
+    assert report.valid and report.relaxed == plan.relaxed
     assert_flyable(plan)
+    if scene is stacked:
+        assert not windres.validate(plan, "full").valid  # the relaxed pairs do meet wind buffers
 
 
 def test_the_upper_of_a_close_goal_pair_arrives_first():
