@@ -29,6 +29,8 @@ SMOOTH_MAX_DRONES = 150
 # Up to this many drones the sequential construction also runs after the pose-clear detours (a
 # second or two there) and the shorter plan is kept; above, only where the pose-clear ones fail.
 COMPARE_MAX_DRONES = 100
+# The Hungarian assignment's alternative plan is a dense assignment (n x n costs): not above this.
+HUNGARIAN_ALTERNATIVE_MAX = 5000
 
 
 def plan(
@@ -238,7 +240,11 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
             if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
                 raise
             errors.append(exc)
-        if name == "bottleneck" and (not attempts or attempts[-1].detoured is not None):
+        if (
+            name == "bottleneck"
+            and problem.n <= HUNGARIAN_ALTERNATIVE_MAX
+            and (not attempts or attempts[-1].detoured is not None)
+        ):
             other = assign_goals(problem.starts, problem.goals, "hungarian")
             if not np.array_equal(other, index):
                 candidates.append(("hungarian", other))
