@@ -20,7 +20,6 @@ inline void visit(const StepSettings& s, const std::vector<Eigen::Vector3d>& q, 
 
 void collect_listed_pairs(const StepSettings& s, const std::vector<Eigen::Vector3d>& q, const NearPairs& near,
                           double cut, std::vector<ClosePair>& out) {
-  out.clear();
   for (std::size_t k = 0; k < near.live; ++k) {
     const NearPair& np = near.pairs[k];
     if (!(np.built_distance > cut)) visit(s, q, np.i, np.j, out);
@@ -29,7 +28,6 @@ void collect_listed_pairs(const StepSettings& s, const std::vector<Eigen::Vector
 
 void collect_pair_rows(const StepSettings& s, const std::vector<Eigen::Vector3d>& q, int row_begin, int row_end,
                        std::vector<ClosePair>& out) {
-  out.clear();
   for (int i = row_begin; i < row_end; ++i)
     for (int j = i + 1; j < s.n; ++j) visit(s, q, i, j, out);
 }

@@ -2,10 +2,13 @@
 // Allocator for the large, freshly written recording buffers of a run: blocks of 1 MiB or more are
 // 2 MiB aligned and advised as transparent huge pages (Linux madvise(MADV_HUGEPAGE)), so that
 // recording a long run costs one page fault per 2 MiB instead of one per 4 KiB. Falls back to
-// ordinary pages where huge pages are unavailable.
+// ordinary pages where huge pages are unavailable. A resize leaves the new elements uninitialised
+// (default-initialised): the simulator sizes the buffer for a run's frames up front, and writing
+// zeros first would touch every page on one thread.
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -37,6 +40,14 @@ struct HugePageAllocator {
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept {
     return true;

@@ -19,6 +19,10 @@ namespace windres::sim {
 struct RangeOutcome {
   Drift drift;
   int diverged = -1;
+  void merge(const RangeOutcome& o) {
+    drift.merge(o.drift);
+    if (o.diverged >= 0 && (diverged < 0 || o.diverged < diverged)) diverged = o.diverged;
+  }
 };
 
 // The external accelerations of one step, by drone: the vertical air velocity of the downwash and

@@ -20,8 +20,8 @@ struct ClosePair {
   bool collide;  // bodies overlap
 };
 
-// The pairs closer than the separation radius among the listed ones that were at most `cut` apart
-// at the build (grid mode), or among (i, j > i) for rows i in [row_begin, row_end) (all pairs).
+// Appends the pairs closer than the separation radius among the listed ones that were at most `cut`
+// apart at the build (grid mode), or among (i, j > i) for rows i in [row_begin, row_end) (all pairs).
 void collect_listed_pairs(const StepSettings& s, const std::vector<Eigen::Vector3d>& q, const NearPairs& near,
                           double cut, std::vector<ClosePair>& out);
 void collect_pair_rows(const StepSettings& s, const std::vector<Eigen::Vector3d>& q, int row_begin, int row_end,
