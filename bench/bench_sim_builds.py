@@ -8,7 +8,7 @@ CPU time counts the spinning too, so only one-thread rates compare that way).
 
     .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6] [--n 100 1000]
                                                                [--clock wall|cpu] [--quiet-below 0.05]
-                                                               [--realtime]
+                                                               [--realtime] [--interleave]
 
 With --quiet-below only runs during which some task waited for a CPU less than that share of the
 time count (machine_quiet.py: on a shared machine two-thread rates mean something only from quiet
@@ -16,6 +16,11 @@ runs); a build's turn is taken again, up to 40 times, until 4 of its runs were q
 the quiet runs per build, "thrown" the others. With --realtime (root) each timed simulation runs at
 real-time priority, ahead of the other processes (machine_quiet.realtime; the imports and the
 result's conversion do not), for a machine that is never quiet.
+
+With --interleave each build keeps one process for the whole comparison and the builds take turns
+run by run (the order alternating), instead of turn by turn in fresh processes: on a virtual
+machine whose speed jumps between levels for seconds at a time (where the host places its cores),
+turns of 4 runs apart can land on different levels; runs a few milliseconds apart rarely do.
 
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
@@ -66,6 +71,77 @@ def rates(package_dir: str, scene: str, threads: int, n: int, clock: str, realti
     return [(float(r), float(w)) for r, w in (line.split() for line in out.splitlines() if line.strip())]
 
 
+def serve() -> None:
+    """Runs in a build's process under --interleave: one run per request line ("scene threads n clock
+    rt|-"), answered with its rate and the share of its time during which some task waited for a CPU."""
+    import bench_sim
+
+    refs = {}
+    for line in sys.stdin:
+        scene, threads, n, clock, rt = line.split()
+        n, threads = int(n), int(threads)
+        seconds = seconds_for(n)
+        if (scene, n) not in refs:
+            refs[scene, n] = bench_sim.references(n, seconds, scene=scene)
+        ref = refs[scene, n]
+        cpu = time.process_time()
+        with machine_quiet.realtime(rt == "rt"):
+            res, waited = machine_quiet.cpu_wait_share(
+                lambda ref=ref, seconds=seconds, threads=threads: bench_sim.run_once(ref, seconds, "grid", threads)
+            )
+        cpu = time.process_time() - cpu
+        print(f"{seconds / (res.wall_seconds if clock == 'wall' else cpu):.3f} {waited:.4f}", flush=True)
+
+
+class Server:
+    """A build's process under --interleave."""
+
+    def __init__(self, package_dir: str):
+        env = dict(os.environ, PYTHONPATH=os.path.abspath(package_dir))
+        self.proc = subprocess.Popen(
+            [sys.executable, os.path.abspath(__file__), "--serve"],
+            env=env,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            bufsize=1,
+        )
+
+    def run(self, scene: str, threads: int, n: int, clock: str, realtime: bool) -> tuple[float, float]:
+        self.proc.stdin.write(f"{scene} {threads} {n} {clock} {'rt' if realtime else '-'}\n")
+        line = self.proc.stdout.readline()
+        if not line:
+            sys.exit("error: a build's benchmark process ended early")
+        rate, waited = line.split()
+        return float(rate), float(waited)
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait()
+
+
+def interleaved_rates(servers: dict, scene: str, threads: int, n: int, args) -> tuple[dict, int]:
+    """Each build's quiet rates of args.rounds x 4 runs, the builds taking turns run by run."""
+    got, thrown = {name: [] for name in servers}, 0
+    names = list(servers)
+    for k in range(4 * args.rounds):
+        for name in names if k % 2 == 0 else names[::-1]:
+            rate, waited = servers[name].run(scene, threads, n, args.clock, args.realtime)
+            if args.quiet_below >= 1.0 or waited <= args.quiet_below:
+                got[name].append(rate)
+            else:
+                thrown += 1
+    return got, thrown
+
+
+def load_average() -> str:
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "unknown"
+
+
 def quiet_rates(package_dir: str, scene: str, threads: int, n: int, clock: str, limit: float, realtime: bool):
     """The rates of one turn's quiet runs (at least 4 unless 40 turns gave fewer), and how many
     runs were thrown away."""
@@ -95,15 +171,19 @@ def main() -> None:
         default="wall",
         help="rates per wall-clock second of the loop, or per CPU second of the process",
     )
+    ap.add_argument("--interleave", action="store_true", help="one process per build, taking turns run by run")
     machine_quiet.add_options(ap)
     args = ap.parse_args()
     for d in (args.old, args.new):
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
+    turns = "runs taking turns in one process per build" if args.interleave else "turns of 4 runs per build"
+    print(f"load average before: {load_average()}")
     print(
-        f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} turns of 4 runs per build; "
+        f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} x 4 {turns}; "
         f"simulated s per {args.clock} s"
     )
+    servers = {name: Server(getattr(args, name)) for name in ("old", "new")} if args.interleave else None
     print(
         f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
         f"{'new/old':>8} {'kept':>5} {'thrown':>6}"
@@ -113,7 +193,9 @@ def main() -> None:
             for threads in args.threads:
                 got = {"old": [], "new": []}
                 thrown = 0
-                for _ in range(args.rounds):
+                if servers:
+                    got, thrown = interleaved_rates(servers, scene, threads, n, args)
+                for _ in range(0 if servers else args.rounds):
                     for name in ("old", "new"):
                         package = getattr(args, name)
                         kept, t = quiet_rates(package, scene, threads, n, args.clock, args.quiet_below, args.realtime)
@@ -129,10 +211,15 @@ def main() -> None:
                     f"{min(len(o), len(m)):>5} {thrown:>6}",
                     flush=True,
                 )
+    for server in (servers or {}).values():
+        server.close()
+    print(f"load average after: {load_average()}")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 8 and sys.argv[1] == "--worker":
+    if sys.argv[1:] == ["--serve"]:
+        serve()
+    elif len(sys.argv) == 8 and sys.argv[1] == "--worker":
         worker(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), sys.argv[6], sys.argv[7] == "rt")
     else:
         main()
