@@ -412,3 +412,29 @@ TEST(sim_threads, ADivergingDroneEndsTheRunWithTheSameErrorForEveryTeam) {
         expect_run_error(held.scenario, c, cfg, "simulation diverged: drone 7 at t = 0.510000");
       }
 }
+
+// A run whose time-out would need absurd frame buffers starts with a few frames and doubles them as
+// it goes (between steps, while no part records): the frames match a run sized for all its frames.
+TEST(sim_threads, FrameBuffersGrowWithTheRun) {
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < 4096; ++i) at.emplace_back(0.4 * (i % 64), 0.4 * (i / 64), 1.0);  // within the pair radius
+  const Scenario sc = fixtures::scene(crazyflie(), at, at);
+  auto run = [&](double max_time, int threads) {
+    ReferenceFollower hold(fixtures::straight_lines(at, at, 2));
+    SimConfig cfg;
+    cfg.dt = 0.1;
+    cfg.max_time = max_time;  // 4000 s of frames for 4096 drones: sized for 64, then doubled
+    cfg.settle_time = 8.0;    // at the goals from the start: stops after 80 steps
+    cfg.threads = threads;
+    return simulate(sc, hold, cfg);
+  };
+  const RunResult sized = run(20.0, 1);
+  ASSERT_GT(sized.times.size(), 64u);
+  for (int threads : {1, 2}) {
+    const RunResult grown = run(4000.0, threads);
+    ASSERT_EQ(grown.times.size(), sized.times.size());
+    for (size_t k = 0; k < sized.times.size(); ++k) EXPECT_EQ(grown.times[k], sized.times[k]);
+    EXPECT_EQ(grown.positions.size(), sized.times.size() * 3 * at.size());
+    fixtures::expect_same_run(grown, sized, "grown buffers, " + std::to_string(threads) + " threads");
+  }
+}

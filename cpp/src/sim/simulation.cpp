@@ -54,8 +54,9 @@ Simulation::Simulation(const Scenario& scenario, Controller& controller, const S
   wind_steps_.assign(n, 0);
   record_every_ = cfg_.record_interval > 0.0 ? std::max(1L, std::lround(cfg_.record_interval / cfg_.dt)) : 1L;
   const long frames = static_cast<long>(std::ceil(cfg_.max_time / cfg_.dt) / record_every_) + 2;
-  // Every frame of the longest run, unless that is absurd (a long time-out): then about 8 MB.
-  frames_first_ = frames * std::max(1, n) < (1L << 27) ? frames : std::max(16L, (1L << 20) / std::max(1, n));
+  // Every frame of the longest run, unless that is absurd (a long time-out): then about 6 MB each for the positions
+  // and velocities, doubled as the run goes on.
+  frames_first_ = frames * std::max(1, n) < (1L << 27) ? frames : std::max(16L, (1L << 18) / std::max(1, n));
   res_.n = n;
   res_.dt = cfg_.dt;
   res_.controller = controller_.name();
