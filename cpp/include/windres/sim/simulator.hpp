@@ -67,6 +67,6 @@ RunResult simulate(const Scenario& scenario, Controller& controller, const SimCo
 // thread up to 8 from kShareStepsFrom drones on, 1 below, where sharing a step did not pay in
 // bench/bench_sim_threads.py, bench/results/sim_architecture.txt; explicit counts are capped at n).
 int threads_for(int requested, int drones);
-constexpr int kShareStepsFrom = 300;
+constexpr int kShareStepsFrom = 200;
 
 }  // namespace windres::sim
