@@ -47,7 +47,7 @@ _default_threads = 0
 
 def set_default_threads(threads: int) -> None:
     """Threads each simulation of this process uses unless told otherwise (0: automatic, one per
-    hardware thread from 300 drones on). Process pools that run simulations side by side set 1."""
+    hardware thread from 200 drones on). Process pools that run simulations side by side set 1."""
     global _default_threads
     _default_threads = _threads(threads)
 
