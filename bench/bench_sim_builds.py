@@ -134,14 +134,6 @@ def interleaved_rates(servers: dict, scene: str, threads: int, n: int, args) -> 
     return got, thrown
 
 
-def load_average() -> str:
-    try:
-        with open("/proc/loadavg") as f:
-            return " ".join(f.read().split()[:3])
-    except OSError:
-        return "unknown"
-
-
 def quiet_rates(package_dir: str, scene: str, threads: int, n: int, clock: str, limit: float, realtime: bool):
     """The rates of one turn's quiet runs (at least 4 unless 40 turns gave fewer), and how many
     runs were thrown away."""
@@ -178,7 +170,7 @@ def main() -> None:
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
     turns = "runs taking turns in one process per build" if args.interleave else "turns of 4 runs per build"
-    print(f"load average before: {load_average()}")
+    print(f"load average before: {machine_quiet.load_average()}")
     print(
         f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} x 4 {turns}; "
         f"simulated s per {args.clock} s"
@@ -213,7 +205,7 @@ def main() -> None:
                 )
     for server in (servers or {}).values():
         server.close()
-    print(f"load average after: {load_average()}")
+    print(f"load average after: {machine_quiet.load_average()}")
 
 
 if __name__ == "__main__":

@@ -27,14 +27,6 @@ import machine_quiet  # noqa: E402
 from windres import _core  # noqa: E402
 
 
-def load_average() -> str:
-    try:
-        with open("/proc/loadavg") as f:
-            return " ".join(f.read().split()[:3])
-    except OSError:
-        return "unknown"
-
-
 def rates(refs, seconds: float, threads: int, runs: int, limit: float, realtime: bool) -> tuple[list[float], int]:
     """Simulated s per wall s of the simulation loop of the quiet ones among `runs` runs in a row,
     and how many were not quiet."""
@@ -56,7 +48,9 @@ def main() -> None:
     machine_quiet.add_options(ap)
     args = ap.parse_args()
     share_from = next((n for n in range(1, 100000) if _core.sim_threads_for(0, n) > 1), None)
-    print(f"load average before: {load_average()}; automatic setting: 2 threads from {share_from} drones on")
+    print(
+        f"load average before: {machine_quiet.load_average()}; automatic setting: 2 threads from {share_from} drones on"
+    )
     print("10 s move, wind on, grid; simulated s per wall s, medians of the turns")
     print(f"{'scene':>8} {'n':>5} {'1 thread':>9} {'2 threads':>10} {'2/1':>6} {'kept':>5} {'thrown':>6}")
     for scene in ("lattice", "show"):
@@ -79,7 +73,7 @@ def main() -> None:
             one, two = statistics.median(got[1]), statistics.median(got[2])
             kept = min(len(got[1]), len(got[2]))
             print(f"{scene:>8} {n:>5} {one:>9.0f} {two:>10.0f} {two / one:>5.2f}x {kept:>5} {thrown:>6}", flush=True)
-    print(f"load average after: {load_average()}")
+    print(f"load average after: {machine_quiet.load_average()}")
 
 
 if __name__ == "__main__":

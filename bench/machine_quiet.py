@@ -66,3 +66,12 @@ def realtime(enabled: bool = True):
         yield
     finally:
         os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+
+
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages, to print beside a timing."""
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "unknown"

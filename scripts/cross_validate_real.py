@@ -21,6 +21,7 @@ import json
 import sys
 from pathlib import Path
 
+from windres.cli.common import output_path
 from windres.errors import InputError
 
 
@@ -42,9 +43,12 @@ def main() -> int:
     ap.add_argument("--reuse", default=None, help="folds of an earlier run with the same settings (JSON)")
     ap.add_argument("--force", action="store_true", help="overwrite the output files")
     args = ap.parse_args()
-    for out in (args.output, args.model_out):
-        if out and Path(out).exists() and not args.force:
-            sys.exit(f"{out} already exists; pass --force to overwrite it")
+    try:  # refused before any work: an existing file (without --force) or a missing folder
+        for out in (args.output, args.model_out):
+            if out:
+                output_path(out, args.force)
+    except InputError as exc:
+        sys.exit(str(exc))
     import torch
 
     from windres.predict.evaluation import improvement

@@ -22,6 +22,7 @@ import json
 import sys
 from pathlib import Path
 
+from windres.cli.common import output_path
 from windres.errors import InputError
 
 LSTM_LABEL = "fine-tuned LSTM"
@@ -38,9 +39,12 @@ def main() -> int:
     ap.add_argument("--model-out", default=None, help="also write the model chosen and fitted on every flight (.pt)")
     ap.add_argument("--force", action="store_true", help="overwrite the output files")
     args = ap.parse_args()
-    for out in (args.output, args.model_out):
-        if out and Path(out).exists() and not args.force:
-            sys.exit(f"{out} already exists; pass --force to overwrite it")
+    try:  # refused before any work: an existing file (without --force) or a missing folder
+        for out in (args.output, args.model_out):
+            if out:
+                output_path(out, args.force)
+    except InputError as exc:
+        sys.exit(str(exc))
     import torch
 
     from windres.predict.evaluation import improvement
