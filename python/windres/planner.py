@@ -31,6 +31,8 @@ SMOOTH_MAX_DRONES = 150
 COMPARE_MAX_DRONES = 100
 # The Hungarian assignment's alternative plan is a dense assignment (n x n costs): not above this.
 HUNGARIAN_ALTERNATIVE_MAX = 5000
+# Above SMOOTH_MAX_DRONES, a straight plan this close to the bottleneck bound is kept before detours.
+NEAR_BOUND = 0.02
 
 
 def plan(
@@ -231,6 +233,10 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     where straight flights block each other, the assignment of least distances often needs fewer
     detours, and may plan where the other finds no room)."""
     problem = context.problem
+    if assign == "bottleneck" and SMOOTH_MAX_DRONES < problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
+        near = _straight_near_the_bound(context, goal_index)
+        if near is not None:
+            return near
     attempts, errors = [], []
     candidates = [(assign, goal_index)]
     for name, index in candidates:
@@ -251,6 +257,29 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     if not attempts:
         raise errors[0]
     return min(attempts, key=lambda a: a.makespan)
+
+
+def _straight_near_the_bound(c: _AttemptContext, goal_index) -> _Attempt | None:
+    """Above SMOOTH_MAX_DRONES detours are rest to rest: straight flights of the bottleneck
+    assignment, or else of the Hungarian one when they end within NEAR_BOUND of the bottleneck
+    bound (no detoured plan can be much shorter; the show bench's 1,000 drones: at the bound), or
+    None to plan as usual."""
+    problem = c.problem
+    bound = float(
+        np.max(_core.straight_line_durations(problem.starts, problem.goals[goal_index], problem.profile.limits))
+    )
+    other = assign_goals(problem.starts, problem.goals, "hungarian")
+    for name, index in (("bottleneck", goal_index), ("hungarian", other)):
+        formation = _core.Formation(problem.profile, problem.starts, problem.goals[index], c.grid, c.threads)
+        try:
+            attempt = _straight_attempt(c, formation, index, name)
+        except RuntimeError as exc:
+            if not str(exc).startswith("no valid ordering"):
+                raise
+            continue
+        if name == "bottleneck" or attempt.makespan <= (1.0 + NEAR_BOUND) * bound:
+            return attempt
+    return None
 
 
 def _attempt(c: _AttemptContext, goal_index, assign) -> _Attempt:

@@ -351,3 +351,23 @@ def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path, smooth):
             np.testing.assert_allclose(
                 poly4d.evaluate(traj.pieces, t)[:3], plan.positions([plan.start_times[i] + t])[0, i], atol=1e-9
             )
+
+
+def test_a_show_whose_bottleneck_lines_block_each_other_flies_the_hungarian_lines_at_the_bound():
+    # bench/bench_scale.py's show at 1,000 drones: under the bottleneck assignment 12 drones are on
+    # must-fly-before cycles; the Hungarian assignment's straight flights end at the bottleneck bound.
+    from windres.formations import ground_grid, sphere
+
+    starts = ground_grid(1000, spacing=1.0, z=0.0)
+    goals = sphere(1000, spacing=1.0)
+    goals = goals - goals.mean(axis=0) + [*starts.mean(axis=0)[:2], 0.0]
+    goals[:, 2] += 5.0 - goals[:, 2].min()
+    problem = windres.Problem(starts, goals)
+    limits = problem.profile.limits
+    best = bottleneck_assignment(starts, goals, limits)
+    bound = float(flight_times(starts, goals, np.arange(1000), best, limits).max())
+    plan = windres.plan(problem)
+    info = plan.extra["planner"]
+    assert info["assignment_used"] == "hungarian" and info["detours"] is None and not info["detoured_drones"]
+    assert plan.makespan <= 1.02 * bound
+    assert windres.validate(plan).valid
