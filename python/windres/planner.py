@@ -29,8 +29,8 @@ SMOOTH_MAX_DRONES = 150
 # Up to this many drones the sequential construction also runs after the pose-clear detours (a
 # second or two there) and the shorter plan is kept; above, only where the pose-clear ones fail.
 COMPARE_MAX_DRONES = 100
-# The Hungarian assignment's alternative plan is a dense assignment (n x n costs): not above this.
-HUNGARIAN_ALTERNATIVE_MAX = 5000
+# The Hungarian alternative is a dense assignment (n x n costs; 117 s at 5,000 drones, 0.6 s at 1,000).
+HUNGARIAN_ALTERNATIVE_MAX = 2000
 # Above SMOOTH_MAX_DRONES, a straight plan this close to the bottleneck bound is kept before detours.
 NEAR_BOUND = 0.02
 
@@ -268,8 +268,8 @@ def _straight_near_the_bound(c: _AttemptContext, goal_index) -> _Attempt | None:
     bound = float(
         np.max(_core.straight_line_durations(problem.starts, problem.goals[goal_index], problem.profile.limits))
     )
-    other = assign_goals(problem.starts, problem.goals, "hungarian")
-    for name, index in (("bottleneck", goal_index), ("hungarian", other)):
+    for name in ("bottleneck", "hungarian"):
+        index = goal_index if name == "bottleneck" else assign_goals(problem.starts, problem.goals, name)
         formation = _core.Formation(problem.profile, problem.starts, problem.goals[index], c.grid, c.threads)
         try:
             attempt = _straight_attempt(c, formation, index, name)
