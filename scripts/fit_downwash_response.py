@@ -22,7 +22,7 @@ import json
 import sys
 from pathlib import Path
 
-from windres.cli.common import output_path
+from windres.cli.common import check_outputs
 from windres.errors import InputError
 
 LSTM_LABEL = "fine-tuned LSTM"
@@ -40,9 +40,7 @@ def main() -> int:
     ap.add_argument("--force", action="store_true", help="overwrite the output files")
     args = ap.parse_args()
     try:  # refused before any work: an existing file (without --force) or a missing folder
-        for out in (args.output, args.model_out):
-            if out:
-                output_path(out, args.force)
+        check_outputs((args.output, args.model_out), args.force)
     except InputError as exc:
         sys.exit(str(exc))
     import torch

@@ -93,6 +93,13 @@ def planning_kwargs(args) -> dict:
     )
 
 
+def check_outputs(paths, force: bool) -> None:
+    """output_path for each given path (None: not asked for), before any work is done."""
+    for path in paths:
+        if path:
+            output_path(path, force)
+
+
 def output_path(path: str, force: bool) -> Path:
     """Refuse to overwrite a user's file unless asked (--force)."""
     p = Path(path)
