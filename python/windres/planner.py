@@ -233,7 +233,7 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     where straight flights block each other, the assignment of least distances often needs fewer
     detours, and may plan where the other finds no room)."""
     problem = context.problem
-    if assign == "bottleneck" and SMOOTH_MAX_DRONES < problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
+    if assign == "bottleneck" and context.detours and SMOOTH_MAX_DRONES < problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
         near = _straight_near_the_bound(context, goal_index)
         if near is not None:
             return near
