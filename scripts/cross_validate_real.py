@@ -51,10 +51,11 @@ def main() -> int:
 
     from windres.predict.evaluation import improvement
     from windres.predict.export import eager_model
+    from windres.predict.flight_cv import pooled
     from windres.predict.metrics import format_table
     from windres.predict.predictor import models_dir
     from windres.predict.real_flights import load_real_flights
-    from windres.predict.real_training import BASE_LABEL, cross_validate, pooled
+    from windres.predict.real_training import BASE_LABEL, cross_validate
 
     torch.set_num_threads(1)
     base = Path(args.base) if Path(args.base).exists() else models_dir() / args.base
@@ -105,7 +106,8 @@ def write_model(base_model, base_meta, real, sim, cfg: dict, folds: list, total:
     """The base model fine-tuned on every flight, exported with its data, split and CV metrics."""
     from windres.predict.evaluation import improvement
     from windres.predict.export import export_model
-    from windres.predict.real_training import fine_tune_all, fine_tune_config, flight_of_windows
+    from windres.predict.flight_cv import flight_of_windows
+    from windres.predict.real_training import fine_tune_all, fine_tune_config
     from windres.predict.training import save_loss_curve
 
     model, history = fine_tune_all(base_model, base_meta, real, cfg["epochs"], cfg["seed"], sim)

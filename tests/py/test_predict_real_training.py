@@ -10,15 +10,9 @@ torch = pytest.importorskip("torch")
 
 from windres.errors import InputError  # noqa: E402
 from windres.predict.dataset import DeviationDataset  # noqa: E402
+from windres.predict.flight_cv import flight_folds, flight_of_windows, pooled  # noqa: E402
 from windres.predict.model import SocialAttentionLSTM  # noqa: E402
-from windres.predict.real_training import (  # noqa: E402
-    BASE_LABEL,
-    cross_validate,
-    fine_tune_all,
-    flight_folds,
-    flight_of_windows,
-    pooled,
-)
+from windres.predict.real_training import BASE_LABEL, cross_validate, fine_tune_all  # noqa: E402
 
 torch.set_num_threads(1)
 FLIGHTS = ["swaps/00", "swaps/01", "swaps/02", "other/00"]

@@ -17,7 +17,7 @@ import numpy as np
 
 from windres.predict.dataset import DeviationDataset
 from windres.predict.evaluation import improvement
-from windres.predict.flight_cv import by_flight, flight_folds, flight_of_windows, pooled  # noqa: F401 (re-exported)
+from windres.predict.flight_cv import by_flight, flight_of_windows
 from windres.predict.metrics import evaluate_methods
 from windres.predict.training import TrainConfig, predict_windows, train
 from windres.predict.windows import make_windows

@@ -179,7 +179,7 @@ def cross_validate(ds, k: int = 4, seed: int = 0, log=print) -> list[dict]:
     """Per fold of flights: both tracking models fitted on the other folds' drones with nothing
     above them, and the errors on the fold's drones: tracking (nothing above) and downwash (in
     another's wind, simulated with the simulator's and the fitted gains)."""
-    from windres.predict.real_training import flight_folds, flight_of_windows
+    from windres.predict.flight_cv import flight_folds, flight_of_windows
 
     flights = flight_of_windows(ds)
     folds = flight_folds(flights, k, seed)
