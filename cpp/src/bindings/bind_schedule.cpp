@@ -174,10 +174,10 @@ void bind_schedule(py::module_& m) {
       .def(
           "must_precede_pairs",
           [](const DelayMatrix& d) {
-            std::vector<std::array<int, 2>> pairs;  // i must fly before j: delta_ji does not exist
+            std::vector<std::array<int, 2>> pairs;
             for (int i = 0; i < d.size(); ++i)
               for (int j : d.neighbours(i))
-                if (!d.exists(j, i)) pairs.push_back({i, j});
+                if (d.must_precede(i, j)) pairs.push_back({i, j});
             py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
             auto a = out.mutable_unchecked<2>();
             for (std::size_t k = 0; k < pairs.size(); ++k) a(k, 0) = pairs[k][0], a(k, 1) = pairs[k][1];

@@ -37,9 +37,6 @@ double makespan_of(const std::vector<std::int64_t>& start, const std::vector<dou
   return m;
 }
 
-// Drone i must fly before j when delta_ji does not exist.
-bool must_precede(const DelayMatrix& d, int i, int j) { return !d.exists(j, i); }
-
 std::string describe_blocking(const DelayMatrix& d, const std::vector<std::pair<int, int>>& pairs) {
   std::ostringstream msg;
   msg << "no valid ordering exists: ";
@@ -61,7 +58,7 @@ std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rn
   std::vector<int> indegree(n, 0);
   for (int i = 0; i < n; ++i)
     for (int j : d.neighbours(i))
-      if (must_precede(d, j, i)) ++indegree[i];
+      if (d.must_precede(j, i)) ++indegree[i];
   std::vector<double> priority(n);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < n; ++i) priority[i] = prefer_long ? (*prefer_long)[i] : u(rng);
@@ -78,7 +75,7 @@ std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rn
     ready.pop_back();
     order.push_back(i);
     for (int j : d.neighbours(i)) {
-      if (must_precede(d, i, j) && --indegree[j] == 0) {
+      if (d.must_precede(i, j) && --indegree[j] == 0) {
         ready.push_back(j);
         std::push_heap(ready.begin(), ready.end(), cmp);
       }
@@ -90,7 +87,7 @@ std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rn
   for (int i = 0; i < n; ++i) {
     if (indegree[i] == 0) continue;
     for (int j : d.neighbours(i))
-      if (i < j && indegree[j] > 0 && (must_precede(d, i, j) || must_precede(d, j, i))) stuck.emplace_back(i, j);
+      if (i < j && indegree[j] > 0 && (d.must_precede(i, j) || d.must_precede(j, i))) stuck.emplace_back(i, j);
   }
   std::ostringstream msg;
   msg << "no valid ordering exists: the drones ";
@@ -106,12 +103,12 @@ std::vector<int> random_feasible_order(const DelayMatrix& d, std::mt19937_64& rn
 bool swap_keeps_feasible(const DelayMatrix& d, const std::vector<int>& order, const std::vector<int>& pos,
                          std::size_t p, std::size_t q) {
   const int x = order[p], y = order[q];
-  if (must_precede(d, x, y)) return false;
+  if (d.must_precede(x, y)) return false;
   auto between = [&](int z) { return pos[z] > static_cast<int>(p) && pos[z] < static_cast<int>(q); };
   for (int z : d.neighbours(x))
-    if (between(z) && must_precede(d, x, z)) return false;
+    if (between(z) && d.must_precede(x, z)) return false;
   for (int z : d.neighbours(y))
-    if (between(z) && must_precede(d, z, y)) return false;
+    if (between(z) && d.must_precede(z, y)) return false;
   return true;
 }
 

@@ -37,6 +37,8 @@ class DelayMatrix {
   int size() const { return n_; }
   std::int64_t at(int i, int j) const;  // 0 where no delay was raised or set
   bool exists(int i, int j) const { return at(i, j) != kNone; }
+  // Drone i must fly before j: no delta_ji exists (j cannot start before i at all).
+  bool must_precede(int i, int j) const { return !exists(j, i); }
   void raise(int i, int j, std::int64_t v) {  // delta_ij = max(delta_ij, v)
     if (v > 0) pending_[i].push_back(Entry{j, v});
   }
