@@ -48,13 +48,7 @@ class _PoseIndex:
         self.tree = cKDTree(self.points)
         self.reach = float(np.hypot(clearance.reach_xy, clearance.reach_z)) + SEARCH_MARGIN
         self.clearance = clearance
-        self.relaxed = {tuple(sorted(p)) for p in modes.relaxed}
-        self.base = modes.base
-
-    def mode(self, i: int, j: int):
-        if (min(i, j), max(i, j)) in self.relaxed:
-            return _core.Compatibility.PARTIAL
-        return self.base
+        self.modes = modes
 
     def around(self, d: int, a: np.ndarray, b: np.ndarray):
         """The other drones' poses that d's flight a -> b could meet, but those its own endpoints
@@ -65,7 +59,7 @@ class _PoseIndex:
             e = int(self.owner[k])
             if e == d:
                 continue
-            q, m = self.points[k], self.mode(d, e)
+            q, m = self.points[k], self.modes.of(d, e)
             if self.clearance.hover_clash(a, q, m) or self.clearance.hover_clash(b, q, m):
                 continue
             points.append(q)
