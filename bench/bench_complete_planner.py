@@ -289,6 +289,9 @@ def main() -> int:
         default=",".join(("before",) + MODES),
         help="modes of part 1, comma-separated (default: before,auto,full,partial)",
     )
+    ap.add_argument(
+        "--roles", default=",".join(ROLES), help="roles of part 1, comma-separated (default: interchangeable,fixed)"
+    )
     ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
@@ -320,7 +323,7 @@ def main() -> int:
             (s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian") for m in ("auto", "partial")
         ]
         large = run_jobs(pool, large_job, large_jobs, args.log) if "2" in parts else []
-        jobs = [(seed, roles, mode) for roles in ROLES for mode in modes for seed in range(args.scenes)]
+        jobs = [(seed, roles, mode) for roles in args.roles.split(",") for mode in modes for seed in range(args.scenes)]
         rows = run_jobs(pool, random_job, jobs, args.log) if "1" in parts else []
     lines = [
         f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}: {args.scenes} random scenes per kind "

@@ -171,7 +171,7 @@ def main() -> None:
     results = []
     for k, n in enumerate(int(s) for s in args.sizes.split(",")):
         for mode in args.modes.split(","):
-            codes = [("new", current)] + ([("base", args.baseline)] if n in base_sizes and mode == "partial" else [])
+            codes = [("new", current)] + ([("base", args.baseline)] if n in base_sizes else [])
             done = {}
             for label, where in codes if k % 2 == 0 else codes[::-1]:
                 done[label] = run(n, mode, args.limit, where, label)

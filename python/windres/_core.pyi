@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__ = ['BottleneckMatching', 'BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'bottleneck_matching', 'compute_footprint', 'find_path', 'fit_wind_shape', 'maximum_matching', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+__all__ = ['BottleneckMatching', 'BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'bottleneck_matching', 'compute_footprint', 'exchange_goals', 'find_path', 'fit_wind_shape', 'maximum_matching', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
 class BottleneckMatching:
     @staticmethod
     def _pybind11_conduit_v1_(*args, **kwargs):
@@ -1309,6 +1309,10 @@ def bottleneck_matching(n: typing.SupportsInt | typing.SupportsIndex, rows: typi
     """
 def compute_footprint(profile: DroneProfile, motion: StraightLineMotion, grid: GridSpec, with_wind: bool = True) -> Footprint:
     ...
+def exchange_goals(starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], goals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], col_of_row: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], candidates: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], per_row: typing.SupportsInt | typing.SupportsIndex, limits: MotionLimits, time_bound: typing.SupportsFloat | typing.SupportsIndex) -> list[int]:
+    """
+    Pairwise goal trades lowering the squared distances, every flight within time_bound (s)
+    """
 def find_path(clearance: StaticClearance, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], hovers: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], modes: collections.abc.Sequence[Compatibility], low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], lattice: bool = True) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]] | None:
     """
     Waypoints from a to b clear of drones hovering at `hovers`, or None

@@ -11,8 +11,11 @@ from windres.options import ASSIGNMENTS
 
 # Candidate goals per drone first tried by the bottleneck search (sparse; widened when needed).
 NEAREST_GOALS = 32
-# Edges within the bottleneck taken in full for the exact tie-break (about 100 MB).
-EXACT_EDGE_BUDGET = 4_000_000
+# Up to this many drones the tie-break is exact: a dense least-squares assignment (on the show
+# bench's ground grid to sphere 0.1 s at 500, 1.0 s at 1,000, 9.6 s at 2,000); above, goal exchanges.
+DENSE_TIE_BREAK_MAX = 1000
+# Candidate goals per drone for the exchanges (each drone's nearest goals).
+EXCHANGE_CANDIDATES = 64
 # Drone-goal pairs tested against the bottleneck's Hall witness before it counts as proved only
 # over the candidates; they are queried in parts of PAIRS_PER_QUERY (about 100 MB each).
 CERTIFY_PAIR_BUDGET = 50_000_000
@@ -47,41 +50,53 @@ def bottleneck_assignment(
     starts: np.ndarray,
     goals: np.ndarray,
     limits,
-    exact_edge_budget: int = EXACT_EDGE_BUDGET,
+    dense_tie_break_max: int = DENSE_TIE_BREAK_MAX,
     certify_budget: int = CERTIFY_PAIR_BUDGET,
 ) -> np.ndarray:
-    """Least makespan of straight flights (the slowest flight), ties broken by the least sum of
-    squared flight times (up to `exact_edge_budget` edges within it). Edges are sparse: each
-    drone's nearest goals and each goal's nearest drones, completed among the unmatched until a
-    perfect matching exists. The least threshold T over them (core's bottleneck_matching) is then
-    proved for the dense problem: its Hall witness
-    (drones, or goals, that reach too few of the other side with faster edges) is tested against
-    every flight faster than T (a radius query: a flight of time T spans at most T times the top
-    speed); a faster flight it lacks is added and T found again, until none is left or the pairs to
-    test exceed `certify_budget` (then T is the optimum over the candidates). The tie-break is taken
-    over every edge within T when they are at most `exact_edge_budget`; beyond, the matching is the
-    bottleneck search's own (docs/planner.md, "Assignment")."""
+    """Least makespan of straight flights (the slowest flight, T), ties broken by the least sum of
+    squared distances among flights within T (CAPT's objective: it uncrosses paths, so straight
+    flights order; under separate horizontal and vertical limits many matchings tie on the squared
+    flight times, and the one scipy picked on the show bench's 1,000 drones had no ordering).
+    Edges are sparse: each drone's nearest goals and each goal's nearest drones, completed among the
+    unmatched until a perfect matching exists. The least threshold T over them (core's
+    bottleneck_matching) is then proved for the dense problem: its Hall witness (drones, or goals,
+    that reach too few of the other side with faster edges) is tested against every flight faster
+    than T (a radius query: a flight of time T spans at most T times the top speed); a faster flight
+    it lacks is added and T found again, until none is left or the pairs to test exceed
+    `certify_budget` (then T is the optimum over the candidates). The tie-break is exact up to
+    `dense_tie_break_max` drones; above, pairwise goal exchanges over each drone's nearest goals
+    from the bottleneck matching (docs/planner.md, "Assignment")."""
     from scipy.spatial import cKDTree
 
-    n = len(starts)
     start_tree, goal_tree = cKDTree(starts), cKDTree(goals)
     top_speed = float(np.hypot(limits.v_horizontal, limits.v_vertical))
     edges, matching = _complete_candidates(starts, goals, start_tree, goal_tree, limits)
     matching = _proved_bottleneck(
         starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed, certify_budget
     )
-    bound = matching.threshold
-    radius = bound * top_speed + 1e-9
-    if int(goal_tree.count_neighbors(start_tree, radius)) > exact_edge_budget:
-        # scipy's least-squares matching takes minutes on the sparse candidates of a large show
-        # (5,000 drones, ground grid to sphere) where it takes a second on all edges within T.
-        return np.asarray(matching.col_of_row, dtype=int)
-    pairs = goal_tree.query_ball_point(starts, r=radius)
-    rows = np.repeat(np.arange(n), [len(p) for p in pairs])
-    cols = np.concatenate([np.asarray(p, dtype=np.int64) for p in pairs]) if n else np.zeros(0, np.int64)
-    times = flight_times(starts, goals, rows, cols, limits)
-    keep = times <= bound + 1e-12
-    return _least_squares_matching(rows[keep], cols[keep], times[keep], n)
+    if len(starts) <= dense_tie_break_max:
+        return _least_squares_within(starts, goals, matching.threshold, limits)
+    per_row = min(EXCHANGE_CANDIDATES, len(goals))
+    _, near = goal_tree.query(starts, k=per_row)
+    candidates = np.asarray(near, dtype=np.int32).reshape(-1)
+    col_of_row = _core.exchange_goals(
+        starts, goals, matching.col_of_row, candidates, per_row, limits, matching.threshold
+    )
+    return np.asarray(col_of_row, dtype=int)
+
+
+def _least_squares_within(starts, goals, bound, limits) -> np.ndarray:
+    """The least sum of squared distances over the matchings whose flights all take <= bound."""
+    from scipy.optimize import linear_sum_assignment
+
+    n = len(starts)
+    rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+    times = flight_times(starts, goals, rows, cols, limits).reshape(n, n)
+    cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
+    rows, cols = linear_sum_assignment(np.where(times <= bound + 1e-12, cost, np.inf))
+    out = np.empty(n, dtype=int)
+    out[rows] = cols
+    return out
 
 
 def _nearest_edges(sources, targets, target_tree, k):
@@ -193,16 +208,3 @@ def _faster_outside(witness, here, tree, radius, reached, witness_is_columns, st
     drone, goal = (other, mine) if witness_is_columns else (mine, other)
     faster = flight_times(starts, goals, drone, goal, limits) < bound
     return drone[faster], goal[faster]
-
-
-def _least_squares_matching(rows, cols, times, n) -> np.ndarray:
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import min_weight_full_bipartite_matching
-
-    # +1 keeps zero-time edges (a drone already on its goal) stored; every matching has n edges,
-    # so the shift does not change which one is least.
-    graph = csr_matrix((times**2 + 1.0, (rows, cols)), shape=(n, n))
-    r, c = min_weight_full_bipartite_matching(graph)
-    out = np.empty(n, dtype=int)
-    out[r] = c
-    return out

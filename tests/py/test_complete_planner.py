@@ -290,16 +290,18 @@ def test_bottleneck_assignment_is_the_dense_optimum():
         s, g = rng.uniform(0, 5, (n, 3)), rng.uniform(0, 5, (n, 3))
         rows, cols = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
         t = flight_times(s, g, rows.ravel(), cols.ravel(), limits).reshape(n, n)
-        # Reference: the least threshold admitting a full matching, then least squares below it.
+        # Reference: the least threshold admitting a full matching, then the least sum of squared
+        # distances within it.
+        squared = ((s[:, None] - g[None]) ** 2).sum(axis=2)
         for bound in np.unique(t):
-            cost = np.where(t <= bound, t**2, 1e9)
+            cost = np.where(t <= bound, squared, 1e9)
             r, c = linear_sum_assignment(cost)
             if cost[r, c].max() < 1e9:
                 break
         got = bottleneck_assignment(s, g, limits)
         assert sorted(got) == list(range(n))
         assert t[np.arange(n), got].max() == pytest.approx(bound)
-        assert (t[np.arange(n), got] ** 2).sum() == pytest.approx((t[r, c] ** 2).sum())
+        assert squared[np.arange(n), got].sum() == pytest.approx(squared[r, c].sum())
         # Vertical flights are slower: the bottleneck never loses to the distance-based Hungarian.
         hungarian = assign_goals(s, g, "hungarian")
         assert t[np.arange(n), got].max() <= t[np.arange(n), hungarian].max() + 1e-12
@@ -353,19 +355,51 @@ def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path, smooth):
             )
 
 
-def test_a_show_whose_bottleneck_lines_block_each_other_flies_the_hungarian_lines_at_the_bound():
-    # bench/bench_scale.py's show at 1,000 drones: under the bottleneck assignment 12 drones are on
-    # must-fly-before cycles; the Hungarian assignment's straight flights end at the bottleneck bound.
+def show_1000():
+    """bench/bench_scale.py's show at 1,000 drones: a ground grid to a sphere, 1 m apart."""
     from windres.formations import ground_grid, sphere
 
     starts = ground_grid(1000, spacing=1.0, z=0.0)
     goals = sphere(1000, spacing=1.0)
     goals = goals - goals.mean(axis=0) + [*starts.mean(axis=0)[:2], 0.0]
     goals[:, 2] += 5.0 - goals[:, 2].min()
-    problem = windres.Problem(starts, goals)
+    return windres.Problem(starts, goals)
+
+
+def test_a_show_flies_the_bottleneck_lines_at_the_bound():
+    # The tie-break by squared distances uncrosses the paths: straight flights order (by squared
+    # flight times 12 drones were on must-fly-before cycles).
+    problem = show_1000()
     limits = problem.profile.limits
-    best = bottleneck_assignment(starts, goals, limits)
-    bound = float(flight_times(starts, goals, np.arange(1000), best, limits).max())
+    best = bottleneck_assignment(problem.starts, problem.goals, limits)
+    bound = float(flight_times(problem.starts, problem.goals, np.arange(1000), best, limits).max())
+    plan = windres.plan(problem)
+    info = plan.extra["planner"]
+    assert info["assignment_used"] == "bottleneck" and info["detours"] is None and not info["detoured_drones"]
+    assert plan.makespan <= 1.02 * bound
+    assert windres.validate(plan).valid
+
+
+def test_a_show_whose_bottleneck_lines_block_each_other_flies_the_hungarian_lines_at_the_bound(monkeypatch):
+    # Ties broken by the least squared flight times instead, as scipy's sparse matching picks among
+    # the many that tie on them (windres before the distances): 12 drones of the same show are on
+    # must-fly-before cycles; the Hungarian assignment's straight flights end at the bound.
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import min_weight_full_bipartite_matching
+
+    from windres import assignment
+
+    problem = show_1000()
+    limits = problem.profile.limits
+    n = problem.n
+    best = bottleneck_assignment(problem.starts, problem.goals, limits)
+    bound = float(flight_times(problem.starts, problem.goals, np.arange(n), best, limits).max())
+    rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+    t = flight_times(problem.starts, problem.goals, rows, cols, limits).reshape(n, n)
+    within = t <= bound + 1e-12
+    graph = csr_matrix((t[within] ** 2 + 1.0, (rows[within.ravel()], cols[within.ravel()])), shape=(n, n))
+    r, by_times = min_weight_full_bipartite_matching(graph)
+    monkeypatch.setattr(assignment, "bottleneck_assignment", lambda s, g, lim: by_times)
     plan = windres.plan(problem)
     info = plan.extra["planner"]
     assert info["assignment_used"] == "hungarian" and info["detours"] is None and not info["detoured_drones"]

@@ -33,8 +33,8 @@ def test_nearest_candidates_alone_reach_the_dense_bottleneck(n, seed):
     side = 5.0 * np.sqrt(n / 100)
     s = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
     g = random_formation(n, rng, (0, 0, 0.3), (side, side, 3.0), 0.35)
-    # A budget of 0 edges skips the exact tie-break: the least squares over the candidates only.
-    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    # No exact tie-break: the bottleneck search and the goal exchanges alone.
+    got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
     assert sorted(got) == list(range(n))
     slowest = flight_times(s, g, np.arange(n), got, limits).max()
     assert slowest == pytest.approx(dense_bottleneck(s, g, limits))
@@ -50,7 +50,7 @@ def test_the_hall_witness_proves_the_dense_bottleneck_from_poor_candidates(monke
     n = 120
     s = rng.uniform((0, 0, 0), (12, 12, 1), (n, 3))
     g = rng.uniform((3, 3, 2), (8, 8, 6), (n, 3))  # a denser block above the middle of the starts
-    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
     assert sorted(got) == list(range(n))
     assert flight_times(s, g, np.arange(n), got, limits).max() == pytest.approx(dense_bottleneck(s, g, limits))
 
@@ -63,9 +63,46 @@ def test_ground_grid_to_a_sphere_reaches_the_dense_bottleneck():
     g = sphere(400, spacing=1.0)
     g = g - g.mean(axis=0) + [s[:, 0].mean(), s[:, 1].mean(), 0.0]
     g[:, 2] += 5.0 - g[:, 2].min()
-    got = bottleneck_assignment(s, g, limits, exact_edge_budget=0)
+    got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
     assert sorted(got) == list(range(400))
     assert flight_times(s, g, np.arange(400), got, limits).max() == pytest.approx(dense_bottleneck(s, g, limits))
+
+
+def dense_least_squares_within(s, g, bound, limits) -> float:
+    """The least sum of squared distances over matchings whose flights all take <= bound."""
+    from scipy.optimize import linear_sum_assignment
+
+    n = len(s)
+    rows, cols = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    t = flight_times(s, g, rows.ravel(), cols.ravel(), limits).reshape(n, n)
+    cost = np.where(t <= bound + 1e-12, ((s[:, None] - g[None]) ** 2).sum(axis=2), 1e9)
+    r, c = linear_sum_assignment(cost)
+    return float(cost[r, c].sum())
+
+
+def show_sphere(n):
+    s = ground_grid(n, spacing=1.0, z=0.0)
+    g = sphere(n, spacing=1.0)
+    g = g - g.mean(axis=0) + [s[:, 0].mean(), s[:, 1].mean(), 0.0]
+    g[:, 2] += 5.0 - g[:, 2].min()
+    return s, g
+
+
+def test_goal_exchanges_come_close_to_the_dense_tie_break_on_a_show(monkeypatch):
+    # Above the dense tie-break's size the exchanges start from the bottleneck search's own
+    # matching: they keep its bottleneck and end near the least squared distances, which the
+    # search's matching alone is far from.
+    limits = windres.load_profile("crazyflie21").limits
+    s, g = show_sphere(400)
+    bound = dense_bottleneck(s, g, limits)
+    best = dense_least_squares_within(s, g, bound, limits)
+    got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
+    assert sorted(got) == list(range(400))
+    assert flight_times(s, g, np.arange(400), got, limits).max() == pytest.approx(bound)
+    assert ((s - g[got]) ** 2).sum() <= 1.01 * best
+    monkeypatch.setattr(assignment._core, "exchange_goals", lambda starts, goals, col_of_row, *rest: col_of_row)
+    searched = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
+    assert ((s - g[searched]) ** 2).sum() > 1.05 * best
 
 
 def test_core_bottleneck_matching_against_the_dense_threshold():

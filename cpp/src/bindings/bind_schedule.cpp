@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "windres/schedule/bottleneck_matching.hpp"
 #include "windres/schedule/formation.hpp"
+#include "windres/schedule/goal_exchanges.hpp"
 #include "windres/schedule/goal_swapping.hpp"
 #include "windres/schedule/sequential_legs.hpp"
 
@@ -139,6 +140,10 @@ void bind_schedule(py::module_& m) {
       py::arg("n"), py::arg("rows"), py::arg("cols"), py::arg("weights"), py::arg("limit") = INFINITY,
       py::arg("initial") = std::vector<int>{},
       "A maximum matching (column of each row, -1 = unmatched) of the edges with weight <= limit, grown from initial");
+  m.def("exchange_goals", &exchange_goals, py::arg("starts"), py::arg("goals"), py::arg("col_of_row"),
+        py::arg("candidates"), py::arg("per_row"), py::arg("limits"), py::arg("time_bound"),
+        py::call_guard<py::gil_scoped_release>(),
+        "Pairwise goal trades lowering the squared distances, every flight within time_bound (s)");
   py::class_<ScheduleOptions>(m, "ScheduleOptions")
       .def(py::init([](int k_max, int restarts, std::uint64_t seed, bool independent_pairs, double exact_interval) {
              return ScheduleOptions{k_max, restarts, seed, independent_pairs, exact_interval};
