@@ -52,6 +52,7 @@ def bottleneck_assignment(
     limits,
     dense_tie_break_max: int = DENSE_TIE_BREAK_MAX,
     certify_budget: int = CERTIFY_PAIR_BUDGET,
+    tie_break: bool = True,
 ) -> np.ndarray:
     """Least makespan of straight flights (the slowest flight, T), ties broken by the least sum of
     squared distances among flights within T (CAPT's objective: it uncrosses paths, so straight
@@ -65,7 +66,8 @@ def bottleneck_assignment(
     it lacks is added and T found again, until none is left or the pairs to test exceed
     `certify_budget` (then T is the optimum over the candidates). The tie-break is exact up to
     `dense_tie_break_max` drones; above, pairwise goal exchanges over each drone's nearest goals
-    from the bottleneck matching (docs/planner.md, "Assignment")."""
+    from the bottleneck matching (docs/planner.md, "Assignment"). `tie_break=False`: the bottleneck
+    search's own matching, another assignment within T for the planner to try."""
     from scipy.spatial import cKDTree
 
     start_tree, goal_tree = cKDTree(starts), cKDTree(goals)
@@ -74,6 +76,8 @@ def bottleneck_assignment(
     matching = _proved_bottleneck(
         starts, goals, start_tree, goal_tree, edges, matching, limits, top_speed, certify_budget
     )
+    if not tie_break:
+        return np.asarray(matching.col_of_row, dtype=int)
     if len(starts) <= dense_tie_break_max:
         return _least_squares_within(starts, goals, matching.threshold, limits)
     per_row = min(EXCHANGE_CANDIDATES, len(goals))

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from windres import _core, derived_flights
-from windres.assignment import assign_goals
+from windres.assignment import assign_goals, bottleneck_assignment
 from windres.detours import clearance_of, plan_detoured, room_of
 from windres.grid_resolution import resolve
 from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
@@ -231,7 +231,9 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
     also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
-    detours, and may plan where the other finds no room)."""
+    detours, and may plan where the other finds no room). When both leave no room for the detours,
+    the bottleneck search's matching before its tie-break, a third assignment within the bound (the
+    200-scene bench's seed 183: the first two leave three drones no clear path, it plans)."""
     problem = context.problem
     if assign == "bottleneck" and context.detours and SMOOTH_MAX_DRONES < problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
         near = _straight_near_the_bound(context, goal_index)
@@ -254,6 +256,14 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
             other = assign_goals(problem.starts, problem.goals, "hungarian")
             if not np.array_equal(other, index):
                 candidates.append(("hungarian", other))
+    if not attempts and assign == "bottleneck":
+        untied = bottleneck_assignment(problem.starts, problem.goals, problem.profile.limits, tie_break=False)
+        if not any(np.array_equal(untied, index) for _, index in candidates):
+            try:
+                attempts.append(_attempt(context, untied, "bottleneck"))
+            except RuntimeError as exc:
+                if not str(exc).startswith("no room for the detours"):
+                    raise
     if not attempts:
         raise errors[0]
     return min(attempts, key=lambda a: a.makespan)

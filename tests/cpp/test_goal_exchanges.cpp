@@ -74,8 +74,8 @@ TEST(GoalExchanges, RandomFormationsEndAtAPairwiseOptimumWithinTheBound) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         if (i == j) continue;
-        const double gain = squared(s, g, i, out[i]) + squared(s, g, j, out[j]) - squared(s, g, i, out[j]) -
-                            squared(s, g, j, out[i]);
+        const double gain =
+            squared(s, g, i, out[i]) + squared(s, g, j, out[j]) - squared(s, g, i, out[j]) - squared(s, g, j, out[i]);
         const bool allowed = duration(s, g, i, out[j]) <= bound && duration(s, g, j, out[i]) <= bound;
         EXPECT_FALSE(allowed && gain > 1e-6) << "trial " << trial << ": drones " << i << " and " << j;
       }

@@ -161,6 +161,21 @@ def test_close_goal_pairs_no_longer_leave_the_construction_without_an_order():
     assert_flyable(plan)
 
 
+def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_matching_plans():
+    # bench/bench_complete_planner.py, interchangeable drones, seed 183: the bottleneck assignment's
+    # tie-break and the Hungarian assignment leave three drones no clear path to their goals.
+    rng = np.random.default_rng(183)
+    n = int(rng.integers(5, 41))
+    s, g = (random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35) for _ in range(2))
+    problem = windres.Problem(s, g, arena=ROOM)
+    tied = bottleneck_assignment(s, g, problem.profile.limits)
+    with pytest.raises(RuntimeError, match="no room for the detours"):
+        windres.plan(windres.Problem(s, g[tied], arena=ROOM), assign="identity", smooth=False)
+    plan = windres.plan(problem, smooth=False)
+    assert plan.extra["planner"]["assignment_used"] == "bottleneck"
+    assert_flyable(plan)
+
+
 def _pose_clear(problem, goals):
     from windres.detours import room_of
     from windres.grid_resolution import resolve

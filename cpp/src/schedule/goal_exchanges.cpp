@@ -40,8 +40,7 @@ std::vector<int> exchange_goals(const PointRows& starts, const PointRows& goals,
   for (int i = 0; i < n; ++i) row_of_col[col_of_row[i]] = i;
   auto squared = [&](int row, int col) { return (starts.row(row) - goals.row(col)).squaredNorm(); };
   auto within_bound = [&](int row, int col) {
-    return StraightLineMotion(starts.row(row).transpose(), goals.row(col).transpose(), limits).duration() <=
-           time_bound;
+    return StraightLineMotion(starts.row(row).transpose(), goals.row(col).transpose(), limits).duration() <= time_bound;
   };
   // Each trade lowers the sum by at least kMinGain, so the passes end.
   for (bool traded = true; traded;) {
@@ -55,8 +54,8 @@ std::vector<int> exchange_goals(const PointRows& starts, const PointRows& goals,
         const int other_goal = candidates[static_cast<std::size_t>(i) * per_row + k];
         const int j = row_of_col[other_goal];
         if (j == i) continue;
-        const double gain = squared(i, own_goal) + squared(j, other_goal) - squared(i, other_goal) -
-                            squared(j, own_goal);
+        const double gain =
+            squared(i, own_goal) + squared(j, other_goal) - squared(i, other_goal) - squared(j, own_goal);
         if (gain <= best_gain || !within_bound(i, other_goal) || !within_bound(j, own_goal)) continue;
         best_goal = other_goal, best_gain = gain;
       }
