@@ -135,6 +135,7 @@ def plan(
         threads,
         # predictions are honoured by rescheduling start times, which smooth plans have not
         smooth_plan_valid if smooth and not predict else None,
+        clearance,
     )
     attempt = _assigned_attempt(context, goal_index, assign)
     formation, schedule, goal_index, swaps, detoured = (
@@ -225,6 +226,7 @@ class _AttemptContext:
     exact_interval: float
     threads: int
     smooth_valid: object  # (goal_index, pieces) -> bool, or None: no smooth trajectories
+    clearance: object  # StaticClearance of the construction's finest check (detours need exact_interval > 0)
 
 
 def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
@@ -331,10 +333,9 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
         smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check)
         if smooth is not None:
             return _Attempt(formation, None, goal_index, assign, smooth=smooth)
-    clearance = clearance_of(problem.profile, c.grid, c.exact_interval)
     sample_dt = formation.check_interval(c.exact_interval)
     candidates = []
-    posed = plan_pose_clear(problem, goals, formation, modes, c.options, clearance, room_of(problem), sample_dt)
+    posed = plan_pose_clear(problem, goals, formation, modes, c.options, c.clearance, room_of(problem), sample_dt)
     if posed is not None:
         candidates.append(posed)
     if posed is None or problem.n <= COMPARE_MAX_DRONES:
