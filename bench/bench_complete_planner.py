@@ -304,6 +304,9 @@ def main() -> int:
         "sequential construction, keep the others (for a change confined to the construction)",
     )
     args = ap.parse_args()
+    unknown = set(args.roles.split(",")) - set(ROLES)
+    if unknown:
+        ap.error(f"--roles: unknown {', '.join(sorted(unknown))} (choose from {', '.join(ROLES)})")
     if args.from_log:
         return print_logged(args.from_log)
     sys.path.insert(0, str(Path(__file__).parent))

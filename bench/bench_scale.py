@@ -1,6 +1,6 @@
 """Record-show scale: a ground grid 1 m apart flies to a sphere 1 m apart, n = 1,000, 5,000 and
-16,000 drones, default options (bottleneck assignment, adapted grid), crazyflie21, in partial mode
-(the main row) and in the default auto mode where it finishes within --limit.
+16,000 drones, default options (auto mode, bottleneck assignment, adapted grid), crazyflie21, and
+in partial mode, each run stopped after --limit seconds.
 
 Each run is its own process (its own peak memory) under a time limit, and prints the seconds of
 each stage: the assignment; footprints + delays + schedule search (+ detours); validation's
@@ -12,7 +12,7 @@ Baseline, side by side in the same invocation: --baseline DIR runs the same pipe
 windres package found in DIR (e.g. a copy of an earlier version's python/ folder), at the sizes of
 --baseline-sizes; which of the two runs first alternates from size to size.
 
-    python bench/bench_scale.py [--sizes 1000,5000,16000] [--modes partial,auto] [--limit 900]
+    python bench/bench_scale.py [--sizes 1000,5000,16000] [--modes auto,partial] [--limit 900]
                                 [--baseline DIR] [--baseline-sizes 1000,5000] [--json out.json]
 """
 
@@ -153,7 +153,7 @@ def compare(new: dict, base: dict) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,5000,16000")
-    ap.add_argument("--modes", default="partial,auto")
+    ap.add_argument("--modes", default="auto,partial")
     ap.add_argument("--limit", type=float, default=900.0, help="seconds per run before it is stopped")
     ap.add_argument("--baseline", default=None, help="a folder holding an earlier windres package")
     ap.add_argument("--baseline-sizes", default="1000,5000")

@@ -11,8 +11,8 @@ from windres.options import ASSIGNMENTS
 
 # Candidate goals per drone first tried by the bottleneck search (sparse; widened when needed).
 NEAREST_GOALS = 32
-# Up to this many drones the tie-break is exact: a dense least-squares assignment (on the show
-# bench's ground grid to sphere 0.1 s at 500, 1.0 s at 1,000, 9.6 s at 2,000); above, goal exchanges.
+# Up to this many drones the tie-break is exact: a dense least-squares assignment, whose time grows
+# about tenfold from 1,000 to 2,000 drones (docs/planner.md, "Assignment"); above, goal exchanges.
 DENSE_TIE_BREAK_MAX = 1000
 # Candidate goals per drone for the exchanges (each drone's nearest goals).
 EXCHANGE_CANDIDATES = 64
