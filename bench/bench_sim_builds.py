@@ -8,7 +8,7 @@ CPU time counts the spinning too, so only one-thread rates compare that way).
 
     .venv/bin/python bench/bench_sim_builds.py OLD_DIR NEW_DIR [--threads 1 2] [--rounds 6] [--n 100 1000]
                                                                [--clock wall|cpu] [--quiet-below 0.05]
-                                                               [--realtime] [--interleave]
+                                                               [--realtime] [--interleave [--also DIR ...]]
 
 With --quiet-below only runs during which some task waited for a CPU less than that share of the
 time count (machine_quiet.py: on a shared machine two-thread rates mean something only from quiet
@@ -20,7 +20,8 @@ result's conversion do not), for a machine that is never quiet.
 With --interleave each build keeps one process for the whole comparison and the builds take turns
 run by run (the order alternating), instead of turn by turn in fresh processes: on a virtual
 machine whose speed jumps between levels for seconds at a time (where the host places its cores),
-turns of 4 runs apart can land on different levels; runs a few milliseconds apart rarely do.
+turns of 4 runs apart can land on different levels; runs a few milliseconds apart rarely do. With
+--also, more builds take the same turns: each adds its median and the ratio of it to OLD's.
 
 OLD_DIR and NEW_DIR are directories that hold a `windres` package each (e.g. a copy of python/windres
 with the extension module of that build: scripts/dev-build copies it there).
@@ -164,21 +165,30 @@ def main() -> None:
         help="rates per wall-clock second of the loop, or per CPU second of the process",
     )
     ap.add_argument("--interleave", action="store_true", help="one process per build, taking turns run by run")
+    ap.add_argument("--also", nargs="+", default=[], metavar="DIR", help="more builds taking the turns (--interleave)")
     machine_quiet.add_options(ap)
     args = ap.parse_args()
-    for d in (args.old, args.new):
+    if args.also and not args.interleave:
+        sys.exit("error: --also needs --interleave")
+    for d in (args.old, args.new, *args.also):
         if not os.path.isdir(os.path.join(d, "windres")):
             sys.exit(f"error: {d} holds no windres package")
+    also = [f"also{k + 1}" for k in range(len(args.also))]
     turns = "runs taking turns in one process per build" if args.interleave else "turns of 4 runs per build"
     print(f"load average before: {machine_quiet.load_average()}")
     print(
         f"10 s move (1000 / n s from n = 100 on), wind on, grid; {args.rounds} x 4 {turns}; "
         f"simulated s per {args.clock} s"
     )
-    servers = {name: Server(getattr(args, name)) for name in ("old", "new")} if args.interleave else None
+    for name, d in zip(also, args.also):
+        print(f"{name} = {d}")
+    servers = None
+    if args.interleave:
+        servers = {name: Server(getattr(args, name)) for name in ("old", "new")}
+        servers.update({name: Server(d) for name, d in zip(also, args.also)})
     print(
         f"{'scene':>8} {'n':>5} {'threads':>7} {'old best':>9} {'old median':>11} {'new best':>9} {'new median':>11} "
-        f"{'new/old':>8} {'kept':>5} {'thrown':>6}"
+        f"{'new/old':>8} {'kept':>5} {'thrown':>6}" + "".join(f" {name + ' median':>12} {'/old':>6}" for name in also)
     )
     for n in args.n:
         for scene in ("lattice", "show"):
@@ -194,13 +204,17 @@ def main() -> None:
                         got[name] += kept
                         thrown += t
                 o, m = got["old"], got["new"]
-                if not o or not m:
+                if not o or not m or any(not got[name] for name in also):
                     print(f"{scene:>8} {n:>5} {threads:>7}  no quiet runs ({thrown} thrown)", flush=True)
                     continue
                 print(
                     f"{scene:>8} {n:>5} {threads:>7} {max(o):9.0f} {statistics.median(o):11.0f} {max(m):9.0f} "
                     f"{statistics.median(m):11.0f} {statistics.median(m) / statistics.median(o):7.2f}x "
-                    f"{min(len(o), len(m)):>5} {thrown:>6}",
+                    f"{min(len(o), len(m)):>5} {thrown:>6}"
+                    + "".join(
+                        f" {statistics.median(got[a]):12.0f} {statistics.median(got[a]) / statistics.median(o):5.2f}x"
+                        for a in also
+                    ),
                     flush=True,
                 )
     for server in (servers or {}).values():
