@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 
@@ -237,15 +238,17 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     the bottleneck search's matching before its tie-break, a third assignment within the bound (the
     200-scene bench's seed 183: the first two leave three drones no clear path, it plans)."""
     problem = context.problem
+    hungarian = functools.cache(lambda: assign_goals(problem.starts, problem.goals, "hungarian"))
+    tried = {}  # assignment name -> its straight flights, where already tried
     if assign == "bottleneck" and context.detours and SMOOTH_MAX_DRONES < problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
-        near = _straight_near_the_bound(context, goal_index)
+        near = _straight_near_the_bound(context, goal_index, hungarian, tried)
         if near is not None:
             return near
     attempts, errors = [], []
     candidates = [(assign, goal_index)]
     for name, index in candidates:
         try:
-            attempts.append(_attempt(context, index, name))
+            attempts.append(_attempt(context, index, name, tried.get(name)))
         except RuntimeError as exc:
             if not (str(exc).startswith("no room for the detours") and assign == "bottleneck"):
                 raise
@@ -255,9 +258,8 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
             and problem.n <= HUNGARIAN_ALTERNATIVE_MAX
             and (not attempts or attempts[-1].detoured is not None)
         ):
-            other = assign_goals(problem.starts, problem.goals, "hungarian")
-            if not np.array_equal(other, index):
-                candidates.append(("hungarian", other))
+            if not np.array_equal(hungarian(), index):
+                candidates.append(("hungarian", hungarian()))
     if not attempts and assign == "bottleneck":
         untied = bottleneck_assignment(problem.starts, problem.goals, problem.profile.limits, tie_break=False)
         if not any(np.array_equal(untied, index) for _, index in candidates):
@@ -271,46 +273,57 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     return min(attempts, key=lambda a: a.makespan)
 
 
-def _straight_near_the_bound(c: _AttemptContext, goal_index) -> _Attempt | None:
+def _straight_near_the_bound(c: _AttemptContext, goal_index, hungarian, tried: dict) -> _Attempt | None:
     """Above SMOOTH_MAX_DRONES detours are rest to rest: straight flights of the bottleneck
     assignment, or else of the Hungarian one when they end within NEAR_BOUND of the bottleneck
     bound (no detoured plan can be much shorter; the show bench's 1,000 drones: at the bound), or
-    None to plan as usual."""
+    None to plan as usual. Each assignment's straight flights are left in `tried`, by name."""
     problem = c.problem
     bound = float(
         np.max(_core.straight_line_durations(problem.starts, problem.goals[goal_index], problem.profile.limits))
     )
     for name in ("bottleneck", "hungarian"):
-        index = goal_index if name == "bottleneck" else assign_goals(problem.starts, problem.goals, name)
-        formation = _core.Formation(problem.profile, problem.starts, problem.goals[index], c.grid, c.threads)
-        try:
-            attempt = _straight_attempt(c, formation, index, name)
-        except RuntimeError as exc:
-            if not str(exc).startswith("no valid ordering"):
-                raise
-            continue
-        if name == "bottleneck" or attempt.makespan <= (1.0 + NEAR_BOUND) * bound:
+        index = goal_index if name == "bottleneck" else hungarian()
+        tried[name] = _straight_flights(c, index, name)
+        attempt = tried[name].attempt
+        if attempt is not None and (name == "bottleneck" or attempt.makespan <= (1.0 + NEAR_BOUND) * bound):
             return attempt
     return None
 
 
-def _attempt(c: _AttemptContext, goal_index, assign) -> _Attempt:
-    """Straight flights with start times; where no ordering exists, smooth trajectories or the
-    sequential construction's detours."""
+@dataclass
+class _Straight:
+    """An assignment's straight flights: its formation, and their schedule, or why none exists."""
+
+    formation: object
+    attempt: _Attempt | None
+    no_ordering: str = ""  # the search's "no valid ordering" message where attempt is None
+
+
+def _straight_flights(c: _AttemptContext, goal_index, assign) -> _Straight:
     formation = _core.Formation(c.problem.profile, c.problem.starts, c.problem.goals[goal_index], c.grid, c.threads)
     try:
-        return _straight_attempt(c, formation, goal_index, assign)
+        return _Straight(formation, _straight_attempt(c, formation, goal_index, assign))
     except RuntimeError as exc:
         if not str(exc).startswith("no valid ordering"):
             raise
-        if not c.detours:
-            raise RuntimeError(f"{exc}, or allow detours (detours are off)") from None
-        if c.exact_interval <= 0:
-            raise RuntimeError(
-                f"{exc}; detours need the exact refinement (exact_interval > 0): on tiles alone a clear "
-                "detour can still look blocked"
-            ) from None
-    return _detoured_attempt(c, formation, goal_index, assign)
+        return _Straight(formation, None, str(exc))
+
+
+def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None = None) -> _Attempt:
+    """Straight flights with start times (`straight`: already tried); where no ordering exists,
+    smooth trajectories or the sequential construction's detours."""
+    straight = straight or _straight_flights(c, goal_index, assign)
+    if straight.attempt is not None:
+        return straight.attempt
+    if not c.detours:
+        raise RuntimeError(f"{straight.no_ordering}, or allow detours (detours are off)")
+    if c.exact_interval <= 0:
+        raise RuntimeError(
+            f"{straight.no_ordering}; detours need the exact refinement (exact_interval > 0): on tiles alone a "
+            "clear detour can still look blocked"
+        )
+    return _detoured_attempt(c, straight.formation, goal_index, assign)
 
 
 def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:
