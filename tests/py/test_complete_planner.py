@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import write_csv
+from conftest import ground_grid_to_sphere, write_csv
 
 import windres
 from windres import _core
@@ -371,14 +371,8 @@ def test_detoured_plan_exports_within_the_crazyflie_memory(tmp_path, smooth):
 
 
 def show_1000():
-    """bench/bench_scale.py's show at 1,000 drones: a ground grid to a sphere, 1 m apart."""
-    from windres.formations import ground_grid, sphere
-
-    starts = ground_grid(1000, spacing=1.0, z=0.0)
-    goals = sphere(1000, spacing=1.0)
-    goals = goals - goals.mean(axis=0) + [*starts.mean(axis=0)[:2], 0.0]
-    goals[:, 2] += 5.0 - goals[:, 2].min()
-    return windres.Problem(starts, goals)
+    """bench/bench_scale.py's show at 1,000 drones."""
+    return windres.Problem(*ground_grid_to_sphere(1000))
 
 
 def test_a_show_flies_the_bottleneck_lines_at_the_bound():

@@ -5,19 +5,17 @@ import copy
 
 import numpy as np
 import pytest
+from conftest import ground_grid_to_sphere
 
 import windres
 from windres import derived_flights
-from windres.formations import ground_grid, sphere
+from windres.formations import ground_grid
 from windres.timed_plan import TimedPlan
 
 
 @pytest.fixture(scope="module")
 def show_plan():
-    starts = ground_grid(40, spacing=1.0, z=0.0)
-    goals = sphere(40, spacing=1.0)
-    goals = goals - goals.mean(axis=0) + [starts[:, 0].mean(), starts[:, 1].mean(), 0.0]
-    goals[:, 2] += 4.0 - goals[:, 2].min()
+    starts, goals = ground_grid_to_sphere(40, lowest=4.0)
     return windres.plan(windres.Problem(starts, goals), mode="partial")
 
 

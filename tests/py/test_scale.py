@@ -2,11 +2,12 @@
 
 import numpy as np
 import pytest
+from conftest import ground_grid_to_sphere
 
 import windres
 from windres import _core, assignment
 from windres.assignment import bottleneck_assignment, flight_times
-from windres.formations import ground_grid, random_formation, sphere
+from windres.formations import ground_grid, random_formation
 from windres.grid_resolution import resolve
 
 
@@ -59,10 +60,7 @@ def test_ground_grid_to_a_sphere_reaches_the_dense_bottleneck():
     # The show shape of bench_scale.py: most of the grid lies outside the sphere's footprint, so
     # the nearest candidates alone hold no perfect matching.
     limits = windres.load_profile("crazyflie21").limits
-    s = ground_grid(400, spacing=1.0, z=0.0)
-    g = sphere(400, spacing=1.0)
-    g = g - g.mean(axis=0) + [s[:, 0].mean(), s[:, 1].mean(), 0.0]
-    g[:, 2] += 5.0 - g[:, 2].min()
+    s, g = ground_grid_to_sphere(400)
     got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
     assert sorted(got) == list(range(400))
     assert flight_times(s, g, np.arange(400), got, limits).max() == pytest.approx(dense_bottleneck(s, g, limits))
@@ -80,20 +78,12 @@ def dense_least_squares_within(s, g, bound, limits) -> float:
     return float(cost[r, c].sum())
 
 
-def show_sphere(n):
-    s = ground_grid(n, spacing=1.0, z=0.0)
-    g = sphere(n, spacing=1.0)
-    g = g - g.mean(axis=0) + [s[:, 0].mean(), s[:, 1].mean(), 0.0]
-    g[:, 2] += 5.0 - g[:, 2].min()
-    return s, g
-
-
 def test_goal_exchanges_come_close_to_the_dense_tie_break_on_a_show(monkeypatch):
     # Above the dense tie-break's size the exchanges start from the bottleneck search's own
     # matching: they keep its bottleneck and end near the least squared distances, which the
     # search's matching alone is far from.
     limits = windres.load_profile("crazyflie21").limits
-    s, g = show_sphere(400)
+    s, g = ground_grid_to_sphere(400)
     bound = dense_bottleneck(s, g, limits)
     best = dense_least_squares_within(s, g, bound, limits)
     got = bottleneck_assignment(s, g, limits, dense_tie_break_max=0)
