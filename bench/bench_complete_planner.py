@@ -198,7 +198,7 @@ def summarise_large(rows: list) -> list[str]:
 
 
 def summarise_planar(rows: list) -> list[str]:
-    out = [f"{'scene':14s}{'method':22s}{'done':>5s}{'makespan s':>11s}{'bound s':>8s}{'ratio':>7s}{'check':>22s}"]
+    out = [f"{'scene':14s}{'method':22s}{'done':>5s}{'makespan s':>11s}{'bound s':>8s}{'ratio':>7s}  {'check':>26s}"]
     for r in rows:
         for label in ("windres", "ORCA", "ORCA, accel-limited"):
             x = r[label]
@@ -211,7 +211,7 @@ def summarise_planar(rows: list) -> list[str]:
                 continue
             out.append(
                 f"{r['scene']:14s}{label:22s}{'yes':>5s}{x['makespan']:11.2f}"
-                f"{x['bound']:8.2f}{x['ratio']:7.2f}{check:>22s}"
+                f"{x['bound']:8.2f}{x['ratio']:7.2f}  {check:>26s}"
             )
     return out
 
@@ -267,15 +267,28 @@ def used_the_construction(row: dict) -> bool:
     return not row["planned"] or (not row["smooth"] and (row["detoured"] > 0 or row["parked"] > 0))
 
 
-def rerun_construction_rows(pool, previous: Path, log) -> tuple[list, str]:
-    """Part 1 of a previous run's results with only the rows that used the construction run again
-    (for a change confined to the construction); the header line says how many and from where."""
+def needed_detours(row: dict) -> bool:
+    """Was this row's scene refused, or planned other than by straight lines with start times
+    (smooth trajectories or the construction)?"""
+    return used_the_construction(row) or bool(row["smooth"])
+
+
+RERUN = {
+    "construction": (used_the_construction, "refused or planned by the construction"),
+    "detoured": (needed_detours, "refused or planned with smooth trajectories or the construction"),
+}
+
+
+def rerun_rows(pool, previous: Path, log, which: str) -> tuple[list, str]:
+    """Part 1 of a previous run's results with only the rows `which` selects run again (for a
+    change confined to what those rows ran); the header line says how many and from where."""
+    select, what = RERUN[which]
     rows = json.loads(previous.read_text())["random"]
-    again = [k for k, r in enumerate(rows) if used_the_construction(r)]
+    again = [k for k, r in enumerate(rows) if select(r)]
     fresh = run_jobs(pool, random_job, [(rows[k]["seed"], rows[k]["roles"], rows[k]["mode"]) for k in again], log)
     for k, row in zip(again, fresh):
         rows[k] = row
-    note = f"{len(again)} of {len(rows)} rows run again (those refused or planned by the construction in {previous})"
+    note = f"{len(again)} of {len(rows)} rows run again (those {what} in {previous})"
     return rows, note
 
 
@@ -303,6 +316,13 @@ def main() -> int:
         help="part 1 only: run again the rows of this results file that were refused or planned by the "
         "sequential construction, keep the others (for a change confined to the construction)",
     )
+    ap.add_argument(
+        "--rerun-detoured",
+        default=None,
+        metavar="RESULTS_JSON",
+        help="part 1 only: as --rerun-construction, also the rows planned with smooth trajectories (for a change "
+        "confined to what runs when straight lines have no ordering)",
+    )
     args = ap.parse_args()
     unknown = set(args.roles.split(",")) - set(ROLES)
     if unknown:
@@ -312,10 +332,18 @@ def main() -> int:
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
     parts, modes = args.parts.split(","), args.modes.split(",")
-    if args.rerun_construction:
+    rerun = [
+        (flag, value)
+        for flag, value in (("construction", args.rerun_construction), ("detoured", args.rerun_detoured))
+        if value
+    ]
+    if len(rerun) > 1:
+        ap.error("--rerun-construction and --rerun-detoured: choose one")
+    if rerun:
+        ((which, previous),) = rerun
         with ProcessPoolExecutor(args.workers) as pool:
-            rows, note = rerun_construction_rows(pool, Path(args.rerun_construction), args.log)
-        text = "\n".join([f"bench_complete_planner.py --rerun-construction: {note}"] + report(rows, [], []))
+            rows, note = rerun_rows(pool, Path(previous), args.log, which)
+        text = "\n".join([f"bench_complete_planner.py --rerun-{which}: {note}"] + report(rows, [], []))
         print(text)
         Path(args.out + ".txt").write_text(text + "\n")
         Path(args.out + ".json").write_text(json.dumps({"random": rows, "large": [], "planar": []}, indent=1))

@@ -15,6 +15,8 @@ import clarabel
 import numpy as np
 import scipy.sparse as sp
 
+from windres import _core
+
 # The Crazyflie holds 31 polynomial pieces per trajectory (docs/plan-format.md).
 MAX_PIECES = 30
 # Pair constraints are imposed at samples this far apart; `margin` covers the buffers' relative
@@ -30,6 +32,18 @@ SWEEPS = 30
 ACCEPT = 0.5  # share of the margin every pair must clear at every sample (the exact check then decides)
 STALL_SWEEPS = 4  # a horizon is given up when its worst shortfall has not shrunk 10 % in this many sweeps
 POSE_HOLD = 0.5
+# After POSE_HOLD the caps grow at this pace (m/s; the half height at half of it). A drone's
+# stopping segment runs ahead of it, so it cannot close in on a cap that grows faster than it
+# slows down (the five dense 100-drone scenes of bench_complete_planner.py: 1.33x mean at 0.1,
+# 1.48x at 0.5).
+CAP_GROWTH = 0.1
+# Within POSE_HOLD of poses the cylinders do not clear, pairs keep this margin (m) beyond what
+# the poses give: the drones move slowly there, and the poses leave no more.
+POSE_MARGIN = 0.01
+# A pair whose poses stack one drone above the other with less vertical room than the upper
+# one's wind needs beyond rest at this speed (m/s) is ordered: the upper drone arrives first (or
+# leaves last) and hovers while the lower one moves beneath it.
+HOLD_SPEED = 0.5
 
 
 @dataclass
@@ -117,7 +131,7 @@ class _DroneProgramme:
     v (K+1, 3), piece accelerations a (K, 3), then one slack per pair row; every constraint
     touches a few of them (sparse and banded, so each solve is quick)."""
 
-    def __init__(self, kin: _Kinematics, limits, start, goal, room):
+    def __init__(self, kin: _Kinematics, limits, start, goal, room, holds=(0.0, 0.0)):
         self.kin = kin
         K, h = kin.K, kin.h
         self.P_at, self.V_at, self.A_at = 0, 3 * (K + 1), 6 * (K + 1)
@@ -129,11 +143,12 @@ class _DroneProgramme:
                     {self.p(k + 1, ax): 1, self.p(k, ax): -1, self.v(k, ax): -h, self.a(k, ax): -0.5 * h * h}, 0
                 )
                 self.eq.row({self.v(k + 1, ax): 1, self.v(k, ax): -1, self.a(k, ax): -h}, 0)
-        for ax in range(3):
-            self.eq.row({self.p(0, ax): 1}, start[ax])
-            self.eq.row({self.p(K, ax): 1}, goal[ax])
-            self.eq.row({self.v(0, ax): 1}, 0)
-            self.eq.row({self.v(K, ax): 1}, 0)
+        # At rest on its start until holds[0] and on its goal from holds[1] before the end.
+        for k in range(K + 1):
+            pose = start if k * h <= holds[0] + 1e-9 else goal if (K - k) * h <= holds[1] + 1e-9 else None
+            for ax in range(3) if pose is not None else ():
+                self.eq.row({self.p(k, ax): 1}, pose[ax])
+                self.eq.row({self.v(k, ax): 1}, 0)
         self.ge = _Triplets()  # rows @ x >= value
         # Horizontal limits as second-order cones ||(x, y)|| <= top (rows: top - 0, -x, -y), vertical as bounds.
         self.cones = _Triplets()
@@ -243,6 +258,13 @@ class _DroneProgramme:
         return x[self.A_at : self.n_var].reshape(-1, 3), float(np.max(x[self.n_var :])) if g else 0.0
 
 
+def _near_cap(distance, at_rest):
+    """What a pair near its poses must keep along one direction: what the cylinder needs at rest
+    where the poses give it (and POSE_MARGIN more where they can), else the poses' own distance
+    less POSE_MARGIN."""
+    return np.where(distance >= at_rest, np.maximum(at_rest, distance - POSE_MARGIN), distance - POSE_MARGIN)
+
+
 class _Triplets:
     """Sparse rows built one at a time (dict column -> value) with one right-hand side each."""
 
@@ -278,9 +300,14 @@ class SmoothTrajectories:
             self.relaxed[i, j] = self.relaxed[j, i] = True
         self.margin = margin
         self.cap_r, self.cap_h = self._pose_caps()
+        # Closer in height than this, either drone's safety buffer may be in the other's wind.
+        top = float(np.hypot(profile.limits.v_horizontal, profile.limits.v_vertical))
+        self.level_band = profile.wind_shape(top).z_max + profile.safety_shape.z_max + margin
+        self.holds = self._stacked_holds()
         self.seed = seed
         self.programmes = [
-            _DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room) for i in range(self.n)
+            _DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room, self.holds[i])
+            for i in range(self.n)
         ]
         self.verbose = False
 
@@ -291,16 +318,25 @@ class SmoothTrajectories:
         coincide (a head-on pair then has a side to pass on; a bow to the right of each flight,
         tried too, did not help the line swap converge)."""
         rng = np.random.default_rng(self.seed)
-        K = self.kin.K
-        mid = (np.arange(K) + 0.5) / K
-        accel_shape = (60 * mid - 180 * mid**2 + 120 * mid**3) / self.horizon**2  # minimum-jerk pace
-        bump = -(np.pi**2) * np.sin(np.pi * mid) / self.horizon**2
+        K, h = self.kin.K, self.kin.h
         a = np.zeros((self.n, K, 3))
         for i in range(self.n):
+            first, last = self._moving_pieces(i)
+            span = (last - first) * h
+            mid = (np.arange(last - first) + 0.5) / (last - first)
+            accel_shape = (60 * mid - 180 * mid**2 + 120 * mid**3) / span**2  # minimum-jerk pace
+            bump = -(np.pi**2) * np.sin(np.pi * mid) / span**2
             d = self.goals[i] - self.starts[i]
             side = 0.05 * rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
-            a[i] = accel_shape[:, None] * d + bump[:, None] * side
+            a[i, first:last] = accel_shape[:, None] * d + bump[:, None] * side
         return a
+
+    def _moving_pieces(self, i) -> tuple[int, int]:
+        """The pieces drone i may move in: between its hold on the start and its hold on the goal."""
+        K, h = self.kin.K, self.kin.h
+        first = int(np.floor(self.holds[i][0] / h + 1e-9))
+        last = K - int(np.floor(self.holds[i][1] / h + 1e-9))
+        return first, last
 
     def states(self, a):
         """Sampled positions and velocities, (S, n, 3) each."""
@@ -318,12 +354,20 @@ class SmoothTrajectories:
 
     def _pose_caps(self):
         """(n, n, S) caps on the radius and half height each pair must keep: near the ends no
-        more than its own start and goal poses give (for POSE_HOLD s, then growing at a walking
-        pace), the margin taken off, as the poses cannot keep more. Such pairs are judged by the
-        exact check."""
+        more than its own start and goal poses give (for POSE_HOLD s, then growing at
+        CAP_GROWTH), the margin taken off, as the poses cannot keep more. Within POSE_HOLD of such poses
+        both caps hold at once (`self.both`): the poses are clear by the exact shapes, not by the
+        cylinders, so the drones may not close in along either (a drone sliding under another at
+        the same height would); there each cap keeps what the cylinder needs at rest where the
+        pose gives it, with a margin of half what is left (`self.margins`).
+        Such pairs are judged by the exact check."""
         n, t = self.n, self.kin.times
         cap_r = np.full((n, n, len(t)), np.inf)
         cap_h = np.full((n, n, len(t)), np.inf)
+        self.both = np.zeros((n, n, len(t)), bool)
+        near_caps = [np.full(cap_r.shape, np.inf), np.full(cap_h.shape, np.inf)]
+        margins = [np.full(cap_r.shape, self.margin), np.full(cap_h.shape, self.margin)]
+        at_rest = [np.where(self.relaxed, *[sep.at(0.0)[axis] for sep in (self.partial, self.full)]) for axis in (0, 1)]
         # Poses closer than the cylinders at the top speed plus the margin: the drones slow down
         # into (and speed up out of) them, so they get no more than the poses give.
         top = float(np.hypot(self.profile.limits.v_horizontal, self.profile.limits.v_vertical))
@@ -338,29 +382,70 @@ class SmoothTrajectories:
             by_radius = inside & (across / rest_r >= up / rest_h)
             by_half = inside & ~by_radius
             cap_r = np.where(
-                by_radius[..., None], np.minimum(cap_r, (across - self.margin)[..., None] + 0.5 * grow), cap_r
+                by_radius[..., None], np.minimum(cap_r, (across - self.margin)[..., None] + CAP_GROWTH * grow), cap_r
             )
-            cap_h = np.where(by_half[..., None], np.minimum(cap_h, (up - self.margin)[..., None] + 0.25 * grow), cap_h)
-        return cap_r, cap_h
+            cap_h = np.where(
+                by_half[..., None], np.minimum(cap_h, (up - self.margin)[..., None] + 0.5 * CAP_GROWTH * grow), cap_h
+            )
+            near = inside[..., None] & (since <= POSE_HOLD)
+            self.both |= near
+            for axis, distance in ((0, across), (1, up)):
+                cap = _near_cap(distance, at_rest[axis])
+                near_caps[axis] = np.where(near, np.minimum(near_caps[axis], cap[..., None]), near_caps[axis])
+                spare = 0.5 * (distance - cap)  # half of what the poses leave: a drone can still arrive
+                margins[axis] = np.where(near, np.minimum(margins[axis], spare[..., None]), margins[axis])
+        self.margins = margins  # per pair and sample, of the radius and of the half height
+        return np.where(self.both, near_caps[0], cap_r), np.where(self.both, near_caps[1], cap_h)
 
-    def _needed(self, i, speed_i, speed):
-        """(S, n): the radius and half height drone i and each other drone must keep, at the
-        faster one's speed (a pair's wind buffer grows with it), within the pose caps."""
+    def _stacked_holds(self) -> list[tuple[float, float]]:
+        """Per drone (s at rest on its start, s at rest on its goal): the upper drone of a stacked
+        pair (HOLD_SPEED) leaves last and arrives first, POSE_HOLD or what its own flight leaves of
+        the horizon, whichever is shorter."""
+        holds = np.zeros((self.n, 2))
+        room = self.full.half_height_per_speed * HOLD_SPEED
+        rest_r, rest_h = self.full.at(0.0)
+        for end, poses in enumerate((self.starts, self.goals)):
+            d = poses[:, None, :] - poses[None, :, :]
+            across, up = np.hypot(d[..., 0], d[..., 1]), d[..., 2]
+            stacked = (across < rest_r + self.margin) & (up > 0) & (up - self.margin < rest_h + room) & ~self.relaxed
+            holds[np.any(stacked, axis=1), end] = POSE_HOLD
+        flights = _core.straight_line_durations(self.starts, self.goals, self.profile.limits) / LIMIT_SHARE
+        spare = np.maximum(self.horizon - 1.02 * flights, 0.0)
+        scale = np.minimum(1.0, spare / np.maximum(holds.sum(axis=1), 1e-9))
+        return [tuple(row) for row in holds * scale[:, None]]
+
+    def _needed(self, i, speed_i, speed, rise):
+        """(S, n) each: the radius and half height drone i and each other drone must keep within
+        the pose caps, and without them; `rise`: how far drone i is above each other one. The wind
+        buffer grows with its own drone's speed and blows down: both grow with the upper drone's
+        speed (a drone may move beneath one that hovers), the radius with the faster one's where
+        the two are level enough for either to be in the other's wind. The caps bound only the
+        part at rest: a pair whose poses are closer than the cylinders still needs the growth
+        while its upper drone moves (so it arrives first, or leaves last, and hovers)."""
         relaxed = self.relaxed[i][None, :]
-        fast = np.maximum(speed_i[:, None], speed)
-        radius = np.where(relaxed, self.partial.at(fast)[0], self.full.at(fast)[0])
-        half = np.where(relaxed, self.partial.at(fast)[1], self.full.at(fast)[1])
-        return np.minimum(radius, self.cap_r[i].T), np.minimum(half, self.cap_h[i].T)
+        upper = np.where(rise >= 0, speed_i[:, None], speed)
+        level = np.abs(rise) < self.level_band
+        fast = np.where(level, np.maximum(speed_i[:, None], speed), upper)
+        capped, full = [], []
+        for axis, caps, pace in ((0, self.cap_r[i].T, fast), (1, self.cap_h[i].T, upper)):
+            at_rest = np.where(relaxed, self.partial.at(0.0)[axis], self.full.at(0.0)[axis])
+            moving = np.where(relaxed, self.partial.at(pace)[axis], self.full.at(pace)[axis])
+            capped.append(np.minimum(at_rest, caps) + (moving - at_rest))
+            full.append(moving)
+        return capped[0], capped[1], full[0], full[1]
 
-    def _pair_terms(self, i, pos, vel, kappa, margin):
+    def _pair_terms(self, i, pos, vel, kappa):
         """Drone i's pair constraints against every other drone's current trajectory (sample,
-        axis weights, kappa of i's end, right-hand side), and the largest shortfall (m) of any
-        pair of i with the current trajectories (<= 0: clear)."""
+        axis weights, kappa of i's end, right-hand side), each with its pair's margin, and the
+        largest shortfalls (m) of any pair of i with the current trajectories: beyond clear, and
+        beyond ACCEPT of the margin (<= 0: clear, with that much to spare). A pair is clear along one
+        direction, the one it is clearer along; near poses that the cylinders do not clear
+        (`self.both`), clear of the whole cylinder along one direction, or else within both caps."""
         speed = np.linalg.norm(vel, axis=-1)
-        radius, half = self._needed(i, speed[:, i], speed)  # (S, n)
         stop = pos + kappa[..., None] * vel
         ends_i = (pos[:, i, None, :], stop[:, i, None, :])
         centre = 0.5 * (ends_i[0] + ends_i[1]) - 0.5 * (pos + stop)
+        radius, half, radius_full, half_full = self._needed(i, speed[:, i], speed, centre[..., 2])  # (S, n)
         dxy = np.linalg.norm(centre[..., :2], axis=-1)
         normal = np.where(dxy[..., None] > 1e-9, centre[..., :2] / np.maximum(dxy, 1e-9)[..., None], [1.0, 0.0])
         sign = np.where(centre[..., 2] >= 0, 1.0, -1.0)
@@ -368,19 +453,37 @@ class SmoothTrajectories:
         project = lambda e: np.einsum("sja,sja->sj", normal, np.broadcast_to(e, pos.shape)[..., :2])  # noqa: E731
         far_h = np.maximum(project(pos), project(stop))
         far_v = np.maximum(sign * pos[..., 2], sign * stop[..., 2])
-        near_h = np.minimum(project(ends_i[0]), project(ends_i[1]))
-        near_v = np.minimum(sign * ends_i[0][..., 2], sign * ends_i[1][..., 2])
-        gap_h, gap_v = near_h - far_h - radius, near_v - far_v - half
-        gap = np.maximum(gap_h, gap_v)
+        span_h = np.minimum(project(ends_i[0]), project(ends_i[1])) - far_h
+        span_v = np.minimum(sign * ends_i[0][..., 2], sign * ends_i[1][..., 2]) - far_v
+        gap_h, gap_v = span_h - radius, span_v - half
+        full_h, full_v = span_h - radius_full, span_v - half_full
+        both = self.both[i].T
+        within_caps = both & (np.maximum(full_h, full_v) < np.minimum(gap_h, gap_v))
+        gap = np.where(
+            within_caps,
+            np.minimum(gap_h, gap_v),
+            np.where(both, np.maximum(full_h, full_v), np.maximum(gap_h, gap_v)),
+        )
         gap[:, i] = np.inf
-        worst = float(np.max(-gap))
-        s_idx, j_idx = np.nonzero(gap < NEAR + margin)
-        vertical = gap_v[s_idx, j_idx] > gap_h[s_idx, j_idx]
+        margin_h, margin_v = self.margins[0][i].T, self.margins[1][i].T
+        spare = ACCEPT * np.where(gap_v - margin_v > gap_h - margin_h, margin_v, margin_h)
+        worst = (float(np.max(-gap)), float(np.max(spare - gap)))
+        s_idx, j_idx = np.nonzero(gap < NEAR + self.margin)
+        twice = within_caps[s_idx, j_idx]  # a row along each direction
+        whole = both[s_idx, j_idx] & ~twice  # one row, the whole cylinder
+        h_of = np.where(whole, full_h[s_idx, j_idx], gap_h[s_idx, j_idx])
+        v_of = np.where(whole, full_v[s_idx, j_idx], gap_v[s_idx, j_idx])
+        vertical = v_of > h_of
+        need_h = np.where(whole, radius_full[s_idx, j_idx], radius[s_idx, j_idx])
+        need_v = np.where(whole, half_full[s_idx, j_idx], half[s_idx, j_idx])
+        s_idx, j_idx = np.concatenate([s_idx, s_idx[twice]]), np.concatenate([j_idx, j_idx[twice]])
+        vertical = np.concatenate([vertical, ~vertical[twice]])
+        need_h, need_v = np.concatenate([need_h, need_h[twice]]), np.concatenate([need_v, need_v[twice]])
         w = np.zeros((len(s_idx), 3))
         w[:, :2] = np.where(vertical[:, None], 0.0, normal[s_idx, j_idx])
         w[:, 2] = np.where(vertical, sign[s_idx, j_idx], 0.0)
-        low = np.where(vertical, half[s_idx, j_idx] + far_v[s_idx, j_idx], radius[s_idx, j_idx] + far_h[s_idx, j_idx])
-        low = low + margin
+        low = np.where(vertical, need_v + far_v[s_idx, j_idx], need_h + far_h[s_idx, j_idx])
+        low = low + np.where(vertical, margin_v[s_idx, j_idx], margin_h[s_idx, j_idx])
         # Both ends of i's stopping segment (one when it is nearly at rest).
         kap = kappa[s_idx, i]
         moving = kap * speed[s_idx, i] > 0.005
@@ -393,35 +496,58 @@ class SmoothTrajectories:
     def solve(self, sweeps=SWEEPS):
         """Sweep the drones (longest flights first) until every pair is clear at every sample;
         after the first sweep only the drones of pairs not yet clear by the margin are solved
-        again. None when this horizon allows none: a sweep that fails, no progress over
-        STALL_SWEEPS sweeps, or `sweeps` sweeps spent."""
+        again. Ends when every pair clears the samples by ACCEPT of the margin, or else, on no
+        progress over STALL_SWEEPS sweeps or after `sweeps` sweeps, with the clearest iterate if
+        it clears every sample at all (the exact check then decides). None when this horizon
+        allows none: a sweep that fails, or no iterate clear at every sample."""
         a = self.initial()
         order = np.argsort(-np.linalg.norm(self.goals - self.starts, axis=1), kind="stable")
         active = np.ones(self.n, bool)
-        history = []
+        history, clearest = [], (0.0, None, 0)
         for sweep in range(1, sweeps + 1):
+            if not self._sweep(a, order[active[order]]):
+                return None
             pos, vel = self.states(a)
             kappa = self._stopping_scale(vel)
-            for i in order[active[order]]:
-                terms, _ = self._pair_terms(i, pos, vel, kappa, self.margin)
-                programme = self.programmes[i]
-                a_i, _ = programme.solve(programme.pack(self.starts[i], a[i]), programme.pair_rows(*terms))
-                if a_i is None:
-                    return None
-                a[i] = a_i
-                pos[:, i], vel[:, i] = self.kin.states(self.starts[i], a_i)
-                kappa[:, i] = self._stopping_scale(vel[:, i])
-            shortfall = np.array([self._pair_terms(i, pos, vel, kappa, 0.0)[1] for i in range(self.n)])
-            worst = float(shortfall.max())
+            shortfall = np.array([self._pair_terms(i, pos, vel, kappa)[1] for i in range(self.n)])
+            worst = float(shortfall[:, 0].max())
             history.append(worst)
             if self.verbose:
                 print(f"sweep {sweep}: {int(active.sum())} drones solved, worst shortfall {worst:.4f}", flush=True)
-            if worst <= -ACCEPT * self.margin:  # clear at every sample, with some margin to spare
+            if shortfall[:, 1].max() <= 0.0:  # clear at every sample, with some margin to spare
                 return self._plan(a, sweep)
-            if len(history) > STALL_SWEEPS and worst > 0.9 * history[-1 - STALL_SWEEPS]:
-                return None
-            active = shortfall > -self.margin
-        return None
+            if worst <= clearest[0]:
+                clearest = (worst, a.copy(), sweep)
+            if len(history) > STALL_SWEEPS and self._stalled(history):
+                break
+            active = shortfall[:, 0] > -self.margin
+        return None if clearest[1] is None else self._plan(clearest[1], clearest[2])
+
+    def _sweep(self, a, drones) -> bool:
+        """Solve each of `drones` in turn against the others' latest trajectories (updates a);
+        False when a programme fails."""
+        pos, vel = self.states(a)
+        kappa = self._stopping_scale(vel)
+        for i in drones:
+            a_i = self._solve_drone(i, a[i], pos, vel, kappa)
+            if a_i is None:
+                return False
+            a[i] = a_i
+            pos[:, i], vel[:, i] = self.kin.states(self.starts[i], a_i)
+            kappa[:, i] = self._stopping_scale(vel[:, i])
+        return True
+
+    def _solve_drone(self, i, a_i, pos, vel, kappa):
+        """Drone i's programme against the others' latest trajectories (None if it fails)."""
+        programme = self.programmes[i]
+        terms, _ = self._pair_terms(i, pos, vel, kappa)
+        return programme.solve(programme.pack(self.starts[i], a_i), programme.pair_rows(*terms))[0]
+
+    def _stalled(self, history) -> bool:
+        """The worst shortfall has not shrunk by a tenth of itself (at least of the margin) in
+        STALL_SWEEPS sweeps: a pair just short of clear counts as much as a pair far from it."""
+        before = history[-1 - STALL_SWEEPS]
+        return before - history[-1] < 0.1 * max(abs(before), self.margin)
 
     def _plan(self, a, sweeps) -> SmoothPlan:
         kin = self.kin

@@ -414,3 +414,17 @@ def test_a_show_whose_bottleneck_lines_block_each_other_flies_the_hungarian_line
     assert info["assignment_used"] == "hungarian" and info["detours"] is None and not info["detoured_drones"]
     assert plan.makespan <= 1.02 * bound
     assert windres.validate(plan).valid
+
+
+def test_a_dense_random_hundred_drones_fly_smooth_trajectories_close_to_the_bound():
+    """bench_complete_planner.py's dense 100-drone scene 0: straight lines have no ordering, and
+    goal pairs stacked just clear of each other's wind made every smooth horizon fail before (the
+    construction then took 2.45x the bound)."""
+    rng = np.random.default_rng(1000)
+    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
+    starts, goals = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+    plan = windres.plan(windres.Problem(starts, goals))
+    info = plan.extra["planner"]
+    assert info["smooth"] is not None
+    assert plan.makespan <= 1.35 * info["lower_bound"]
+    assert windres.validate(plan, sample_dt=0.005).valid

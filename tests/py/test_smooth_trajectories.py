@@ -50,3 +50,49 @@ def test_a_horizon_too_short_for_the_limits_gives_no_plan():
     starts = np.array([[1.0, 2.5, 1.5], [3.0, 2.5, 1.5]])
     # 2 m at 1 m/s and 1 m/s^2 takes 3 s: no trajectory fits 2 s, whatever the other drone does.
     assert SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 2.0, full=True, room=ROOM).solve() is None
+
+
+def test_beneath_a_hovering_drone_the_separation_does_not_grow_with_the_lower_ones_speed():
+    starts = np.array([[1.0, 2.5, 0.8], [3.0, 2.5, 1.8]])
+    programme = SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 4.0, full=True, room=ROOM)
+    _, full = separations(PROFILE)
+    speeds = np.array([1.0])
+    rise = np.array([[0.0, -1.0]])  # drone 0 one metre below drone 1
+    hovering = programme._needed(0, speeds, np.array([[1.0, 0.0]]), rise)
+    moving = programme._needed(0, speeds, np.array([[1.0, 1.0]]), rise)
+    assert hovering[3][0, 1] == pytest.approx(full.at(0.0)[1])  # the upper one's wind at rest
+    assert moving[3][0, 1] == pytest.approx(full.at(1.0)[1])
+    level = programme._needed(0, speeds, np.array([[1.0, 0.0]]), np.array([[0.0, 0.0]]))
+    assert level[2][0, 1] == pytest.approx(full.at(1.0)[0])  # level: either may be in the other's wind
+
+
+def test_the_upper_drone_of_stacked_goals_rests_on_its_goal_before_the_lower_one_arrives():
+    # Goals 0.80 m apart, one above the other: clear at rest (the wind column reaches 0.785 m), not
+    # once the upper drone moves; the upper one must arrive first.
+    goals = np.array([[2.5, 2.5, 0.8], [2.5, 2.52, 1.6]])
+    starts = np.array([[1.0, 2.5, 0.8], [4.0, 2.5, 1.6]])
+    programme = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM)
+    assert programme.holds[0] == (0.0, 0.0)
+    assert programme.holds[1] == (0.0, pytest.approx(0.5))
+    plan = programme.solve()
+    assert plan is not None
+    h = plan.horizon / plan.pieces
+    resting = [k for k in range(plan.pieces + 1) if (plan.pieces - k) * h <= 0.5 + 1e-9]
+    np.testing.assert_allclose(plan.positions[1, resting], np.repeat(goals[1:], len(resting), axis=0), atol=1e-6)
+    np.testing.assert_allclose(plan.velocities[1, resting], 0.0, atol=1e-6)
+
+
+def test_a_hold_never_leaves_a_drone_less_time_than_its_own_flight():
+    goals = np.array([[2.5, 2.5, 0.8], [2.5, 2.52, 1.6]])
+    starts = np.array([[1.0, 2.5, 0.8], [0.5, 2.5, 1.6]])  # the upper drone's flight: 2 m
+    flight = float(windres._core.straight_line_durations(starts, goals, PROFILE.limits)[1])
+    programme = SmoothTrajectories(PROFILE, starts, goals, flight / 0.98 + 0.2, full=True, room=ROOM)
+    assert 0.0 < programme.holds[1][1] < 0.5
+    assert programme.horizon - programme.holds[1][1] >= 1.02 * flight / 0.98 - 1e-9
+
+
+def test_a_horizon_stalls_when_its_worst_shortfall_stops_shrinking_also_once_it_is_clear():
+    programme = SmoothTrajectories(PROFILE, np.zeros((1, 3)), np.ones((1, 3)), 4.0, full=True)
+    assert not programme._stalled([0.05, 0.04, 0.03, 0.02, 0.01])
+    assert programme._stalled([0.0008, 0.0007, 0.0007, 0.0007, 0.0007])
+    assert programme._stalled([-0.0176, -0.0174, -0.0174, -0.0175, -0.0174])  # never ended before
