@@ -16,6 +16,7 @@
     pip install '.[bench]'                                 # ORCA (pyrvo), bench-only
     python bench/bench_complete_planner.py                 # everything (about an hour on 2 cores)
     python bench/bench_complete_planner.py --scenes 20     # fewer random scenes
+    python bench/bench_complete_planner.py --method schedule   # parts 1-2 with one method (default: plan's own)
 """
 
 from __future__ import annotations
@@ -72,7 +73,8 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
 
 
 def random_job(args) -> dict:
-    seed, roles, mode = args
+    seed, roles, mode, *method = args  # a method given to --method rides along
+    method = {"method": method[0]} if method else {}
     s, g = random_scene(seed)
     if mode == "before":
         out = plan_and_check(
@@ -81,14 +83,15 @@ def random_job(args) -> dict:
             ROOM,
             sample_dt=None,
             mode="full",
+            method="schedule",
             detours=False,
             assign="hungarian" if roles == "interchangeable" else "identity",
         )
     else:
-        out = plan_and_check(s, g, ROOM, mode=mode, assign=ROLES[roles])
+        out = plan_and_check(s, g, ROOM, mode=mode, assign=ROLES[roles], **method)
     if out["planned"] and roles == "interchangeable":
         _against_bottleneck_bound(out, s, g)
-    return {"seed": seed, "roles": roles, "mode": mode, **out}
+    return {"seed": seed, "roles": roles, "mode": mode, **method, **out}
 
 
 def _against_bottleneck_bound(out: dict, starts, goals) -> None:
@@ -105,14 +108,15 @@ def _against_bottleneck_bound(out: dict, starts, goals) -> None:
 def large_job(args) -> dict:
     from windres.formations import random_formation
 
-    seed, assign, mode = args
+    seed, assign, mode, *method = args
+    method = {"method": method[0]} if method else {}
     rng = np.random.default_rng(1000 + seed)
     low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
     s, g = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
-    out = plan_and_check(s, g, None, sample_dt=0.005, mode=mode, assign=assign)
+    out = plan_and_check(s, g, None, sample_dt=0.005, mode=mode, assign=assign, **method)
     if out["planned"]:
         _against_bottleneck_bound(out, s, g)
-    return {"seed": seed, "assign": assign, "mode": mode, **out}
+    return {"seed": seed, "assign": assign, "mode": mode, **method, **out}
 
 
 def planar_scenes():
@@ -268,14 +272,19 @@ def used_the_construction(row: dict) -> bool:
 
 
 def needed_detours(row: dict) -> bool:
-    """Was this row's scene refused, or planned other than by straight lines with start times
-    (smooth trajectories or the construction)?"""
-    return used_the_construction(row) or bool(row["smooth"])
+    """Was this row's scene refused, planned other than by straight lines with start times (smooth
+    trajectories or the construction), or by another assignment's straight lines (tried because
+    the requested one's needed detours)?"""
+    other = row["planned"] and row.get("assignment_used") not in (None, ROLES[row["roles"]])
+    return used_the_construction(row) or bool(row["smooth"]) or bool(other)
 
 
 RERUN = {
     "construction": (used_the_construction, "refused or planned by the construction"),
-    "detoured": (needed_detours, "refused or planned with smooth trajectories or the construction"),
+    "detoured": (
+        needed_detours,
+        "refused, planned with smooth trajectories or the construction, or by another assignment",
+    ),
 }
 
 
@@ -306,6 +315,7 @@ def main() -> int:
         "--roles", default=",".join(ROLES), help="roles of part 1, comma-separated (default: interchangeable,fixed)"
     )
     ap.add_argument("--parts", default="1,2,3", help="parts to run, comma-separated (default 1,2,3)")
+    ap.add_argument("--method", default=None, help="windres.plan's method in parts 1 and 2 (default: its own default)")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
     ap.add_argument("--from-log", default=None, help="only print the tables of the rows in this --log file")
@@ -350,14 +360,25 @@ def main() -> int:
         return 0
     with ProcessPoolExecutor(args.workers) as pool:
         planar = run_jobs(pool, planar_job, list(planar_scenes()), args.log) if "3" in parts else []
+        given = (args.method,) if args.method else ()
         large_jobs = [
-            (s, a, m) for s in range(args.large) for a in ("bottleneck", "hungarian") for m in ("auto", "partial")
+            (s, a, m, *given)
+            for s in range(args.large)
+            for a in ("bottleneck", "hungarian")
+            for m in ("auto", "partial")
         ]
         large = run_jobs(pool, large_job, large_jobs, args.log) if "2" in parts else []
-        jobs = [(seed, roles, mode) for roles in args.roles.split(",") for mode in modes for seed in range(args.scenes)]
+        jobs = [
+            (seed, roles, mode, *given)
+            for roles in args.roles.split(",")
+            for mode in modes
+            for seed in range(args.scenes)
+        ]
         rows = run_jobs(pool, random_job, jobs, args.log) if "1" in parts else []
     lines = [
-        f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}: {args.scenes} random scenes per kind "
+        f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}"
+        + (f" --method {args.method}" if args.method else "")
+        + f": {args.scenes} random scenes per kind "
         f"of roles, {args.large} 100-drone scenes, {time.perf_counter() - t0:.0f} s with {args.workers} workers"
     ]
     lines += report(rows, large, planar)

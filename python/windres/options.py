@@ -14,7 +14,7 @@ from windres import _core
 from windres.errors import InputError
 
 MODES = ("auto", "full", "partial")
-METHODS = ("schedule", "swap")
+METHODS = ("auto", "schedule", "swap")
 ASSIGNMENTS = ("bottleneck", "hungarian", "identity")
 
 

@@ -428,3 +428,37 @@ def test_a_dense_random_hundred_drones_fly_smooth_trajectories_close_to_the_boun
     assert info["smooth"] is not None
     assert plan.makespan <= 1.35 * info["lower_bound"]
     assert windres.validate(plan, sample_dt=0.005).valid
+
+
+def test_interchangeable_drones_swap_goals_by_default_and_fixed_roles_keep_theirs(tmp_path, run_cli):
+    """bench_complete_planner.py's dense 100-drone scene 2 in partial mode: Algorithm 1 alone ends
+    1.27x the bottleneck bound; the default swaps goals and ends within 1.10x."""
+    rng = np.random.default_rng(1002)
+    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
+    starts, goals = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+    problem = windres.Problem(starts, goals)
+    limits = problem.profile.limits
+    best = bottleneck_assignment(starts, goals, limits)
+    bound = float(flight_times(starts, goals, np.arange(100), best, limits).max())
+    default = windres.plan(problem, mode="partial")
+    scheduled = windres.plan(problem, mode="partial", method="schedule")
+    assert (default.method, scheduled.method) == ("swap", "schedule")
+    assert default.extra["planner"]["swaps_kept"] > 0
+    assert scheduled.makespan > 1.2 * bound
+    assert default.makespan <= 1.10 * bound
+    assert windres.validate(default).valid
+    fixed = windres.plan(problem, mode="partial", assign="identity")
+    assert fixed.method == "schedule"
+    np.testing.assert_array_equal(fixed.goal_index, np.arange(100))
+    write_csv(tmp_path / "s.csv", starts)
+    write_csv(tmp_path / "g.csv", goals)
+    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "plan.json", "--mode", "partial")
+    assert code == 0, err
+    assert f"goal swapping (Algorithm 2): {default.extra['planner']['swaps_kept']} of" in out
+    assert windres.TimedPlan.load(tmp_path / "plan.json").method == "swap"
+
+
+def test_an_unknown_method_is_refused_with_the_choices():
+    problem = windres.Problem(np.array([[0.0, 0.0, 1.0]]), np.array([[1.0, 0.0, 1.0]]))
+    with pytest.raises(windres.InputError, match="method must be one of auto, schedule, swap"):
+        windres.plan(problem, method="fastest")

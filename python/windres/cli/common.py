@@ -7,6 +7,7 @@ from pathlib import Path
 
 from windres.errors import InputError
 from windres.options import ASSIGNMENTS, METHODS, MODES
+from windres.planner import AUTO_SWAP_MAX
 
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
@@ -55,8 +56,9 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--method",
         choices=METHODS,
-        default="schedule",
-        help="schedule: Algorithm 1 on the assignment (default); swap: Algorithm 2, goal swapping from it",
+        default="auto",
+        help="schedule: Algorithm 1 on the assignment; swap: Algorithm 2, goal swapping from it; auto (default): "
+        f"swap for interchangeable drones (--assign other than identity) up to {AUTO_SWAP_MAX} drones, else schedule",
     )
     p.add_argument("--seed", type=int, default=0, help="random seed of the schedule search (default 0)")
     p.add_argument("--k-max", type=int, default=200, help="swaps without improvement before a restart (default 200)")

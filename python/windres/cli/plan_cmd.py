@@ -58,6 +58,11 @@ def run(args) -> int:
             f"{len(info['parked_drones'])} parked on the way; wrote {out}"
         )
     print(f"grid: {info['grid']}")
+    if "swaps_tried" in info:
+        print(
+            f"goal swapping (Algorithm 2): {info['swaps_kept']} of {info['swaps_tried']} trades kept, "
+            f"makespan {info['makespan_before_swaps']:.2f} s before them"
+        )
     print_relaxed(plan.relaxed)
     return 0
 
