@@ -37,8 +37,10 @@ POSE_HOLD = 0.5
 # slows down (the five dense 100-drone scenes of bench_complete_planner.py: 1.33x mean at 0.1,
 # 1.48x at 0.5).
 CAP_GROWTH = 0.1
-# Within POSE_HOLD of poses the cylinders do not clear, pairs keep this margin (m) beyond what
-# the poses give: the drones move slowly there, and the poses leave no more.
+# Within POSE_HOLD of poses the cylinders do not clear, a pair's cap sits this far (m) inside
+# what the poses give (where they clear the cylinder at rest: at most this far beyond its need),
+# and half of what that leaves is the pair's margin there: the drones move slowly, the poses
+# leave no more.
 POSE_MARGIN = 0.01
 # A pair whose poses stack one drone above the other with less vertical room than the upper
 # one's wind needs beyond rest at this speed (m/s) is ordered: the upper drone arrives first (or
@@ -355,12 +357,12 @@ class SmoothTrajectories:
     def _pose_caps(self):
         """(n, n, S) caps on the radius and half height each pair must keep: near the ends no
         more than its own start and goal poses give (for POSE_HOLD s, then growing at
-        CAP_GROWTH), the margin taken off, as the poses cannot keep more. Within POSE_HOLD of such poses
-        both caps hold at once (`self.both`): the poses are clear by the exact shapes, not by the
-        cylinders, so the drones may not close in along either (a drone sliding under another at
-        the same height would); there each cap keeps what the cylinder needs at rest where the
-        pose gives it, with a margin of half what is left (`self.margins`).
-        Such pairs are judged by the exact check."""
+        CAP_GROWTH), the margin taken off, as the poses cannot keep more. Within POSE_HOLD of
+        such poses both caps hold at once (`self.both`): the poses are clear by the exact shapes,
+        not by the cylinders, so the drones may not close in along either (a drone sliding under
+        another at the same height would); there each cap keeps what the cylinder needs at rest
+        where the pose gives it, with a margin of half what is left (`self.margins`). Such pairs
+        are judged by the exact check."""
         n, t = self.n, self.kin.times
         cap_r = np.full((n, n, len(t)), np.inf)
         cap_h = np.full((n, n, len(t)), np.inf)
