@@ -237,8 +237,9 @@ class _AttemptContext:
 
 
 def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
-    """The plan of the requested assignment; for the bottleneck assignment, when it needs detours,
-    also the Hungarian one's, keeping the shorter (measured, bench/results/complete_planner.txt:
+    """The plan of the requested assignment; for the bottleneck assignment, when it needs the
+    construction's detours, also the Hungarian one's, and when it flies smooth trajectories, the
+    Hungarian one's straight flights, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
     detours, and may plan where the other finds no room). When both leave no room for the detours,
     the bottleneck search's matching before its tie-break, a third assignment within the bound (the
@@ -276,7 +277,21 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
                     raise
     if not attempts:
         raise errors[0]
-    return min(attempts, key=lambda a: a.makespan)
+    best = min(attempts, key=lambda a: a.makespan)
+    if best.smooth is not None and best.assign == "bottleneck" and problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
+        return _shorter_straight(context, best, hungarian(), tried)
+    return best
+
+
+def _shorter_straight(c: _AttemptContext, smooth: _Attempt, index, tried: dict) -> _Attempt:
+    """The smooth plan, or the Hungarian assignment's straight flights where they order and end
+    sooner (the 200-scene bench's seed 43: smooth at 1.30x the bound, those flights at 1.11x)."""
+    if np.array_equal(index, smooth.goal_index):
+        return smooth
+    straight = tried.get("hungarian") or _straight_flights(c, index, "hungarian")
+    if straight.attempt is not None and straight.attempt.makespan < smooth.makespan:
+        return straight.attempt
+    return smooth
 
 
 def _straight_near_the_bound(c: _AttemptContext, goal_index, hungarian, tried: dict) -> _Attempt | None:

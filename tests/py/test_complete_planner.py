@@ -462,3 +462,24 @@ def test_an_unknown_method_is_refused_with_the_choices():
     problem = windres.Problem(np.array([[0.0, 0.0, 1.0]]), np.array([[1.0, 0.0, 1.0]]))
     with pytest.raises(windres.InputError, match="method must be one of auto, schedule, swap"):
         windres.plan(problem, method="fastest")
+
+
+def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_lines_are_kept(monkeypatch):
+    """bench_complete_planner.py's room scene 43: the bottleneck assignment's straight flights have
+    no ordering and fly smooth trajectories at 1.3x their bound; the Hungarian assignment's straight
+    flights order and end sooner."""
+    rng = np.random.default_rng(43)
+    n = int(rng.integers(5, 41))
+    s = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
+    g = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
+    problem = windres.Problem(s, g, arena=ROOM)
+    plan = windres.plan(problem)
+    info = plan.extra["planner"]
+    assert info["assignment_used"] == "hungarian" and info["smooth"] is None and not info["detoured_drones"]
+    assert windres.validate(plan, sample_dt=0.005).valid
+    import windres.planner as planner
+
+    monkeypatch.setattr(planner, "_shorter_straight", lambda c, smooth, index, tried: smooth)
+    smooth = windres.plan(problem)
+    assert smooth.extra["planner"]["smooth"] is not None
+    assert plan.makespan < 0.9 * smooth.makespan
