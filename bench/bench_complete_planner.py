@@ -319,14 +319,15 @@ def main() -> int:
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "complete_planner"))
     ap.add_argument("--log", default=None, help="append each finished job's row to this file (JSON lines)")
     ap.add_argument("--from-log", default=None, help="only print the tables of the rows in this --log file")
-    ap.add_argument(
+    rerun = ap.add_mutually_exclusive_group()
+    rerun.add_argument(
         "--rerun-construction",
         default=None,
         metavar="RESULTS_JSON",
         help="part 1 only: run again the rows of this results file that were refused or planned by the "
         "sequential construction, keep the others (for a change confined to the construction)",
     )
-    ap.add_argument(
+    rerun.add_argument(
         "--rerun-detoured",
         default=None,
         metavar="RESULTS_JSON",
@@ -342,15 +343,9 @@ def main() -> int:
     sys.path.insert(0, str(Path(__file__).parent))
     t0 = time.perf_counter()
     parts, modes = args.parts.split(","), args.modes.split(",")
-    rerun = [
-        (flag, value)
-        for flag, value in (("construction", args.rerun_construction), ("detoured", args.rerun_detoured))
-        if value
-    ]
-    if len(rerun) > 1:
-        ap.error("--rerun-construction and --rerun-detoured: choose one")
-    if rerun:
-        ((which, previous),) = rerun
+    if args.rerun_construction or args.rerun_detoured:
+        which = "construction" if args.rerun_construction else "detoured"
+        previous = args.rerun_construction or args.rerun_detoured
         with ProcessPoolExecutor(args.workers) as pool:
             rows, note = rerun_rows(pool, Path(previous), args.log, which)
         text = "\n".join([f"bench_complete_planner.py --rerun-{which}: {note}"] + report(rows, [], []))

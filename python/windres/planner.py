@@ -278,17 +278,19 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     if not attempts:
         raise errors[0]
     best = min(attempts, key=lambda a: a.makespan)
-    if best.smooth is not None and best.assign == "bottleneck" and problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
-        return _shorter_straight(context, best, hungarian(), tried)
+    hungarian_planned = any(name == "hungarian" for name, _ in candidates)
+    if best.smooth is not None and best.assign == "bottleneck" and not hungarian_planned:
+        return _shorter_straight(context, best, hungarian())
     return best
 
 
-def _shorter_straight(c: _AttemptContext, smooth: _Attempt, index, tried: dict) -> _Attempt:
+def _shorter_straight(c: _AttemptContext, smooth: _Attempt, index) -> _Attempt:
     """The smooth plan, or the Hungarian assignment's straight flights where they order and end
-    sooner (the 200-scene bench's seed 43: smooth at 1.30x the bound, those flights at 1.11x)."""
+    sooner (the 200-scene bench's seed 43: smooth at 1.30x the bound, those flights at 1.11x).
+    Smooth plans have at most SMOOTH_MAX_DRONES drones, so the dense assignment stays small."""
     if np.array_equal(index, smooth.goal_index):
         return smooth
-    straight = tried.get("hungarian") or _straight_flights(c, index, "hungarian")
+    straight = _straight_flights(c, index, "hungarian")
     if straight.attempt is not None and straight.attempt.makespan < smooth.makespan:
         return straight.attempt
     return smooth

@@ -507,10 +507,10 @@ class SmoothTrajectories:
         active = np.ones(self.n, bool)
         history, clearest = [], (0.0, None, 0)
         for sweep in range(1, sweeps + 1):
-            if not self._sweep(a, order[active[order]]):
+            swept = self._sweep(a, order[active[order]])
+            if swept is None:
                 return None
-            pos, vel = self.states(a)
-            kappa = self._stopping_scale(vel)
+            pos, vel, kappa = swept
             shortfall = np.array([self._pair_terms(i, pos, vel, kappa)[1] for i in range(self.n)])
             worst = float(shortfall[:, 0].max())
             history.append(worst)
@@ -525,19 +525,20 @@ class SmoothTrajectories:
             active = shortfall[:, 0] > -self.margin
         return None if clearest[1] is None else self._plan(clearest[1], clearest[2])
 
-    def _sweep(self, a, drones) -> bool:
+    def _sweep(self, a, drones):
         """Solve each of `drones` in turn against the others' latest trajectories (updates a);
-        False when a programme fails."""
+        the sampled positions, velocities and stopping scales after it, or None when a programme
+        fails."""
         pos, vel = self.states(a)
         kappa = self._stopping_scale(vel)
         for i in drones:
             a_i = self._solve_drone(i, a[i], pos, vel, kappa)
             if a_i is None:
-                return False
+                return None
             a[i] = a_i
             pos[:, i], vel[:, i] = self.kin.states(self.starts[i], a_i)
             kappa[:, i] = self._stopping_scale(vel[:, i])
-        return True
+        return pos, vel, kappa
 
     def _solve_drone(self, i, a_i, pos, vel, kappa):
         """Drone i's programme against the others' latest trajectories (None if it fails)."""

@@ -479,7 +479,7 @@ def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_l
     assert windres.validate(plan, sample_dt=0.005).valid
     import windres.planner as planner
 
-    monkeypatch.setattr(planner, "_shorter_straight", lambda c, smooth, index, tried: smooth)
+    monkeypatch.setattr(planner, "_shorter_straight", lambda c, smooth, index: smooth)
     smooth = windres.plan(problem)
     assert smooth.extra["planner"]["smooth"] is not None
     assert plan.makespan < 0.9 * smooth.makespan
