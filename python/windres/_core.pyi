@@ -1363,7 +1363,7 @@ def straight_line_durations(starts: typing.Annotated[numpy.typing.NDArray[numpy.
     """
 def swept_cylinder_overlaps_box(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], radius: typing.SupportsFloat | typing.SupportsIndex, z_low: typing.SupportsFloat | typing.SupportsIndex, z_high: typing.SupportsFloat | typing.SupportsIndex, box_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], box_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> bool:
     ...
-def validate_continuous(profile: DroneProfile, trajectories: collections.abc.Sequence[PolynomialTrajectory], start_times: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], sample_dt: typing.SupportsFloat | typing.SupportsIndex, mode: Compatibility, report_wind_entries: bool = True) -> ValidationReport:
+def validate_continuous(profile: DroneProfile, trajectories: collections.abc.Sequence[PolynomialTrajectory], start_times: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], sample_dt: typing.SupportsFloat | typing.SupportsIndex, mode: Compatibility, report_wind_entries: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> ValidationReport:
     """
     Sample every trajectory every sample_dt seconds and test the buffers' exact geometry
     """

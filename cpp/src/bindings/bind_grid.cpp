@@ -133,7 +133,7 @@ void bind_grid(py::module_& m) {
 
   m.def("validate_continuous", &validate_continuous, py::arg("profile"), py::arg("trajectories"),
         py::arg("start_times"), py::arg("sample_dt"), py::arg("mode"), py::arg("report_wind_entries") = true,
-        py::call_guard<py::gil_scoped_release>(),
+        py::arg("threads") = 0, py::call_guard<py::gil_scoped_release>(),
         "Sample every trajectory every sample_dt seconds and test the buffers' exact geometry");
 
   py::class_<BufferShape>(m, "BufferShape", "A buffer at one instant (exact geometry; FCL for wind shapes)")
