@@ -103,6 +103,27 @@ class SmoothPlan:
         return out
 
 
+@dataclass
+class _Gaps:
+    """Drone i against every other drone, (S, n) each: the gap it keeps (m; < 0: short), and per
+    direction (horizontal, vertical) the gaps to the capped and to the whole cylinder, what each
+    needs, the other drone's far end along it, and the pair's margin; where the pair must keep
+    both caps or the whole cylinder; the separating directions (unit normal (S, n, 2), sign of the
+    height difference)."""
+
+    gap: np.ndarray
+    along: tuple
+    whole: tuple
+    needed: tuple
+    needed_whole: tuple
+    within_caps: np.ndarray
+    both: np.ndarray
+    normal: np.ndarray
+    sign: np.ndarray
+    far: tuple
+    margins: tuple
+
+
 class _Kinematics:
     """The samples of one horizon (each in a piece k at local time tau) and the maps from one
     drone's piece accelerations to its sampled positions (from rest at its start) and velocities:
@@ -436,13 +457,11 @@ class SmoothTrajectories:
             full.append(moving)
         return capped[0], capped[1], full[0], full[1]
 
-    def _pair_terms(self, i, pos, vel, kappa):
-        """Drone i's pair constraints against every other drone's current trajectory (sample,
-        axis weights, kappa of i's end, right-hand side), each with its pair's margin, and the
-        largest shortfalls (m) of any pair of i with the current trajectories: beyond clear, and
-        beyond ACCEPT of the margin (<= 0: clear, with that much to spare). A pair is clear along one
-        direction, the one it is clearer along; near poses that the cylinders do not clear
-        (`self.both`), clear of the whole cylinder along one direction, or else within both caps."""
+    def _pair_gaps(self, i, pos, vel, kappa) -> _Gaps:
+        """How far drone i clears every other drone at every sample, with the current
+        trajectories. A pair is clear along one direction, the one it is clearer along; near poses
+        that the cylinders do not clear (`self.both`), clear of the whole cylinder along one
+        direction, or else within both caps."""
         speed = np.linalg.norm(vel, axis=-1)
         stop = pos + kappa[..., None] * vel
         ends_i = (pos[:, i, None, :], stop[:, i, None, :])
@@ -467,33 +486,48 @@ class SmoothTrajectories:
             np.where(both, np.maximum(full_h, full_v), np.maximum(gap_h, gap_v)),
         )
         gap[:, i] = np.inf
-        margin_h, margin_v = self.margins[0][i].T, self.margins[1][i].T
+        return _Gaps(
+            gap, (gap_h, gap_v), (full_h, full_v), (radius, half), (radius_full, half_full), within_caps, both,
+            normal, sign, (far_h, far_v), (self.margins[0][i].T, self.margins[1][i].T),
+        )  # fmt: skip
+
+    def _shortfalls(self, gaps: _Gaps) -> tuple[float, float]:
+        """The largest shortfalls (m) of drone i's pairs: beyond clear, and beyond ACCEPT of the
+        margin (<= 0: clear, with that much to spare)."""
+        (gap_h, gap_v), (margin_h, margin_v) = gaps.along, gaps.margins
         spare = ACCEPT * np.where(gap_v - margin_v > gap_h - margin_h, margin_v, margin_h)
-        worst = (float(np.max(-gap)), float(np.max(spare - gap)))
-        s_idx, j_idx = np.nonzero(gap < NEAR + self.margin)
-        twice = within_caps[s_idx, j_idx]  # a row along each direction
-        whole = both[s_idx, j_idx] & ~twice  # one row, the whole cylinder
-        h_of = np.where(whole, full_h[s_idx, j_idx], gap_h[s_idx, j_idx])
-        v_of = np.where(whole, full_v[s_idx, j_idx], gap_v[s_idx, j_idx])
-        vertical = v_of > h_of
-        need_h = np.where(whole, radius_full[s_idx, j_idx], radius[s_idx, j_idx])
-        need_v = np.where(whole, half_full[s_idx, j_idx], half[s_idx, j_idx])
-        s_idx, j_idx = np.concatenate([s_idx, s_idx[twice]]), np.concatenate([j_idx, j_idx[twice]])
+        return float(np.max(-gaps.gap)), float(np.max(spare - gaps.gap))
+
+    def _pair_terms(self, i, gaps: _Gaps, vel, kappa):
+        """Drone i's pair constraints against every other drone's current trajectory (sample,
+        axis weights, kappa of i's end, right-hand side), each with its pair's margin, for the
+        pairs closer than NEAR beyond it: one row along the direction the pair is clearer along,
+        one along each where it is within both caps, the whole cylinder's where it must clear that."""
+        s_idx, j_idx = np.nonzero(gaps.gap < NEAR + self.margin)
+        twice = gaps.within_caps[s_idx, j_idx]
+        whole = gaps.both[s_idx, j_idx] & ~twice
+        at = lambda pair: tuple(a[s_idx, j_idx] for a in pair)  # noqa: E731
+        (gap_h, gap_v), (full_h, full_v) = at(gaps.along), at(gaps.whole)
+        vertical = np.where(whole, full_v, gap_v) > np.where(whole, full_h, gap_h)
+        # A pair within both caps gets a second row, along the other direction.
+        rows = np.concatenate([np.arange(len(s_idx)), np.nonzero(twice)[0]])
         vertical = np.concatenate([vertical, ~vertical[twice]])
-        need_h, need_v = np.concatenate([need_h, need_h[twice]]), np.concatenate([need_v, need_v[twice]])
+        s_idx, j_idx, whole = s_idx[rows], j_idx[rows], whole[rows]
+        (radius, half), (radius_full, half_full) = at(gaps.needed), at(gaps.needed_whole)
+        (far_h, far_v), (margin_h, margin_v) = at(gaps.far), at(gaps.margins)
+        need_h, need_v = np.where(whole, radius_full, radius), np.where(whole, half_full, half)
+        low = np.where(vertical, need_v + far_v + margin_v, need_h + far_h + margin_h)
         w = np.zeros((len(s_idx), 3))
-        w[:, :2] = np.where(vertical[:, None], 0.0, normal[s_idx, j_idx])
-        w[:, 2] = np.where(vertical, sign[s_idx, j_idx], 0.0)
-        low = np.where(vertical, need_v + far_v[s_idx, j_idx], need_h + far_h[s_idx, j_idx])
-        low = low + np.where(vertical, margin_v[s_idx, j_idx], margin_h[s_idx, j_idx])
+        w[:, :2] = np.where(vertical[:, None], 0.0, gaps.normal[s_idx, j_idx])
+        w[:, 2] = np.where(vertical, gaps.sign[s_idx, j_idx], 0.0)
         # Both ends of i's stopping segment (one when it is nearly at rest).
         kap = kappa[s_idx, i]
-        moving = kap * speed[s_idx, i] > 0.005
+        moving = kap * np.linalg.norm(vel[s_idx, i], axis=-1) > 0.005
         samples = np.concatenate([s_idx, s_idx[moving]])
         weights = np.concatenate([w, w[moving]])
         kappas = np.concatenate([np.zeros(len(s_idx)), kap[moving]])
         lows = np.concatenate([low, low[moving]])
-        return (samples, weights, kappas, lows), worst
+        return samples, weights, kappas, lows
 
     def solve(self, sweeps=SWEEPS):
         """Sweep the drones (longest flights first) until every pair is clear at every sample;
@@ -511,7 +545,7 @@ class SmoothTrajectories:
             if swept is None:
                 return None
             pos, vel, kappa = swept
-            shortfall = np.array([self._pair_terms(i, pos, vel, kappa)[1] for i in range(self.n)])
+            shortfall = np.array([self._shortfalls(self._pair_gaps(i, pos, vel, kappa)) for i in range(self.n)])
             worst = float(shortfall[:, 0].max())
             history.append(worst)
             if self.verbose:
@@ -543,7 +577,7 @@ class SmoothTrajectories:
     def _solve_drone(self, i, a_i, pos, vel, kappa):
         """Drone i's programme against the others' latest trajectories (None if it fails)."""
         programme = self.programmes[i]
-        terms, _ = self._pair_terms(i, pos, vel, kappa)
+        terms = self._pair_terms(i, self._pair_gaps(i, pos, vel, kappa), vel, kappa)
         return programme.solve(programme.pack(self.starts[i], a_i), programme.pair_rows(*terms))[0]
 
     def _stalled(self, history) -> bool:
