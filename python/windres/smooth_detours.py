@@ -14,6 +14,12 @@ from windres.timed_plan import Piece
 # Horizons tried, as multiples of the slowest straight flight: most transitions that start times
 # cannot order are flown within 1.15 x (bench/results/complete_planner.txt).
 HORIZONS = (1.15, 1.3, 1.6, 2.0)
+# After the first valid horizon, shorter ones are tried from its trajectories stretched in time (a
+# warm start converges where a cold one at the same horizon stalls), halving the interval between
+# the shortest valid horizon and the longest that failed (or the slowest flight at the limits the
+# programme keeps), REFINE_STEPS times or until it is under REFINE_TOLERANCE of the horizon.
+REFINE_STEPS = 3
+REFINE_TOLERANCE = 0.02
 # A drone that strays further than this from its straight line counts as detoured.
 DETOUR_TOLERANCE = 0.05
 # Sampling period of the exact check a smooth plan must pass (windres.validate's for such plans).
@@ -35,33 +41,45 @@ class SmoothFlights:
 def plan_smooth(problem, goals, modes, room, seed: int, check) -> SmoothFlights | None:
     """Smooth trajectories for every drone, or None when no horizon tried gives one the exact
     check passes. `check(pieces)` returns True when the plan with these pieces is valid."""
-    from windres.smooth_trajectories import SmoothTrajectories  # imports the solver only when needed
+    from windres.smooth_trajectories import LIMIT_SHARE, SmoothTrajectories  # the solver, only when needed
 
     full = modes.base == _core.Compatibility.FULL
     slowest = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
     tried = []
-    for factor in HORIZONS:
+
+    def attempt(factor, warm=None):
         programme = SmoothTrajectories(
-            problem.profile,
-            problem.starts,
-            goals,
-            slowest * factor,
-            full,
-            relaxed=list(modes.relaxed),
-            room=room,
-            seed=seed,
+            problem.profile, problem.starts, goals, slowest * factor, full, list(modes.relaxed), room, seed, warm=warm
         )
         solution = programme.solve()
         if solution is None:
-            tried.append((factor, "no convergence"))
-            continue
-        pieces = [[Piece(d, c) for d, c in solution.piece_coefficients(i)] for i in range(problem.n)]
-        if not check(pieces):
-            tried.append((factor, "exact check failed"))
-            continue
-        tried.append((factor, "valid"))
-        return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
-    return None
+            outcome = "no convergence"
+        else:
+            pieces = [[Piece(d, c) for d, c in solution.piece_coefficients(i)] for i in range(problem.n)]
+            outcome = "valid" if check(pieces) else "exact check failed"
+        tried.append((factor, outcome if warm is None else f"{outcome} (refined)"))
+        return (solution, pieces) if outcome == "valid" else None
+
+    found, failed = None, 1.0 / LIMIT_SHARE
+    for factor in HORIZONS:
+        found = attempt(factor)
+        if found is not None:
+            break
+        failed = factor
+    if found is None:
+        return None
+    valid = factor
+    for _ in range(REFINE_STEPS):
+        if valid - failed < REFINE_TOLERANCE * valid:
+            break
+        middle = 0.5 * (failed + valid)
+        shorter = attempt(middle, warm=found[0])
+        if shorter is None:
+            failed = middle
+        else:
+            found, valid = shorter, middle
+    solution, pieces = found
+    return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
 
 
 def _strayed(solution, starts, goals) -> list[int]:

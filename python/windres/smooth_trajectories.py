@@ -311,12 +311,17 @@ class SmoothTrajectories:
     a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full).
     Set `verbose` to print each sweep's progress."""
 
-    def __init__(self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=0.04):
+    def __init__(
+        self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=0.04, warm=None
+    ):
         self.profile = profile
         self.starts, self.goals = np.asarray(starts, float), np.asarray(goals, float)
         self.n = len(self.starts)
         self.horizon = float(horizon)
-        self.kin = _Kinematics(self.horizon, int(min(MAX_PIECES, max(4, np.ceil(horizon / 0.2)))))
+        # `warm`: a plan over another horizon to start from, its pieces stretched to this one
+        pieces = warm.pieces if warm is not None else int(min(MAX_PIECES, max(4, np.ceil(horizon / 0.2))))
+        self.kin = _Kinematics(self.horizon, pieces)
+        self.warm = None if warm is None else warm.accelerations * (warm.horizon / self.horizon) ** 2
         self.partial, self.full = separations(profile)
         self.relaxed = np.full((self.n, self.n), not full)
         for i, j in relaxed:
@@ -336,10 +341,13 @@ class SmoothTrajectories:
 
     # ---- iterate ----------------------------------------------------------------------------
     def initial(self) -> np.ndarray:
-        """Accelerations of straight lines at a smooth pace over the horizon (limits ignored: the
-        first sweep enforces them), each bowed a seeded few centimetres sideways so that no two
-        coincide (a head-on pair then has a side to pass on; a bow to the right of each flight,
-        tried too, did not help the line swap converge)."""
+        """The warm start's accelerations, time-scaled to this horizon; or else those of straight
+        lines at a smooth pace over the horizon (limits ignored: the first sweep enforces them),
+        each bowed a seeded few centimetres sideways so that no two coincide (a head-on pair then
+        has a side to pass on; a bow to the right of each flight, tried too, did not help the line
+        swap converge)."""
+        if self.warm is not None:
+            return self.warm.copy()
         rng = np.random.default_rng(self.seed)
         K, h = self.kin.K, self.kin.h
         a = np.zeros((self.n, K, 3))

@@ -66,6 +66,18 @@ def test_transitions_start_times_cannot_solve_fly_smooth_trajectories(scene):
     assert speeds.max() <= 1.0 + 1e-6
 
 
+def test_the_first_valid_horizon_is_refined_from_its_own_trajectories():
+    s, g = line_swap()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    info = plan.extra["planner"]
+    tried = info["smooth"]["tried"]
+    first = next(factor for factor, outcome in tried if outcome == "valid")
+    refined = [factor for factor, outcome in tried if outcome == "valid (refined)"]
+    assert refined and min(refined) < first, tried
+    assert plan.makespan == pytest.approx(min(refined) * info["lower_bound"])
+    assert_flyable(plan)
+
+
 @pytest.mark.parametrize("scene, needs", [(line_swap, "parked"), (cycle, "parked"), (parked_on_path, "detoured")])
 def test_the_sequential_construction_detours_and_parks(scene, needs):
     s, g = scene()

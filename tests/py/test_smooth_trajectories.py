@@ -46,6 +46,18 @@ def test_head_on_pair_passes_within_limits_and_ends_at_rest_on_its_goals():
     assert gap.min() >= 2 * PROFILE.safety_radius  # they passed each other, not through
 
 
+def test_a_warm_start_stretches_a_plan_to_another_horizon():
+    starts = np.array([[1.0, 2.5, 1.5], [3.0, 2.5, 1.5]])
+    goals = starts[::-1].copy()
+    first = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve()
+    warm = SmoothTrajectories(PROFILE, starts, goals, 3.6, full=True, room=ROOM, warm=first)
+    assert warm.kin.K == first.pieces  # the same pieces, each shorter
+    np.testing.assert_allclose(warm.initial(), first.accelerations * (4.0 / 3.6) ** 2)
+    shorter = warm.solve()
+    assert shorter is not None and shorter.horizon == pytest.approx(3.6)
+    np.testing.assert_allclose(shorter.positions[:, -1], goals, atol=1e-6)
+
+
 def test_a_horizon_too_short_for_the_limits_gives_no_plan():
     starts = np.array([[1.0, 2.5, 1.5], [3.0, 2.5, 1.5]])
     # 2 m at 1 m/s and 1 m/s^2 takes 3 s: no trajectory fits 2 s, whatever the other drone does.
