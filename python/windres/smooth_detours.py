@@ -16,8 +16,9 @@ from windres.timed_plan import Piece
 HORIZONS = (1.15, 1.3, 1.6, 2.0)
 # After the first valid horizon, shorter ones are tried from its trajectories stretched in time (a
 # warm start converges where a cold one at the same horizon stalls), halving the interval between
-# the shortest valid horizon and the longest that failed (or the slowest flight at the limits the
-# programme keeps), REFINE_STEPS times or until it is under REFINE_TOLERANCE of the horizon.
+# the shortest valid horizon and the longest that failed (where none did, the slowest flight at the
+# share of the limits the programme keeps), REFINE_STEPS times or until it is under REFINE_TOLERANCE
+# of the horizon.
 REFINE_STEPS = 3
 REFINE_TOLERANCE = 0.02
 # A drone that strays further than this from its straight line counts as detoured.

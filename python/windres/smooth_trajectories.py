@@ -321,7 +321,7 @@ class SmoothTrajectories:
         # `warm`: a plan over another horizon to start from, its pieces stretched to this one
         pieces = warm.pieces if warm is not None else int(min(MAX_PIECES, max(4, np.ceil(horizon / 0.2))))
         self.kin = _Kinematics(self.horizon, pieces)
-        self.warm = None if warm is None else warm.accelerations * (warm.horizon / self.horizon) ** 2
+        self.warm_accelerations = None if warm is None else warm.accelerations * (warm.horizon / self.horizon) ** 2
         self.partial, self.full = separations(profile)
         self.relaxed = np.full((self.n, self.n), not full)
         for i, j in relaxed:
@@ -346,8 +346,8 @@ class SmoothTrajectories:
         each bowed a seeded few centimetres sideways so that no two coincide (a head-on pair then
         has a side to pass on; a bow to the right of each flight, tried too, did not help the line
         swap converge)."""
-        if self.warm is not None:
-            return self.warm.copy()
+        if self.warm_accelerations is not None:
+            return self.warm_accelerations.copy()
         rng = np.random.default_rng(self.seed)
         K, h = self.kin.K, self.kin.h
         a = np.zeros((self.n, K, 3))
