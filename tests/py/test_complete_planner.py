@@ -4,6 +4,7 @@ cannot help, the bottleneck assignment; every plan re-checked by the sampling va
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -362,6 +363,7 @@ def test_cli_reports_detours_and_relaxed_pairs(tmp_path, run_cli):
     assert code == 2 and "allow detours" in err and not (tmp_path / "swap.json").exists()
     code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "swap.json", "--assign", "identity")
     assert code == 0 and "smooth trajectories over one" in out and " detoured" in out, out
+    assert re.search(r"horizon \(refined from \d+\.\d\d s; start times could not order", out), out
     code, out, err = run_cli("plan", "ls.csv", "lg.csv", "-o", "rest.json", "--assign", "identity", "--no-smooth")
     assert code == 0 and " detoured" in out and " parked on the way" in out and "smooth" not in out
 

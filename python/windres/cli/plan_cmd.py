@@ -49,8 +49,11 @@ def run(args) -> int:
     )
     if info.get("smooth"):
         print(
-            head + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon (start times could not "
-            f"order straight flights), {len(info['detoured_drones'])} detoured from their lines; wrote {out}"
+            head
+            + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon ("
+            + _refined_from(info)
+            + f"start times could not order straight flights), {len(info['detoured_drones'])} detoured from their "
+            f"lines; wrote {out}"
         )
     else:
         print(
@@ -65,6 +68,15 @@ def run(args) -> int:
         )
     print_relaxed(plan.relaxed)
     return 0
+
+
+def _refined_from(info: dict) -> str:
+    """'refined from X s; ' where a shorter horizon than the first valid one was kept, else ''
+    (horizons are tried as multiples of the slowest straight flight, the plan's lower bound)."""
+    first = next((factor for factor, outcome in info["smooth"]["tried"] if outcome == "valid"), None)
+    if first is None or first * info["lower_bound"] <= info["smooth"]["horizon"] + 1e-9:
+        return ""
+    return f"refined from {first * info['lower_bound']:.2f} s; "
 
 
 def print_relaxed(relaxed: list, shown: int = 10) -> None:
