@@ -16,12 +16,23 @@ from windres.errors import InputError
 MODES = ("auto", "full", "partial")
 METHODS = ("auto", "schedule", "swap")
 ASSIGNMENTS = ("bottleneck", "hungarian", "identity")
+# method='auto' swaps goals (Algorithm 2) for interchangeable drones up to this many
+# (bench/results/complete_planner_swap.txt; larger shows were not measured with it).
+AUTO_SWAP_MAX = 1000
 
 
 def compatibility(mode: str):
     """The base compatibility of a mode ('auto' is full with its wind-bound pairs relaxed)."""
     check_choice("mode", mode, MODES)
     return _core.Compatibility.PARTIAL if mode == "partial" else _core.Compatibility.FULL
+
+
+def method_for(method: str, assign: str, n: int) -> str:
+    """What method='auto' means for n drones under this assignment (docs/planner.md, "Goal
+    swapping by default"); any other method as given."""
+    if method != "auto":
+        return method
+    return "swap" if assign != "identity" and n <= AUTO_SWAP_MAX else "schedule"
 
 
 def check_choice(name: str, value, choices: tuple[str, ...]) -> None:

@@ -12,7 +12,15 @@ from windres import _core, derived_flights
 from windres.assignment import assign_goals, bottleneck_assignment
 from windres.detours import clearance_of, plan_detoured, room_of
 from windres.grid_resolution import resolve
-from windres.options import ASSIGNMENTS, METHODS, MODES, check_plan_options, compatibility, grid_spec
+from windres.options import (
+    ASSIGNMENTS,
+    METHODS,
+    MODES,
+    check_plan_options,
+    compatibility,
+    grid_spec,
+    method_for,
+)
 from windres.pose_clear_detours import plan_pose_clear
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
@@ -34,9 +42,6 @@ COMPARE_MAX_DRONES = 100
 HUNGARIAN_ALTERNATIVE_MAX = 2000
 # Above SMOOTH_MAX_DRONES, a straight plan this close to the bottleneck bound is kept before detours.
 NEAR_BOUND = 0.02
-# method='auto' swaps goals (Algorithm 2) for interchangeable drones up to this many
-# (bench/results/complete_planner_swap.txt; larger shows were not measured with it).
-AUTO_SWAP_MAX = 1000
 
 
 def plan(
@@ -65,7 +70,7 @@ def plan(
 
     method: 'schedule' (Algorithm 1 on the assignment), 'swap' (Algorithm 2: goal swapping from
         the assignment, rescheduling after each swap; drones must be interchangeable) or 'auto'
-        (swap for interchangeable drones, assign other than 'identity', up to AUTO_SWAP_MAX
+        (swap for interchangeable drones, assign other than 'identity', up to options.AUTO_SWAP_MAX
         drones; else schedule). The plan records the method used.
     mode: 'auto' (full compatibility for every pair whose own poses allow it, partial for the pairs
         where one drone hovers inside the other's wind buffer at the start or the goal), 'full'
@@ -102,7 +107,7 @@ def plan(
         exact_interval=exact_interval,
         predict=predict,
     )
-    method = _method_for(method, assign, problem.n)
+    method = method_for(method, assign, problem.n)
     resolution = resolve(problem.starts, problem.goals, problem.profile.limits, cell, dt)
     grid = grid_spec(resolution.cell, resolution.dt)
     # the finest of the construction's checks: the pairs relaxed as stranded are those it cannot order
@@ -384,13 +389,6 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
                 raise
     best = min(candidates, key=lambda d: d.schedule.makespan)
     return _Attempt(formation, best.schedule, goal_index, assign, detoured=best)
-
-
-def _method_for(method: str, assign: str, n: int) -> str:
-    """What method='auto' means for these drones (docs/planner.md, "Goal swapping by default")."""
-    if method != "auto":
-        return method
-    return "swap" if assign != "identity" and n <= AUTO_SWAP_MAX else "schedule"
 
 
 def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, list]:

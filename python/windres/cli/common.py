@@ -6,8 +6,7 @@ import argparse
 from pathlib import Path
 
 from windres.errors import InputError
-from windres.options import ASSIGNMENTS, METHODS, MODES
-from windres.planner import AUTO_SWAP_MAX
+from windres.options import ASSIGNMENTS, AUTO_SWAP_MAX, METHODS, MODES
 
 
 def add_planning_options(p: argparse.ArgumentParser) -> None:
