@@ -63,10 +63,14 @@ class Separation:
         return self.radius + self.radius_per_speed * speed, self.half_height + self.half_height_per_speed * speed
 
 
+def _top_speed(limits) -> float:
+    """The fastest a drone flies: its horizontal and vertical top speeds at once (m/s)."""
+    return float(np.hypot(limits.v_horizontal, limits.v_vertical))
+
+
 def separations(profile) -> tuple[Separation, Separation]:
     """(partial, full): safety vs safety; safety vs the wind buffer (at rest and at the top speed)."""
-    lim = profile.limits
-    top = float(np.hypot(lim.v_horizontal, lim.v_vertical))
+    top = _top_speed(profile.limits)
     safety = profile.safety_shape
     partial = Separation(2 * safety.max_radius, safety.z_max - safety.z_min)
 
@@ -329,7 +333,7 @@ class SmoothTrajectories:
         self.margin = margin
         self.cap_r, self.cap_h = self._pose_caps()
         # Closer in height than this, either drone's safety buffer may be in the other's wind.
-        top = float(np.hypot(profile.limits.v_horizontal, profile.limits.v_vertical))
+        top = _top_speed(profile.limits)
         self.level_band = profile.wind_shape(top).z_max + profile.safety_shape.z_max + margin
         self.holds = self._stacked_holds()
         self.seed = seed
@@ -401,7 +405,7 @@ class SmoothTrajectories:
         at_rest = [np.where(self.relaxed, *[sep.at(0.0)[axis] for sep in (self.partial, self.full)]) for axis in (0, 1)]
         # Poses closer than the cylinders at the top speed plus the margin: the drones slow down
         # into (and speed up out of) them, so they get no more than the poses give.
-        top = float(np.hypot(self.profile.limits.v_horizontal, self.profile.limits.v_vertical))
+        top = _top_speed(self.profile.limits)
         rest_r = np.where(self.relaxed, *[sep.at(top)[0] + self.margin for sep in (self.partial, self.full)])
         rest_h = np.where(self.relaxed, *[sep.at(top)[1] + self.margin for sep in (self.partial, self.full)])
         for poses, since in ((self.starts, t), (self.goals, self.horizon - t)):
