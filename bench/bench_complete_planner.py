@@ -288,13 +288,19 @@ RERUN = {
 }
 
 
+def _job_of(row: dict) -> tuple:
+    """The random_job that planned this row (with its --method, where one was given)."""
+    job = (row["seed"], row["roles"], row["mode"])
+    return job + (row["method"],) if "method" in row else job
+
+
 def rerun_rows(pool, previous: Path, log, which: str) -> tuple[list, str]:
     """Part 1 of a previous run's results with only the rows `which` selects run again (for a
     change confined to what those rows ran); the header line says how many and from where."""
     select, what = RERUN[which]
     rows = json.loads(previous.read_text())["random"]
     again = [k for k, r in enumerate(rows) if select(r)]
-    fresh = run_jobs(pool, random_job, [(rows[k]["seed"], rows[k]["roles"], rows[k]["mode"]) for k in again], log)
+    fresh = run_jobs(pool, random_job, [_job_of(rows[k]) for k in again], log)
     for k, row in zip(again, fresh):
         rows[k] = row
     note = f"{len(again)} of {len(rows)} rows run again (those {what} in {previous})"
