@@ -46,6 +46,8 @@ POSE_MARGIN = 0.01
 # one's wind needs beyond rest at this speed (m/s) is ordered: the upper drone arrives first (or
 # leaves last) and hovers while the lower one moves beneath it.
 HOLD_SPEED = 0.5
+# Pairs whose lower bound on the gap is this far (m) beyond NEAR plus the margin are left out.
+PRUNE_SLACK = 0.01
 
 
 @dataclass
@@ -109,11 +111,11 @@ class SmoothPlan:
 
 @dataclass
 class _Gaps:
-    """Drone i against every other drone, (S, n) each: the gap it keeps (m; < 0: short), and per
-    direction (horizontal, vertical) the gaps to the capped and to the whole cylinder, what each
-    needs, the other drone's far end along it, and the pair's margin; where the pair must keep
-    both caps or the whole cylinder; the separating directions (unit normal (S, n, 2), sign of the
-    height difference)."""
+    """Drone i against the J drones that may come near it, (S, J) each: the gap it keeps (m;
+    < 0: short), and per direction (horizontal, vertical) the gaps to the capped and to the whole
+    cylinder, what each needs, the other drone's far end along it, and the pair's margin; where
+    the pair must keep both caps or the whole cylinder; the separating directions (unit normal
+    (S, J, 2), sign of the height difference)."""
 
     gap: np.ndarray
     along: tuple
@@ -268,9 +270,9 @@ class _DroneProgramme:
         rows = np.concatenate([t_rows, top + p_rows, top + np.arange(m), top + m + np.arange(g), top + m + g + c_rows])
         cols = np.concatenate([t_cols, p_cols, self.n_var + slack_of_row, self.n_var + np.arange(g), c_cols])
         vals = np.concatenate([t_vals, -p_vals, -np.ones(m), -np.ones(g), c_vals])
-        G = sp.csc_matrix((vals, (rows, cols)), shape=(top + m + g + len(c_h), n))
+        G = _csc(rows, cols, vals, (top + m + g + len(c_h), n))
         h = np.concatenate([t_h, -p_low, np.zeros(g), c_h])
-        P = sp.diags(np.concatenate([self.energy + TRUST, np.zeros(g)]), format="csc")
+        P = _csc(np.arange(self.n_var), np.arange(self.n_var), self.energy + TRUST, (n, n))
         q = np.concatenate([-TRUST * x_prev, np.full(g, SLACK_COST)])
         cones = [clarabel.ZeroConeT(n_eq), clarabel.NonnegativeConeT(top - n_eq + m + g)]
         cones += [clarabel.SecondOrderConeT(3)] * self.n_cones
@@ -283,6 +285,15 @@ class _DroneProgramme:
         if not np.all(np.isfinite(x)):
             return None, np.inf
         return x[self.A_at : self.n_var].reshape(-1, 3), float(np.max(x[self.n_var :])) if g else 0.0
+
+
+def _csc(rows, cols, values, shape):
+    """The CSC matrix of COO triplets without duplicates (explicit zeros kept), built directly:
+    scipy's general conversion costs more than the solve's own set-up on these small programmes."""
+    order = np.lexsort((rows, cols))
+    indptr = np.zeros(shape[1] + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cols, minlength=shape[1]), out=indptr[1:])
+    return sp.csc_matrix((values[order], rows[order].astype(np.int64), indptr), shape=shape)
 
 
 def _near_cap(distance, at_rest):
@@ -449,36 +460,55 @@ class SmoothTrajectories:
         scale = np.minimum(1.0, spare / np.maximum(holds.sum(axis=1), 1e-9))
         return [tuple(row) for row in holds * scale[:, None]]
 
-    def _needed(self, i, speed_i, speed, rise):
-        """(S, n) each: the radius and half height drone i and each other drone must keep within
-        the pose caps, and without them; `rise`: how far drone i is above each other one. The wind
-        buffer grows with its own drone's speed and blows down: both grow with the upper drone's
-        speed (a drone may move beneath one that hovers), the radius with the faster one's where
-        the two are level enough for either to be in the other's wind. The caps bound only the
-        part at rest: a pair whose poses are closer than the cylinders still needs the growth
-        while its upper drone moves (so it arrives first, or leaves last, and hovers)."""
-        relaxed = self.relaxed[i][None, :]
+    def _needed(self, i, near, speed_i, speed, rise):
+        """(S, J) each: the radius and half height drone i and each of the `near` drones (J) must
+        keep within the pose caps, and without them; `rise`: how far drone i is above each of
+        them. The wind buffer grows with its own drone's speed and blows down: both grow with the
+        upper drone's speed (a drone may move beneath one that hovers), the radius with the faster
+        one's where the two are level enough for either to be in the other's wind. The caps bound
+        only the part at rest: a pair whose poses are closer than the cylinders still needs the
+        growth while its upper drone moves (so it arrives first, or leaves last, and hovers)."""
+        relaxed = self.relaxed[i, near][None, :]
         upper = np.where(rise >= 0, speed_i[:, None], speed)
         level = np.abs(rise) < self.level_band
         fast = np.where(level, np.maximum(speed_i[:, None], speed), upper)
         capped, full = [], []
-        for axis, caps, pace in ((0, self.cap_r[i].T, fast), (1, self.cap_h[i].T, upper)):
+        for axis, caps, pace in ((0, self.cap_r[i, near].T, fast), (1, self.cap_h[i, near].T, upper)):
             at_rest = np.where(relaxed, self.partial.at(0.0)[axis], self.full.at(0.0)[axis])
             moving = np.where(relaxed, self.partial.at(pace)[axis], self.full.at(pace)[axis])
             capped.append(np.minimum(at_rest, caps) + (moving - at_rest))
             full.append(moving)
         return capped[0], capped[1], full[0], full[1]
 
-    def _pair_gaps(self, i, pos, vel, kappa) -> _Gaps:
-        """How far drone i clears every other drone at every sample, with the current
-        trajectories. A pair is clear along one direction, the one it is clearer along; near poses
-        that the cylinders do not clear (`self.both`), clear of the whole cylinder along one
-        direction, or else within both caps."""
+    def _near_drones(self, i, pos, stop, speed, kappa) -> np.ndarray:
+        """The drones that may come within NEAR of drone i at some sample: the others' gaps are
+        at least the distance between the stopping segments' midpoints, less their half lengths
+        and the largest cylinder at the pair's speed (each such pair would give no row and clear
+        every sample; leaving it out spares most of the work on a spread formation)."""
+        centre = 0.5 * (pos[:, i, None, :] + stop[:, i, None, :]) - 0.5 * (pos + stop)
+        length = kappa * speed
+        reach = 0.5 * (length[:, i, None] + length)
+        speed = np.maximum(speed[:, i, None], speed)
+        radius = np.maximum(self.partial.radius, self.full.at(speed)[0])
+        half = np.maximum(self.partial.half_height, self.full.at(speed)[1])
+        lower = np.maximum(np.hypot(centre[..., 0], centre[..., 1]) - radius, np.abs(centre[..., 2]) - half) - reach
+        near = np.any(lower < NEAR + self.margin + PRUNE_SLACK, axis=0)
+        near[i] = False
+        return np.flatnonzero(near)
+
+    def _pair_gaps(self, i, pos, vel, kappa, near=None) -> _Gaps:
+        """How far drone i clears the `near` drones (by default those `_near_drones` finds) at
+        every sample, with the current trajectories. A pair is clear along one direction, the one
+        it is clearer along; near poses that the cylinders do not clear (`self.both`), clear of
+        the whole cylinder along one direction, or else within both caps."""
         speed = np.linalg.norm(vel, axis=-1)
         stop = pos + kappa[..., None] * vel
+        if near is None:
+            near = self._near_drones(i, pos, stop, speed, kappa)
         ends_i = (pos[:, i, None, :], stop[:, i, None, :])
+        pos, stop = pos[:, near], stop[:, near]
         centre = 0.5 * (ends_i[0] + ends_i[1]) - 0.5 * (pos + stop)
-        radius, half, radius_full, half_full = self._needed(i, speed[:, i], speed, centre[..., 2])  # (S, n)
+        radius, half, radius_full, half_full = self._needed(i, near, speed[:, i], speed[:, near], centre[..., 2])
         dxy = np.linalg.norm(centre[..., :2], axis=-1)
         normal = np.where(dxy[..., None] > 1e-9, centre[..., :2] / np.maximum(dxy, 1e-9)[..., None], [1.0, 0.0])
         sign = np.where(centre[..., 2] >= 0, 1.0, -1.0)
@@ -490,17 +520,16 @@ class SmoothTrajectories:
         span_v = np.minimum(sign * ends_i[0][..., 2], sign * ends_i[1][..., 2]) - far_v
         gap_h, gap_v = span_h - radius, span_v - half
         full_h, full_v = span_h - radius_full, span_v - half_full
-        both = self.both[i].T
+        both = self.both[i, near].T
         within_caps = both & (np.maximum(full_h, full_v) < np.minimum(gap_h, gap_v))
         gap = np.where(
             within_caps,
             np.minimum(gap_h, gap_v),
             np.where(both, np.maximum(full_h, full_v), np.maximum(gap_h, gap_v)),
         )
-        gap[:, i] = np.inf
         return _Gaps(
             gap, (gap_h, gap_v), (full_h, full_v), (radius, half), (radius_full, half_full), within_caps, both,
-            normal, sign, (far_h, far_v), (self.margins[0][i].T, self.margins[1][i].T),
+            normal, sign, (far_h, far_v), (self.margins[0][i, near].T, self.margins[1][i, near].T),
         )  # fmt: skip
 
     def _shortfalls(self, gaps: _Gaps) -> tuple[float, float]:
@@ -508,7 +537,7 @@ class SmoothTrajectories:
         margin (<= 0: clear, with that much to spare)."""
         (gap_h, gap_v), (margin_h, margin_v) = gaps.along, gaps.margins
         spare = ACCEPT * np.where(gap_v - margin_v > gap_h - margin_h, margin_v, margin_h)
-        return float(np.max(-gaps.gap)), float(np.max(spare - gaps.gap))
+        return float(np.max(-gaps.gap, initial=-np.inf)), float(np.max(spare - gaps.gap, initial=-np.inf))
 
     def _pair_terms(self, i, gaps: _Gaps, vel, kappa):
         """Drone i's pair constraints against every other drone's current trajectory (sample,

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import windres
-from windres.smooth_trajectories import MAX_PIECES, SmoothTrajectories, separations
+from windres.formations import random_formation
+from windres.smooth_trajectories import MAX_PIECES, NEAR, SmoothTrajectories, separations
 
 PROFILE = windres.load_profile("crazyflie21")
 ROOM = (np.array([0.0, 0.0, 0.0]), np.array([5.0, 5.0, 3.0]))
@@ -68,14 +69,36 @@ def test_beneath_a_hovering_drone_the_separation_does_not_grow_with_the_lower_on
     starts = np.array([[1.0, 2.5, 0.8], [3.0, 2.5, 1.8]])
     programme = SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 4.0, full=True, room=ROOM)
     _, full = separations(PROFILE)
-    speeds = np.array([1.0])
+    speeds, both = np.array([1.0]), np.arange(2)
     rise = np.array([[0.0, -1.0]])  # drone 0 one metre below drone 1
-    hovering = programme._needed(0, speeds, np.array([[1.0, 0.0]]), rise)
-    moving = programme._needed(0, speeds, np.array([[1.0, 1.0]]), rise)
+    hovering = programme._needed(0, both, speeds, np.array([[1.0, 0.0]]), rise)
+    moving = programme._needed(0, both, speeds, np.array([[1.0, 1.0]]), rise)
     assert hovering[3][0, 1] == pytest.approx(full.at(0.0)[1])  # the upper one's wind at rest
     assert moving[3][0, 1] == pytest.approx(full.at(1.0)[1])
-    level = programme._needed(0, speeds, np.array([[1.0, 0.0]]), np.array([[0.0, 0.0]]))
+    level = programme._needed(0, both, speeds, np.array([[1.0, 0.0]]), np.array([[0.0, 0.0]]))
     assert level[2][0, 1] == pytest.approx(full.at(1.0)[0])  # level: either may be in the other's wind
+
+
+def test_the_drones_left_out_of_a_pair_check_clear_every_sample_by_more_than_near():
+    # A dense random formation mid-programme: every pair the gap computation leaves out keeps a
+    # gap beyond NEAR plus the margin at every sample, so it would have given no row.
+    rng = np.random.default_rng(4)
+    starts = random_formation(40, rng, (0.2, 0.2, 0.3), (3.0, 3.0, 2.4), 0.35)
+    goals = random_formation(40, rng, (0.2, 0.2, 0.3), (3.0, 3.0, 2.4), 0.35)
+    programme = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM)
+    a = programme.initial()
+    pos, vel = programme.states(a)
+    kappa = programme._stopping_scale(vel)
+    speed, stop = np.linalg.norm(vel, axis=-1), pos + kappa[..., None] * vel
+    left_out = 0
+    for i in range(programme.n):
+        others = np.array([j for j in range(programme.n) if j != i])
+        gaps = programme._pair_gaps(i, pos, vel, kappa, near=others).gap
+        kept = programme._near_drones(i, pos, stop, speed, kappa)
+        for column in np.flatnonzero(~np.isin(others, kept)):
+            left_out += 1
+            assert gaps[:, column].min() >= NEAR + programme.margin, (i, others[column])
+    assert left_out > 0.2 * programme.n * (programme.n - 1)  # the check does leave pairs out
 
 
 def test_the_upper_drone_of_stacked_goals_rests_on_its_goal_before_the_lower_one_arrives():
