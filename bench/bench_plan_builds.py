@@ -30,8 +30,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 def scenes(room_seeds, dense_seeds) -> dict:
     """name -> (starts, goals, arena, assign)."""
     import numpy as np
-
     from bench_complete_planner import ROOM, planar_scenes, random_scene
+
     from windres.formations import random_formation
 
     out = {name: (s, g, ROOM, "identity") for name, (s, g) in planar_scenes().items()}

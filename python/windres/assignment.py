@@ -212,3 +212,30 @@ def _faster_outside(witness, here, tree, radius, reached, witness_is_columns, st
     drone, goal = (other, mine) if witness_is_columns else (mine, other)
     faster = flight_times(starts, goals, drone, goal, limits) < bound
     return drone[faster], goal[faster]
+
+
+def stacked_aware_assignment(starts, goals, limits, upper_starts, upper_goals, hold: float) -> np.ndarray:
+    """Another assignment for dense formations: the least makespan of straight flights where a
+    drone leaving an upper start of a stacked pair (it leaves last) or flying to an upper goal (it
+    arrives first) counts `hold` seconds longer, ties broken by the least sum of squared distances;
+    `upper_starts`, `upper_goals`: (n,) bool. Upper goals go to drones whose flights leave time
+    to rest on them while the drones beneath arrive (dense; for the planner's last resort)."""
+    from scipy.optimize import linear_sum_assignment
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import maximum_bipartite_matching
+
+    n = len(starts)
+    rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+    times = flight_times(starts, goals, rows, cols, limits).reshape(n, n)
+    times += hold * (np.asarray(upper_starts, float)[:, None] + np.asarray(upper_goals, float)[None, :])
+    levels = np.unique(times)
+    low, high = 0, len(levels) - 1  # the least level whose flights hold a perfect matching
+    while low < high:
+        mid = (low + high) // 2
+        matched = maximum_bipartite_matching(csr_matrix(times <= levels[mid]), perm_type="column")
+        low, high = (low, mid) if np.all(matched >= 0) else (mid + 1, high)
+    cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
+    rows, cols = linear_sum_assignment(np.where(times <= levels[low], cost, np.inf))
+    out = np.empty(n, dtype=int)
+    out[rows] = cols
+    return out

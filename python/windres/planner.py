@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from windres import _core, derived_flights
-from windres.assignment import assign_goals, bottleneck_assignment
+from windres.assignment import assign_goals, bottleneck_assignment, stacked_aware_assignment
 from windres.detours import clearance_of, plan_detoured, room_of
 from windres.grid_resolution import resolve
 from windres.options import (
@@ -148,6 +148,8 @@ def plan(
         # predictions are honoured by rescheduling start times, which smooth plans have not
         smooth_plan_valid if smooth and not predict else None,
         clearance,
+        compatibility(mode),
+        (_two(at_start), _two(at_goal)),
     )
     attempt = _assigned_attempt(context, goal_index, assign)
     formation, schedule, goal_index, swaps, detoured = (
@@ -239,6 +241,8 @@ class _AttemptContext:
     threads: int
     smooth_valid: object  # (goal_index, pieces) -> bool, or None: no smooth trajectories
     clearance: object  # StaticClearance of the construction's finest check (detours need exact_interval > 0)
+    base: object  # Compatibility of the mode
+    pose_pairs: tuple  # (lower, upper) pairs relaxed at the starts (drones) and at the goals (goal rows)
 
 
 def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
@@ -247,8 +251,7 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     Hungarian one's straight flights, keeping the shorter (measured, bench/results/complete_planner.txt:
     where straight flights block each other, the assignment of least distances often needs fewer
     detours, and may plan where the other finds no room). When both leave no room for the detours,
-    the bottleneck search's matching before its tie-break, a third assignment within the bound (the
-    200-scene bench's seed 183: the first two leave three drones no clear path, it plans)."""
+    `_last_resort`'s assignments."""
     problem = context.problem
     hungarian = functools.cache(lambda: assign_goals(problem.starts, problem.goals, "hungarian"))
     tried = {}  # assignment name -> its straight flights, where already tried
@@ -273,13 +276,7 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
             if not np.array_equal(hungarian(), index):
                 candidates.append(("hungarian", hungarian()))
     if not attempts and assign == "bottleneck":
-        untied = bottleneck_assignment(problem.starts, problem.goals, problem.profile.limits, tie_break=False)
-        if not any(np.array_equal(untied, index) for _, index in candidates):
-            try:
-                attempts.append(_attempt(context, untied, "bottleneck"))
-            except RuntimeError as exc:
-                if not str(exc).startswith("no room for the detours"):
-                    raise
+        attempts += _last_resort(context, [index for _, index in candidates])
     if not attempts:
         raise errors[0]
     best = min(attempts, key=lambda a: a.makespan)
@@ -287,6 +284,48 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     if best.smooth is not None and best.assign == "bottleneck" and not hungarian_planned:
         return _shorter_straight(context, best, hungarian())
     return best
+
+
+def _last_resort(c: _AttemptContext, tried: list) -> list:
+    """Where the assignments `tried` leave no room for the detours, the first of these that plans:
+    the bottleneck search's matching before its tie-break, a third assignment within the bound (the
+    200-scene bench's seed 183: the first two leave three drones no clear path, it plans); then an
+    assignment that gives the upper poses of stacked pairs to drones whose flights leave time to
+    rest on them (the dense 100-drone bench's seed 11: every other assignment closes five goals in;
+    a dense assignment, up to HUNGARIAN_ALTERNATIVE_MAX drones)."""
+    problem = c.problem
+    limits = problem.profile.limits
+    last = [("bottleneck", lambda: bottleneck_assignment(problem.starts, problem.goals, limits, tie_break=False))]
+    if problem.n <= HUNGARIAN_ALTERNATIVE_MAX:
+        last.append(("stacked-aware", lambda: _stacked_aware(c)))
+    for name, make in last:
+        index = make()
+        if any(np.array_equal(index, other) for other in tried):
+            continue
+        tried.append(index)
+        try:
+            return [_attempt(c, index, name)]
+        except RuntimeError as exc:
+            if not str(exc).startswith("no room for the detours"):
+                raise
+    return []
+
+
+def _stacked_aware(c: _AttemptContext) -> np.ndarray:
+    """assignment.stacked_aware_assignment with the smooth programme's stacking rule and hold; the
+    pairs relaxed at each end are not stacked (no hold in partial mode)."""
+    from windres.smooth_trajectories import PAIR_MARGIN, POSE_HOLD, separations, stacked_pairs
+
+    problem = c.problem
+    _, full = separations(problem.profile)
+    uppers = []
+    for poses, pairs in zip((problem.starts, problem.goals), c.pose_pairs):
+        excluded = np.zeros((problem.n, problem.n), bool)
+        for lower, upper in pairs:
+            excluded[lower, upper] = excluded[upper, lower] = True
+        uppers.append(stacked_pairs(poses, full, PAIR_MARGIN, excluded).any(axis=1))
+    hold = 0.0 if c.base == _core.Compatibility.PARTIAL else POSE_HOLD
+    return stacked_aware_assignment(problem.starts, problem.goals, problem.profile.limits, *uppers, hold)
 
 
 def _shorter_straight(c: _AttemptContext, smooth: _Attempt, index) -> _Attempt:

@@ -24,6 +24,7 @@ MAX_PIECES = 30
 SAMPLE_DT = 0.05
 # Limits used at this share, so that the solver's tolerance stays inside the validator's 1 %.
 LIMIT_SHARE = 0.98
+PAIR_MARGIN = 0.04  # m beyond the separation every pair keeps at the samples (the default)
 NEAR = 0.15  # m beyond the separation: pair samples closer than this get a constraint
 TRUST = 1e-2  # weight of the step from the previous iterate (keeps the linearisation meaningful)
 SLACK_COST = 1e4
@@ -296,6 +297,17 @@ def _csc(rows, cols, values, shape):
     return sp.csc_matrix((values[order], rows[order].astype(np.int64), indptr), shape=shape)
 
 
+def stacked_pairs(poses, full: Separation, margin: float, excluded) -> np.ndarray:
+    """(n, n): pose i stacked above pose j with less vertical room than the upper drone's wind
+    needs beyond rest at HOLD_SPEED (its drone must rest while the other one moves beneath it),
+    where not `excluded` (n, n; e.g. relaxed pairs)."""
+    room = full.half_height_per_speed * HOLD_SPEED
+    rest_r, rest_h = full.at(0.0)
+    d = poses[:, None, :] - poses[None, :, :]
+    across, up = np.hypot(d[..., 0], d[..., 1]), d[..., 2]
+    return (across < rest_r + margin) & (up > 0) & (up - margin < rest_h + room) & ~excluded
+
+
 def _near_cap(distance, at_rest):
     """What a pair near its poses must keep along one direction: what the cylinder needs at rest
     where the poses give it (and POSE_MARGIN more where they can), else the poses' own distance
@@ -327,7 +339,7 @@ class SmoothTrajectories:
     Set `verbose` to print each sweep's progress."""
 
     def __init__(
-        self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=0.04, warm=None
+        self, profile, starts, goals, horizon, full: bool, relaxed=(), room=None, seed=0, margin=PAIR_MARGIN, warm=None
     ):
         self.profile = profile
         self.starts, self.goals = np.asarray(starts, float), np.asarray(goals, float)
@@ -445,15 +457,11 @@ class SmoothTrajectories:
 
     def _stacked_holds(self) -> list[tuple[float, float]]:
         """Per drone (s at rest on its start, s at rest on its goal): the upper drone of a stacked
-        pair (HOLD_SPEED) leaves last and arrives first, POSE_HOLD or what its own flight leaves of
-        the horizon, whichever is shorter."""
+        pair (`stacked_pairs`) leaves last and arrives first, POSE_HOLD or what its own flight
+        leaves of the horizon, whichever is shorter."""
         holds = np.zeros((self.n, 2))
-        room = self.full.half_height_per_speed * HOLD_SPEED
-        rest_r, rest_h = self.full.at(0.0)
         for end, poses in enumerate((self.starts, self.goals)):
-            d = poses[:, None, :] - poses[None, :, :]
-            across, up = np.hypot(d[..., 0], d[..., 1]), d[..., 2]
-            stacked = (across < rest_r + self.margin) & (up > 0) & (up - self.margin < rest_h + room) & ~self.relaxed
+            stacked = stacked_pairs(poses, self.full, self.margin, self.relaxed)
             holds[np.any(stacked, axis=1), end] = POSE_HOLD
         flights = _core.straight_line_durations(self.starts, self.goals, self.profile.limits) / LIMIT_SHARE
         spare = np.maximum(self.horizon - 1.02 * flights, 0.0)

@@ -12,7 +12,7 @@ from conftest import ground_grid_to_sphere, write_csv
 
 import windres
 from windres import _core
-from windres.assignment import assign_goals, bottleneck_assignment, flight_times
+from windres.assignment import assign_goals, bottleneck_assignment, flight_times, stacked_aware_assignment
 from windres.detours import clearance_of
 from windres.formations import random_formation
 from windres.options import grid_spec
@@ -187,6 +187,58 @@ def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_mat
     plan = windres.plan(problem, smooth=False)
     assert plan.extra["planner"]["assignment_used"] == "bottleneck"
     assert_flyable(plan)
+
+
+def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware_one_is_tried(monkeypatch):
+    # The dense 100-drone bench's seed 11 (minutes to plan): the tie-broken, Hungarian and untied
+    # assignments close goals in; here those three are made to fail the same way.
+    import windres.planner as planner
+
+    s, g = parked_on_path()
+    tried = []
+    real = planner._attempt
+
+    def attempt(context, index, name, straight=None):
+        tried.append(name)
+        if name != "stacked-aware":
+            raise RuntimeError("no room for the detours: drone 1 finds no clear path to its goal")
+        return real(context, index, name, straight)
+
+    from itertools import permutations
+
+    s, g = np.vstack([s, [[4.5, 4.5, 1.0]]]), np.vstack([g, [[4.5, 4.0, 1.0]]])  # a third drone, far away
+    limits = windres.load_profile("crazyflie21").limits
+    within = [bottleneck_assignment(s, g, limits, tie_break=t).tolist() for t in (True, False)]
+    other = next(
+        np.array(p)
+        for p in permutations(range(3))
+        if list(p) not in within + [assign_goals(s, g, "hungarian").tolist()]
+    )
+    monkeypatch.setattr(planner, "_attempt", attempt)
+    monkeypatch.setattr(planner, "_stacked_aware", lambda c: other)
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM))
+    assert tried[-1] == "stacked-aware" and "bottleneck" in tried
+    assert plan.extra["planner"]["assignment_used"] == "stacked-aware"
+    assert_flyable(plan)
+
+
+def test_the_stacked_aware_assignment_is_the_least_makespan_of_held_flights():
+    from itertools import permutations
+
+    limits = windres.load_profile("crazyflie21").limits
+    rng = np.random.default_rng(5)
+    n = 6
+    s, g = rng.uniform(0, 5, (n, 3)), rng.uniform(0, 5, (n, 3))
+    upper_starts, upper_goals = rng.random(n) < 0.4, rng.random(n) < 0.4
+    rows, cols = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    held = flight_times(s, g, rows.ravel(), cols.ravel(), limits).reshape(n, n)
+    held += 0.5 * (upper_starts[:, None] + upper_goals[None, :])
+    best = min(max(held[i, p[i]] for i in range(n)) for p in permutations(range(n)))
+    got = stacked_aware_assignment(s, g, limits, upper_starts, upper_goals, 0.5)
+    assert sorted(got) == list(range(n))
+    assert held[np.arange(n), got].max() == pytest.approx(best)
+    plain = bottleneck_assignment(s, g, limits)
+    assert held[np.arange(n), plain].max() >= best  # the plain one does not see the holds
 
 
 def _pose_clear(problem, goals):
