@@ -289,8 +289,8 @@ class _DroneProgramme:
 
 
 def _csc(rows, cols, values, shape):
-    """The CSC matrix of COO triplets without duplicates (explicit zeros kept), built directly:
-    scipy's general conversion costs more than the solve's own set-up on these small programmes."""
+    """The CSC matrix of COO triplets without duplicates (explicit zeros kept, as scipy's
+    conversion keeps them), built directly: scipy's general conversion also sums duplicates."""
     order = np.lexsort((rows, cols))
     indptr = np.zeros(shape[1] + 1, dtype=np.int64)
     np.cumsum(np.bincount(cols, minlength=shape[1]), out=indptr[1:])
@@ -492,7 +492,7 @@ class SmoothTrajectories:
         """The drones that may come within NEAR of drone i at some sample: the others' gaps are
         at least the distance between the stopping segments' midpoints, less their half lengths
         and the largest cylinder at the pair's speed (each such pair would give no row and clear
-        every sample; leaving it out spares most of the work on a spread formation)."""
+        every sample; about half the pairs on the dense 100-drone scenes)."""
         centre = 0.5 * (pos[:, i, None, :] + stop[:, i, None, :]) - 0.5 * (pos + stop)
         length = kappa * speed
         reach = 0.5 * (length[:, i, None] + length)
