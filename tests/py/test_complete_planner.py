@@ -189,7 +189,9 @@ def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_mat
     assert_flyable(plan)
 
 
-def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware_one_is_tried(monkeypatch):
+def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware_one_is_tried(
+    monkeypatch, tmp_path, capsys
+):
     # The dense 100-drone bench's seed 11 (minutes to plan): the tie-broken, Hungarian and untied
     # assignments close goals in; here those three are made to fail the same way.
     import windres.planner as planner
@@ -220,6 +222,14 @@ def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware
     assert tried[-1] == "stacked-aware" and "bottleneck" in tried
     assert plan.extra["planner"]["assignment_used"] == "stacked-aware"
     assert_flyable(plan)
+    # The command line says which assignment was flown when it is not the one asked for.
+    from windres.cli import main
+
+    write_csv(tmp_path / "s.csv", s)
+    write_csv(tmp_path / "g.csv", g)
+    code = main(["plan", str(tmp_path / "s.csv"), str(tmp_path / "g.csv"), "-o", str(tmp_path / "p.json")])
+    out = capsys.readouterr().out
+    assert code == 0 and "(auto compatibility, bottleneck assignment, the stacked-aware one flown:" in out, out
 
 
 def test_the_stacked_aware_assignment_is_the_least_makespan_of_held_flights():

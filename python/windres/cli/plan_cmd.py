@@ -43,8 +43,12 @@ def run(args) -> int:
         raise
     progress.close()
     info = plan.extra["planner"]
+    used = info.get("assignment_used") or args.assign
+    flown = (
+        "" if used == args.assign else f", the {used} one flown: it planned shorter or where the other found no room"
+    )
     head = (
-        f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment): "
+        f"planned {problem.n} drones ({args.mode} compatibility, {args.assign} assignment{flown}): "
         f"makespan {plan.makespan:.2f} s, lower bound {info['lower_bound']:.2f} s, "
     )
     if info.get("smooth"):
