@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+from itertools import permutations
 
 import numpy as np
 import pytest
@@ -206,8 +207,6 @@ def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware
             raise RuntimeError("no room for the detours: drone 1 finds no clear path to its goal")
         return real(context, index, name, straight)
 
-    from itertools import permutations
-
     s, g = np.vstack([s, [[4.5, 4.5, 1.0]]]), np.vstack([g, [[4.5, 4.0, 1.0]]])  # a third drone, far away
     limits = windres.load_profile("crazyflie21").limits
     within = [bottleneck_assignment(s, g, limits, tie_break=t).tolist() for t in (True, False)]
@@ -233,8 +232,6 @@ def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware
 
 
 def test_the_stacked_aware_assignment_is_the_least_makespan_of_held_flights():
-    from itertools import permutations
-
     limits = windres.load_profile("crazyflie21").limits
     rng = np.random.default_rng(5)
     n = 6

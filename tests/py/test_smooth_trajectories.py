@@ -80,7 +80,7 @@ def test_beneath_a_hovering_drone_the_separation_does_not_grow_with_the_lower_on
 
 
 def test_the_drones_left_out_of_a_pair_check_clear_every_sample_by_more_than_near():
-    # A dense random formation mid-programme: every pair the gap computation leaves out keeps a
+    # A dense random formation at the programme's first iterate: every pair the gap computation leaves out keeps a
     # gap beyond NEAR plus the margin at every sample, so it would have given no row.
     rng = np.random.default_rng(4)
     starts = random_formation(40, rng, (0.2, 0.2, 0.3), (3.0, 3.0, 2.4), 0.35)
