@@ -91,14 +91,23 @@ def bottleneck_assignment(
 
 def _least_squares_within(starts, goals, bound, limits) -> np.ndarray:
     """The least sum of squared distances over the matchings whose flights all take <= bound."""
-    from scipy.optimize import linear_sum_assignment
+    return _least_squares_among(starts, goals, _flight_time_matrix(starts, goals, limits) <= bound + 1e-12)
 
+
+def _flight_time_matrix(starts, goals, limits) -> np.ndarray:
+    """(n, n): every drone's straight flight time to every goal (s; dense)."""
     n = len(starts)
     rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
-    times = flight_times(starts, goals, rows, cols, limits).reshape(n, n)
+    return flight_times(starts, goals, rows, cols, limits).reshape(n, n)
+
+
+def _least_squares_among(starts, goals, allowed) -> np.ndarray:
+    """The least sum of squared distances over the matchings of `allowed` (n, n) drone-goal pairs."""
+    from scipy.optimize import linear_sum_assignment
+
     cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
-    rows, cols = linear_sum_assignment(np.where(times <= bound + 1e-12, cost, np.inf))
-    out = np.empty(n, dtype=int)
+    rows, cols = linear_sum_assignment(np.where(allowed, cost, np.inf))
+    out = np.empty(len(starts), dtype=int)
     out[rows] = cols
     return out
 
@@ -220,13 +229,10 @@ def stacked_aware_assignment(starts, goals, limits, upper_starts, upper_goals, h
     arrives first) counts `hold` seconds longer, ties broken by the least sum of squared distances;
     `upper_starts`, `upper_goals`: (n,) bool. Upper goals go to drones whose flights leave time
     to rest on them while the drones beneath arrive (dense; for the planner's last resort)."""
-    from scipy.optimize import linear_sum_assignment
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import maximum_bipartite_matching
 
-    n = len(starts)
-    rows, cols = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
-    times = flight_times(starts, goals, rows, cols, limits).reshape(n, n)
+    times = _flight_time_matrix(starts, goals, limits)
     times += hold * (np.asarray(upper_starts, float)[:, None] + np.asarray(upper_goals, float)[None, :])
     levels = np.unique(times)
     low, high = 0, len(levels) - 1  # the least level whose flights hold a perfect matching
@@ -234,8 +240,4 @@ def stacked_aware_assignment(starts, goals, limits, upper_starts, upper_goals, h
         mid = (low + high) // 2
         matched = maximum_bipartite_matching(csr_matrix(times <= levels[mid]), perm_type="column")
         low, high = (low, mid) if np.all(matched >= 0) else (mid + 1, high)
-    cost = ((starts[:, None, :] - goals[None, :, :]) ** 2).sum(axis=2)
-    rows, cols = linear_sum_assignment(np.where(times <= levels[low], cost, np.inf))
-    out = np.empty(n, dtype=int)
-    out[rows] = cols
-    return out
+    return _least_squares_among(starts, goals, times <= levels[low])
