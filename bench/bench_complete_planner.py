@@ -105,14 +105,19 @@ def _against_bottleneck_bound(out: dict, starts, goals) -> None:
     out["ratio"] = out["makespan"] / out["bound"]
 
 
-def large_job(args) -> dict:
+def dense_scene(seed: int):
+    """A random 100-drone transition in the 4.8 x 4.8 x 2.4 m box (poses >= 0.35 m apart)."""
     from windres.formations import random_formation
 
-    seed, assign, mode, *method = args
-    method = {"method": method[0]} if method else {}
     rng = np.random.default_rng(1000 + seed)
     low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
-    s, g = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+    return random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+
+
+def large_job(args) -> dict:
+    seed, assign, mode, *method = args
+    method = {"method": method[0]} if method else {}
+    s, g = dense_scene(seed)
     out = plan_and_check(s, g, None, sample_dt=0.005, mode=mode, assign=assign, **method)
     if out["planned"]:
         _against_bottleneck_bound(out, s, g)

@@ -13,18 +13,15 @@ import os
 import time
 
 import numpy as np
+from bench_complete_planner import dense_scene
 
 import windres
 from windres import _core
-from windres.formations import random_formation
 from windres.validation import trajectories_of
 
 
 def dense_plan(seed: int):
-    rng = np.random.default_rng(1000 + seed)
-    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
-    starts, goals = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
-    return windres.plan(windres.Problem(starts, goals))
+    return windres.plan(windres.Problem(*dense_scene(seed)))
 
 
 def best_seconds(check, repeats: int) -> tuple[float, object]:

@@ -29,19 +29,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 def scenes(room_seeds, dense_seeds) -> dict:
     """name -> (starts, goals, arena, assign)."""
-    import numpy as np
-    from bench_complete_planner import ROOM, planar_scenes, random_scene
-
-    from windres.formations import random_formation
+    from bench_complete_planner import ROOM, dense_scene, planar_scenes, random_scene
 
     out = {name: (s, g, ROOM, "identity") for name, (s, g) in planar_scenes().items()}
     for seed in room_seeds:
         s, g = random_scene(seed)
         out[f"room {seed}"] = (s, g, ROOM, "identity")
     for seed in dense_seeds:
-        rng = np.random.default_rng(1000 + seed)  # as bench_complete_planner.large_job
-        low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
-        s, g = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+        s, g = dense_scene(seed)
         out[f"dense 100 #{seed}"] = (s, g, None, "bottleneck")
     return out
 
