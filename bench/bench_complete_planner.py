@@ -68,6 +68,8 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
         "parked": len(info["parked_drones"]),
         "relaxed": len(plan.relaxed),
         "smooth": info.get("smooth") is not None,
+        # where straight flights ordered but smooth trajectories ended sooner: the straight flights' makespan
+        "straight_makespan": (info.get("smooth") or {}).get("straight_makespan"),
         "assignment_used": info.get("assignment_used"),
     }
 
@@ -182,6 +184,43 @@ def summarise_random(rows: list) -> list[str]:
                 f"{roles:16s}{mode:8s}{len(sel):7d}{len(ok):9d}{valid:>8s}{np.mean(ratio):11.2f}{np.max(ratio):10.2f}"
                 f"{np.mean(secs):12.3f}{np.max(secs):11.3f}{np.mean([r['detoured'] for r in ok]):9.2f}"
                 f"{np.mean([r['relaxed'] for r in ok]):8.2f}{sum(r.get('smooth', False) for r in ok):7d}"
+            )
+    return out + _smooth_where_shorter(rows)
+
+
+def _straight_ratio(row: dict) -> float:
+    """The ratio of the straight flights with start times the planner found first: the row's own
+    unless smooth trajectories replaced them for ending sooner."""
+    straight = row.get("straight_makespan")
+    return row["ratio"] if straight is None else straight / row["bound"]
+
+
+def _before_after(rows: list, statistic, spec: str) -> str:
+    """'A x -> B x': the statistic of the straight flights' ratios and of the flown ones."""
+    before, after = statistic([_straight_ratio(r) for r in rows]), statistic([r["ratio"] for r in rows])
+    return f"{before:{spec}}x -> {after:{spec}}x"
+
+
+def _smooth_where_shorter(rows: list) -> list[str]:
+    """Per roles and mode, the rows whose straight flights ordered but smooth trajectories were
+    flown for ending sooner: their straight flights' ratio and the flown one, and the whole
+    table's mean ratio with the straight flights kept (the planner before that change)."""
+    out = []
+    for roles in ROLES:
+        for mode in MODES:
+            ok = [r for r in rows if r["roles"] == roles and r["mode"] == mode and r["planned"]]
+            shorter = [r for r in ok if r.get("straight_makespan") is not None]
+            if not shorter:
+                continue
+            out.append(
+                f"  {roles} {mode}: {len(shorter)} rows fly smooth trajectories where straight flights ordered, "
+                + _before_after(shorter, np.mean, ".3f")
+                + " (max "
+                + _before_after(shorter, max, ".2f")
+                + "); all rows "
+                + _before_after(ok, np.mean, ".3f")
+                + ", max "
+                + _before_after(ok, max, ".2f")
             )
     return out
 

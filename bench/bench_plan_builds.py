@@ -1,8 +1,9 @@
 """Two builds of windres side by side on the transitions that fly smooth trajectories: each scene is
 planned (auto mode, the CLI's defaults) by one build and then by the other, in two processes kept
 for the whole run and taking turns scene by scene, the order alternating, so that the machine's slow
-and fast spells hit both alike. Prints each scene's planning seconds per build, their ratio, and
-whether the two plans are the same (every drone's pieces, start time and goal, bit for bit).
+and fast spells hit both alike. Prints each scene's planning seconds per build, their ratio, each
+build's makespan, and whether the two plans are the same (every drone's pieces, start time and
+goal, bit for bit).
 
     .venv/bin/python bench/bench_plan_builds.py OLD_DIR NEW_DIR [--dense 0 1 2 3 4] [--room 3 7 12]
                                                                 [--rounds 1]
@@ -82,7 +83,10 @@ def main() -> int:
     builds = {"old": start(args.old, args), "new": start(args.new, args)}
     sys.path.insert(0, HERE)
     names = list(scenes(args.room, args.dense))
-    print(f"{'scene':18s} {'old s':>8s} {'new s':>8s} {'new/old':>8s}  same plan")
+    print(
+        f"{'scene':18s} {'old s':>8s} {'new s':>8s} {'new/old':>8s} {'old makespan':>13s} {'new makespan':>13s}"
+        "  same plan"
+    )
     totals = {"old": 0.0, "new": 0.0}
     for k, name in enumerate(names):
         seconds, answers = {"old": [], "new": []}, {}
@@ -95,7 +99,9 @@ def main() -> int:
         for b in totals:
             totals[b] += median[b]
         same = answers["old"]["digest"] == answers["new"]["digest"]
-        print(f"{name:18s} {median['old']:8.2f} {median['new']:8.2f} {median['new'] / median['old']:8.2f}x  {same}")
+        timing = f"{median['old']:8.2f} {median['new']:8.2f} {median['new'] / median['old']:8.2f}x"
+        makespans = f"{answers['old']['makespan']:13.3f} {answers['new']['makespan']:13.3f}"
+        print(f"{name:18s} {timing} {makespans}  {same}")
     print(f"{'all scenes':18s} {totals['old']:8.2f} {totals['new']:8.2f} {totals['new'] / totals['old']:8.2f}x")
     for process in builds.values():
         process.stdin.close()

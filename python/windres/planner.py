@@ -42,6 +42,9 @@ COMPARE_MAX_DRONES = 100
 HUNGARIAN_ALTERNATIVE_MAX = 2000
 # Above SMOOTH_MAX_DRONES, a straight plan this close to the bottleneck bound is kept before detours.
 NEAR_BOUND = 0.02
+# Straight flights that order but end later than this many times their slowest flight are flown
+# as smooth trajectories where those end sooner (the refinement of smooth horizons stops near 1.04x).
+SMOOTH_IF_ABOVE = 1.05
 
 
 def plan(
@@ -187,7 +190,11 @@ def plan(
         "detours": None if detoured is None else detoured.kind,
         "smooth": None
         if attempt.smooth is None
-        else {"horizon": attempt.smooth.horizon, "tried": [list(t) for t in attempt.smooth.tried]},
+        else {
+            "horizon": attempt.smooth.horizon,
+            "tried": [list(t) for t in attempt.smooth.tried],
+            "straight_makespan": attempt.smooth.straight_makespan,
+        },
         "assignment_used": attempt.assign,
         "grid": resolution.describe(),
         "seconds_assignment": seconds_assignment,
@@ -382,7 +389,7 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
     smooth trajectories or the sequential construction's detours."""
     straight = straight or _straight_flights(c, goal_index, assign)
     if straight.attempt is not None:
-        return straight.attempt
+        return _smooth_if_shorter(c, straight.attempt)
     if not c.detours:
         raise RuntimeError(f"{straight.no_ordering}, or allow detours (detours are off)")
     if c.exact_interval <= 0:
@@ -391,6 +398,26 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
             "clear detour can still look blocked"
         )
     return _detoured_attempt(c, straight.formation, goal_index, assign)
+
+
+def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt) -> _Attempt:
+    """Straight flights that order, or where they end later than SMOOTH_IF_ABOVE times the bound
+    (crossing flights that the delays fly one after another, typical of fixed roles), smooth
+    trajectories if those end sooner (bench/results/complete_planner_smooth_shorter.txt)."""
+    problem = c.problem
+    if c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
+        return straight
+    goals = problem.goals[straight.goal_index]
+    bound = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
+    if straight.makespan <= SMOOTH_IF_ABOVE * bound:
+        return straight
+    modes = c.bound.modes_for([int(g) for g in straight.goal_index])
+    check = lambda pieces: c.smooth_valid(straight.goal_index, pieces)  # noqa: E731
+    smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan)
+    if smooth is None or smooth.makespan >= straight.makespan:
+        return straight
+    smooth.straight_makespan = straight.makespan
+    return _Attempt(straight.formation, None, straight.goal_index, straight.assign, swaps=straight.swaps, smooth=smooth)
 
 
 def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:

@@ -21,6 +21,8 @@ HORIZONS = (1.15, 1.3, 1.6, 2.0)
 # of the horizon.
 REFINE_STEPS = 3
 REFINE_TOLERANCE = 0.02
+# Where a plan in hand ends before the first horizon, the one horizon tried first is this share of it.
+UNDER_PLAN = 0.98
 # A drone that strays further than this from its straight line counts as detoured.
 DETOUR_TOLERANCE = 0.05
 # Sampling period of the exact check a smooth plan must pass (windres.validate's for such plans).
@@ -33,15 +35,18 @@ class SmoothFlights:
     horizon: float
     detoured: list  # drones straying more than DETOUR_TOLERANCE from their straight lines
     tried: list  # (horizon factor, outcome) per horizon tried
+    # Where straight flights ordered too but ended later: their makespan (s); None where they did not order.
+    straight_makespan: float | None = None
 
     @property
     def makespan(self) -> float:
         return self.horizon
 
 
-def plan_smooth(problem, goals, modes, room, seed: int, check) -> SmoothFlights | None:
+def plan_smooth(problem, goals, modes, room, seed: int, check, shorter_than: float = np.inf) -> SmoothFlights | None:
     """Smooth trajectories for every drone, or None when no horizon tried gives one the exact
-    check passes. `check(pieces)` returns True when the plan with these pieces is valid."""
+    check passes. `check(pieces)` returns True when the plan with these pieces is valid; only
+    horizons under `shorter_than` (s) are tried."""
     from windres.smooth_trajectories import LIMIT_SHARE, SmoothTrajectories  # the solver, only when needed
 
     full = modes.base == _core.Compatibility.FULL
@@ -62,7 +67,9 @@ def plan_smooth(problem, goals, modes, room, seed: int, check) -> SmoothFlights 
         return (solution, pieces) if outcome == "valid" else None
 
     found, failed = None, 1.0 / LIMIT_SHARE
-    for factor in HORIZONS:
+    # Below a plan in hand (`shorter_than`): the horizons under it, or else one just under it.
+    factors = [f for f in HORIZONS if f * slowest < shorter_than] or [UNDER_PLAN * shorter_than / slowest]
+    for factor in [f for f in factors if f > failed]:
         found = attempt(factor)
         if found is not None:
             break

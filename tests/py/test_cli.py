@@ -35,7 +35,7 @@ def test_validate_reports_an_invalid_plan(tmp_path, run_cli):
     import windres
 
     plan = windres.plan(
-        windres.Problem([[0, 0, 1], [2, 0, 1]], [[2, 2, 1], [0, 2, 1]]), assign="identity", mode="partial"
+        windres.Problem([[0, 0, 1], [2, 0, 1]], [[2, 2, 1], [0, 2, 1]]), assign="identity", mode="partial", smooth=False
     )
     plan.start_times[:] = 0.0  # the X crossing flown at once collides
     plan.save(tmp_path / "bad.json")
@@ -48,6 +48,20 @@ def test_demo_runs(run_cli):
     code, out, err = run_cli("demo")
     assert code == 0, err
     assert "windres (auto)" in out and "valid" in out
+    assert "synchronous start" in out and "COLLIDES" in out
+
+
+def test_plan_says_when_smooth_trajectories_beat_ordered_straight_flights(tmp_path, run_cli):
+    from windres.formations import demo_scenario
+
+    starts, goals, arena = demo_scenario()
+    write_csv(tmp_path / "s.csv", starts)
+    write_csv(tmp_path / "g.csv", goals)
+    box = ",".join(f"{v:g}" for v in arena)
+    code, out, err = run_cli("plan", "s.csv", "g.csv", "-o", "plan.json", "--assign", "identity", "--arena", box)
+    assert code == 0, err
+    assert "smooth trajectories over one" in out and "straight flights with start times took" in out
+    assert "could not order" not in out
 
 
 @pytest.mark.parametrize(

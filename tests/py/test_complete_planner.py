@@ -514,13 +514,13 @@ def test_interchangeable_drones_swap_goals_by_default_and_fixed_roles_keep_their
     best = bottleneck_assignment(starts, goals, limits)
     bound = float(flight_times(starts, goals, np.arange(100), best, limits).max())
     default = windres.plan(problem, mode="partial")
-    scheduled = windres.plan(problem, mode="partial", method="schedule")
+    scheduled = windres.plan(problem, mode="partial", method="schedule", smooth=False)
     assert (default.method, scheduled.method) == ("swap", "schedule")
     assert default.extra["planner"]["swaps_kept"] > 0
     assert scheduled.makespan > 1.2 * bound
     assert default.makespan <= 1.10 * bound
     assert windres.validate(default).valid
-    fixed = windres.plan(problem, mode="partial", assign="identity")
+    fixed = windres.plan(problem, mode="partial", assign="identity", smooth=False)
     assert fixed.method == "schedule"
     np.testing.assert_array_equal(fixed.goal_index, np.arange(100))
     write_csv(tmp_path / "s.csv", starts)

@@ -182,7 +182,7 @@ def test_a_planned_show_survives_export_import_and_still_validates(tmp_path, cap
 
     starts = np.array([[-1.0, 0.0, 1.0], [0.0, -1.0, 1.0], [2.5, 0.0, 1.2]])
     goals = np.array([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [3.5, 1.0, 1.2]])
-    plan = windres.plan(windres.Problem(starts, goals), assign="identity")
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity", smooth=False)
     assert plan.start_times.max() > 0  # the crossing pair is staggered
     plan.save(tmp_path / "p.json")
     assert main(["export", str(tmp_path / "p.json"), str(tmp_path / "cs")]) == 0

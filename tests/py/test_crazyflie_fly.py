@@ -59,7 +59,7 @@ def make_plan(n: int) -> TimedPlan:
     import windres
 
     starts, goals = _formation(n)
-    return windres.plan(windres.Problem(starts, goals), assign="identity")
+    return windres.plan(windres.Problem(starts, goals), assign="identity", smooth=False)  # delays to fly
 
 
 # ---- harness ----------------------------------------------------------------------------------

@@ -32,15 +32,22 @@ def sampled_safety_overlaps(plan, step=0.001):
 
 def test_demo_plan_is_valid_and_not_trivial():
     s, g, arena = demo_scenario()
-    plan = windres.plan(windres.Problem(s, g, arena=arena), assign="identity")
-    assert windres.validate(plan).valid
-    assert windres.validate(plan, "partial").valid
-    assert windres.validate(plan, "full", sample_dt=0.002).valid
-    assert plan.makespan >= plan.extra["planner"]["lower_bound"] - 1e-9
-    assert np.count_nonzero(plan.start_times) >= 3
-    assert not sampled_safety_overlaps(plan, step=0.002)
+    problem = windres.Problem(s, g, arena=arena)
+    straight = windres.plan(problem, assign="identity", smooth=False)
+    for plan in (straight, windres.plan(problem, assign="identity")):
+        assert windres.validate(plan).valid
+        assert windres.validate(plan, "partial").valid
+        assert windres.validate(plan, "full", sample_dt=0.002).valid
+        assert plan.makespan >= plan.extra["planner"]["lower_bound"] - 1e-9
+        assert not sampled_safety_overlaps(plan, step=0.002)
+    # Straight flights need delays; the default plan flies smooth trajectories because they end sooner.
+    assert np.count_nonzero(straight.start_times) >= 3
+    assert plan.extra["planner"]["smooth"]["straight_makespan"] == pytest.approx(straight.makespan)
+    assert plan.makespan < straight.makespan
+    bound = plan.extra["planner"]["lower_bound"]
+    assert all(factor * bound < straight.makespan for factor, _ in plan.extra["planner"]["smooth"]["tried"])
     sync = windres.TimedPlan(
-        plan.starts, plan.goals, np.zeros(plan.n), plan.pieces, profile=plan.profile, grid=plan.grid
+        straight.starts, straight.goals, np.zeros(plan.n), straight.pieces, profile=plan.profile, grid=plan.grid
     )
     assert sampled_safety_overlaps(sync, step=0.01), "the demo must be a scenario where a synchronised start collides"
 
@@ -48,13 +55,14 @@ def test_demo_plan_is_valid_and_not_trivial():
 def test_exact_refinement_shortens_the_demo_and_stays_valid():
     s, g, arena = demo_scenario()
     problem = windres.Problem(s, g, arena=arena)
-    exact = windres.plan(problem, assign="identity")
+    # The delays of straight flights are compared: no smooth trajectories in their place.
+    exact = windres.plan(problem, assign="identity", smooth=False)
     assert windres.validate(exact, "full", sample_dt=0.001).valid
     # With tile-only delays (the paper) the grid's false positives make this show unplannable at
     # 10 cm cells; with 5 cm cells it plans, but never shorter than the refined plan.
     with pytest.raises(RuntimeError, match="no valid ordering"):
         windres.plan(problem, assign="identity", exact_interval=0.0)
-    fine = windres.plan(problem, assign="identity", exact_interval=0.0, cell=0.05)
+    fine = windres.plan(problem, assign="identity", exact_interval=0.0, cell=0.05, smooth=False)
     assert windres.validate(fine, exact_interval=0.0).valid
     assert exact.makespan <= fine.makespan + 1e-9
 
@@ -68,7 +76,7 @@ def test_synchronous_crossing_collides_and_windres_fixes_it():
         goals += [[2, y + 2, 1.0], [0, y + 2, 1.0]]
     starts, goals = np.array(starts), np.array(goals)
     problem = windres.Problem(starts, goals)
-    plan = windres.plan(problem, assign="identity", mode="partial")
+    plan = windres.plan(problem, assign="identity", mode="partial", smooth=False)  # straight, delayed
     sync = windres.TimedPlan(
         plan.starts, plan.goals, np.zeros(problem.n), plan.pieces, profile=plan.profile, grid=plan.grid
     )
@@ -162,7 +170,7 @@ def test_plan_file_is_readable_without_windres(tmp_path):
 def test_continuous_validation_agrees_on_real_collisions():
     starts = np.array([[0, 0, 1.0], [2, 0.05, 1.0]])
     goals = np.array([[2, 0.4, 1.0], [0, 0.45, 1.0]])
-    plan = windres.plan(windres.Problem(starts, goals), assign="identity", mode="partial")
+    plan = windres.plan(windres.Problem(starts, goals), assign="identity", mode="partial", smooth=False)
     sync = windres.TimedPlan(plan.starts, plan.goals, np.zeros(2), plan.pieces, profile=plan.profile, grid=plan.grid)
     exact = windres.validate(sync, "partial", sample_dt=0.001)
     assert exact.method == "continuous"

@@ -15,7 +15,7 @@ GOALS = np.array([[1.5, 1.5, 1.0], [0, 1.5, 1.0], [0.75, 2.0, 1.0], [1.5, 0.75, 
 
 @pytest.fixture(scope="module")
 def crossing_plan():
-    return windres.plan(windres.Problem(STARTS, GOALS), assign="identity", mode="partial")
+    return windres.plan(windres.Problem(STARTS, GOALS), assign="identity", mode="partial", smooth=False)
 
 
 def test_plan_follower_on_a_valid_plan_has_no_collisions_without_wind(crossing_plan):

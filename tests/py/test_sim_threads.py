@@ -38,7 +38,8 @@ def test_plan_follower_run_is_the_same_for_every_thread_count():
     from windres.formations import demo_scenario
 
     starts, goals, arena = demo_scenario()
-    timed = windres.plan(windres.Problem(starts, goals, profile="crazyflie21", arena=arena), assign="identity")
+    problem = windres.Problem(starts, goals, profile="crazyflie21", arena=arena)
+    timed = windres.plan(problem, assign="identity", smooth=False)  # straight flights, delayed
     naive = copy.deepcopy(timed)
     naive.start_times[:] = 0.0  # all at once: close passes to book
     for p in (timed, naive):

@@ -23,7 +23,8 @@ def test_colour_bar_of_a_plan_whose_drones_all_start_at_once_spans_a_second():
 
 def test_colour_bar_spans_the_start_times_and_the_png_is_written(tmp_path):
     s, g = np.array([[0.0, 1.0, 1.5], [1.0, 0.0, 1.5]]), np.array([[2.0, 1.0, 1.5], [1.0, 2.0, 1.5]])
-    plan = windres.plan(windres.Problem(s, g), assign="identity")  # crossing at (1, 1): one waits
+    # crossing at (1, 1): one waits (straight flights: smooth ones would leave at once)
+    plan = windres.plan(windres.Problem(s, g), assign="identity", smooth=False)
     assert plan.start_times.max() > 0
     (low, high), label = colour_bar_range(plan_figure(plan))
     assert (low, high) == (0.0, plan.start_times.max()) and label == "start time [s]"

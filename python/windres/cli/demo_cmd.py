@@ -24,8 +24,10 @@ def register(sub) -> None:
 
 def run(args) -> int:
     import windres
+    from windres import _core
     from windres.formations import demo_scenario
     from windres.report import table
+    from windres.timed_plan import pieces_of
 
     out = output_path(args.output, args.force) if args.output else None
     starts, goals, arena = demo_scenario()
@@ -44,6 +46,7 @@ def run(args) -> int:
                 plan.makespan,
                 plan.extra["planner"]["lower_bound"],
                 int((plan.start_times > 0).sum()),
+                len(plan.extra["planner"]["detoured_drones"]),
                 len(report.violations),
                 len(windres.validate(plan, "partial").wind_entries),
                 "valid" if report.valid else "INVALID",
@@ -53,11 +56,12 @@ def run(args) -> int:
     # What a synchronised straight-line transition (everyone leaves at t = 0) would do, checked with
     # the buffers' exact geometry every 5 ms.
     sync = plans["auto"]
+    limits = problem.profile.limits
     sync_plan = windres.TimedPlan(
         sync.starts,
         sync.goals,
         np.zeros(problem.n),
-        sync.pieces,
+        [pieces_of(_core.StraightLineMotion(s, g, limits)) for s, g in zip(sync.starts, sync.goals)],
         profile=sync.profile,
         grid=sync.grid,
         arena=sync.arena,
@@ -70,6 +74,7 @@ def run(args) -> int:
             "synchronous start",
             sync_plan.makespan,
             sync.extra["planner"]["lower_bound"],
+            0,
             0,
             len(collisions),
             len(sync_full.violations) - len(collisions),
@@ -102,15 +107,28 @@ def run(args) -> int:
     print()
     print(
         table(
-            ["plan", "makespan [s]", "lower bound [s]", "delayed", "collisions", "wind entries", "check", "planning"],
+            [
+                "plan",
+                "makespan [s]",
+                "lower bound [s]",
+                "delayed",
+                "detoured",
+                "collisions",
+                "wind entries",
+                "check",
+                "planning",
+            ],
             rows,
-            "lrrrrrlr",
+            "lrrrrrrlr",
         )
     )
     print(
         "\ncollisions: pairs whose safety buffers overlap; wind entries: pairs where one drone's safety buffer enters"
     )
-    print("the other's wind buffer; lower bound: the slowest drone's straight-line time")
+    print(
+        "the other's wind buffer; detoured: drones flying a smooth trajectory off their straight line; lower bound: "
+        "the slowest drone's straight-line time"
+    )
     if out:
         plan.save(out)
         print(f"\nwrote the auto-mode plan to {out}")

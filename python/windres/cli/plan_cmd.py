@@ -56,8 +56,8 @@ def run(args) -> int:
             head
             + f"smooth trajectories over one {info['smooth']['horizon']:.2f} s horizon ("
             + _refined_from(info)
-            + f"start times could not order straight flights), {len(info['detoured_drones'])} detoured from their "
-            f"lines; wrote {out}"
+            + _why_smooth(info["smooth"])
+            + f"), {len(info['detoured_drones'])} detoured from their lines; wrote {out}"
         )
     else:
         print(
@@ -81,6 +81,13 @@ def _refined_from(info: dict) -> str:
     if first is None or first * info["lower_bound"] <= info["smooth"]["horizon"] + 1e-9:
         return ""
     return f"refined from {first * info['lower_bound']:.2f} s; "
+
+
+def _why_smooth(smooth: dict) -> str:
+    straight = smooth.get("straight_makespan")
+    if straight is None:
+        return "start times could not order straight flights"
+    return f"straight flights with start times took {straight:.2f} s"
 
 
 def print_relaxed(relaxed: list, shown: int = 10) -> None:
