@@ -91,9 +91,13 @@ def plan(
         the drones that need it (docs/planner.md, "Detours"); False refuses such problems as the
         paper's planner does.
     smooth: try smooth trajectories for every drone over one horizon (docs/planner.md, "Smooth
-        trajectories") before the sequential construction's rest-to-rest detours; False, or with
-        predict (predictions are honoured by rescheduling start times): the construction only.
-    progress: called with the name of each stage as it begins (PLAN_STAGES), e.g. for a progress bar.
+        trajectories") before the sequential construction's rest-to-rest detours, and in place of
+        straight flights that order but end more than SMOOTH_IF_ABOVE times their slowest flight
+        where they end sooner; False, or with predict (predictions are honoured by rescheduling
+        start times): straight flights where they order, the construction where they do not.
+    progress: called with the name of each stage as it begins (PLAN_STAGES), e.g. for a progress bar,
+        and within the planning stage with each step that may take long ("smooth trajectories,
+        1.30x bound", "rest-to-rest detours", "the hungarian assignment").
     Raises InputError for bad options, and RuntimeError naming the drones when no plan exists (full
     mode with wind-bound poses, or no room for detours).
     """
@@ -121,7 +125,7 @@ def plan(
     )
     at_start, at_goal = _pose_bound_pairs(problem, mode, clearance)
     bound = _core.PoseBoundPairs(compatibility(mode), _two(at_start), _two(at_goal))
-    stage_begins = progress or (lambda stage: None)
+    stage_begins = progress or (lambda stage: None)  # also told the steps of the planning stage
     stage_begins(PLAN_STAGES[0])
     t_assign = time.perf_counter()
     goal_index = assign_goals(problem.starts, problem.goals, assign, problem.profile.limits)
@@ -153,6 +157,7 @@ def plan(
         clearance,
         compatibility(mode),
         (_two(at_start), _two(at_goal)),
+        stage_begins,
     )
     attempt = _assigned_attempt(context, goal_index, assign)
     formation, schedule, goal_index, swaps, detoured = (
@@ -250,6 +255,7 @@ class _AttemptContext:
     clearance: object  # StaticClearance of the construction's finest check (detours need exact_interval > 0)
     base: object  # Compatibility of the mode
     pose_pairs: tuple  # (lower, upper) pairs relaxed at the starts (drones) and at the goals (goal rows)
+    step: object  # told each step of the planning stage that may take long, for a progress bar
 
 
 def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
@@ -269,6 +275,8 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
     attempts, errors = [], []
     candidates = [(assign, goal_index)]
     for name, index in candidates:
+        if name != assign:
+            context.step(f"the {name} assignment")
         try:
             attempts.append(_attempt(context, index, name, tried.get(name)))
         except RuntimeError as exc:
@@ -310,6 +318,7 @@ def _last_resort(c: _AttemptContext, tried: list) -> list:
         if any(np.array_equal(index, other) for other in tried):
             continue
         tried.append(index)
+        c.step(f"the {name} assignment")
         try:
             return [_attempt(c, index, name)]
         except RuntimeError as exc:
@@ -413,7 +422,9 @@ def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt) -> _Attempt:
         return straight
     modes = c.bound.modes_for([int(g) for g in straight.goal_index])
     check = lambda pieces: c.smooth_valid(straight.goal_index, pieces)  # noqa: E731
-    smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan)
+    smooth = plan_smooth(
+        problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan, progress=c.step
+    )
     if smooth is None or smooth.makespan >= straight.makespan:
         return straight
     smooth.straight_makespan = straight.makespan
@@ -437,10 +448,11 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
     modes = c.bound.modes_for([int(g) for g in goal_index])
     if c.smooth_valid is not None and problem.n <= SMOOTH_MAX_DRONES:
         check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
-        smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check)
+        smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check, progress=c.step)
         if smooth is not None:
             return _Attempt(formation, None, goal_index, assign, smooth=smooth)
     sample_dt = formation.check_interval(c.exact_interval)
+    c.step("rest-to-rest detours")
     candidates = []
     posed = plan_pose_clear(problem, goals, formation, modes, c.options, c.clearance, room_of(problem), sample_dt)
     if posed is not None:

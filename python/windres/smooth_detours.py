@@ -43,10 +43,12 @@ class SmoothFlights:
         return self.horizon
 
 
-def plan_smooth(problem, goals, modes, room, seed: int, check, shorter_than: float = np.inf) -> SmoothFlights | None:
+def plan_smooth(
+    problem, goals, modes, room, seed: int, check, shorter_than: float = np.inf, progress=None
+) -> SmoothFlights | None:
     """Smooth trajectories for every drone, or None when no horizon tried gives one the exact
     check passes. `check(pieces)` returns True when the plan with these pieces is valid; only
-    horizons under `shorter_than` (s) are tried."""
+    horizons under `shorter_than` (s) are tried; `progress` is told each horizon as it begins."""
     from windres.smooth_trajectories import LIMIT_SHARE, SmoothTrajectories  # the solver, only when needed
 
     full = modes.base == _core.Compatibility.FULL
@@ -54,6 +56,8 @@ def plan_smooth(problem, goals, modes, room, seed: int, check, shorter_than: flo
     tried = []
 
     def attempt(factor, warm=None):
+        if progress is not None:
+            progress(f"smooth trajectories, {factor:.2f}x bound")
         programme = SmoothTrajectories(
             problem.profile, problem.starts, goals, slowest * factor, full, list(modes.relaxed), room, seed, warm=warm
         )

@@ -71,3 +71,17 @@ def test_elapsed_time_ticks_during_a_long_stage(monkeypatch):
     shown = out.getvalue()
     bar.close()
     assert "first" in shown and "00:01" in shown
+
+
+def test_the_planning_stage_tells_its_long_steps():
+    # The demo's straight flights end late, so smooth trajectories are tried: horizon by horizon.
+    import windres
+    from windres.formations import demo_scenario
+    from windres.planner import PLAN_STAGES
+
+    s, g, arena = demo_scenario()
+    told = []
+    plan = windres.plan(windres.Problem(s, g, arena=arena), assign="identity", progress=told.append)
+    assert told[:2] == list(PLAN_STAGES)
+    horizons = [m for m in told[2:] if m.startswith("smooth trajectories, ") and m.endswith("x bound")]
+    assert len(horizons) == len(plan.extra["planner"]["smooth"]["tried"])

@@ -49,8 +49,8 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--no-smooth",
         action="store_true",
-        help="where start times cannot help, use only rest-to-rest detours (the sequential construction), "
-        "not smooth trajectories",
+        help="no smooth trajectories: where start times cannot help, only rest-to-rest detours (the sequential "
+        "construction); where straight flights with start times end late, those all the same",
     )
     p.add_argument(
         "--method",
