@@ -89,7 +89,7 @@ def plan(
         model trained on rest-to-rest flights), rescheduling until no new drone enters a wind buffer.
     detours: when no ordering of straight lines exists, fly smooth trajectories or detour and park
         the drones that need it (docs/planner.md, "Detours"); False refuses such problems as the
-        paper's planner does.
+        paper's planner does, and every drone flies its straight line.
     smooth: try smooth trajectories for every drone over one horizon (docs/planner.md, "Smooth
         trajectories") before the sequential construction's rest-to-rest detours, and in place of
         straight flights that order but end more than SMOOTH_IF_ABOVE times their slowest flight
@@ -414,8 +414,8 @@ def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt) -> _Attempt:
     (crossing flights that the delays fly one after another, typical of fixed roles), smooth
     trajectories if those end sooner (bench/results/complete_planner_smooth_shorter.txt)."""
     problem = c.problem
-    if c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
-        return straight
+    if not c.detours or c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
+        return straight  # without detours every drone flies its straight line (the paper's planner)
     goals = problem.goals[straight.goal_index]
     bound = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
     if straight.makespan <= SMOOTH_IF_ABOVE * bound:

@@ -34,6 +34,8 @@ def test_demo_plan_is_valid_and_not_trivial():
     s, g, arena = demo_scenario()
     problem = windres.Problem(s, g, arena=arena)
     straight = windres.plan(problem, assign="identity", smooth=False)
+    paper = windres.plan(problem, assign="identity", detours=False)  # start times only, as the paper plans
+    assert paper.extra["planner"]["smooth"] is None and paper.makespan == pytest.approx(straight.makespan)
     for plan in (straight, windres.plan(problem, assign="identity")):
         assert windres.validate(plan).valid
         assert windres.validate(plan, "partial").valid
