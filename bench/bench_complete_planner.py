@@ -234,6 +234,8 @@ def summarise_large(rows: list) -> list[str]:
         for mode in ("auto", "partial"):
             sel = [r for r in rows if r["assign"] == assign and r["mode"] == mode]
             ok = [r for r in sel if r["planned"]]
+            if not sel:
+                continue
             if not ok:
                 out.append(f"{assign:12s}{mode:8s}{0:8d}")
                 continue
@@ -242,6 +244,14 @@ def summarise_large(rows: list) -> list[str]:
                 f"{np.mean([r['ratio'] for r in ok]):11.2f}{np.max([r['ratio'] for r in ok]):10.2f}"
                 f"{np.mean([r['seconds'] for r in ok]):8.2f}{np.mean([r['detoured'] for r in ok]):9.1f}"
             )
+            shorter = [r for r in ok if r.get("straight_makespan") is not None]
+            if shorter:
+                out.append(
+                    f"  {len(shorter)} fly smooth trajectories where straight flights ordered: "
+                    + ", ".join(f"seed {r['seed']} {_before_after([r], max, '.3f')}" for r in shorter)
+                    + "; all "
+                    + _before_after(ok, np.mean, ".3f")
+                )
     return out
 
 
@@ -355,6 +365,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenes", type=int, default=200, help="random scenes per kind of roles (default 200)")
     ap.add_argument("--large", type=int, default=5, help="random 100-drone scenes (default 5)")
+    ap.add_argument("--large-assign", default="bottleneck,hungarian", help="assignments of part 2, comma-separated")
+    ap.add_argument("--large-modes", default="auto,partial", help="modes of part 2, comma-separated")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument(
         "--modes",
@@ -409,8 +421,8 @@ def main() -> int:
         large_jobs = [
             (s, a, m, *given)
             for s in range(args.large)
-            for a in ("bottleneck", "hungarian")
-            for m in ("auto", "partial")
+            for a in args.large_assign.split(",")
+            for m in args.large_modes.split(",")
         ]
         large = run_jobs(pool, large_job, large_jobs, args.log) if "2" in parts else []
         jobs = [
@@ -422,6 +434,7 @@ def main() -> int:
         rows = run_jobs(pool, random_job, jobs, args.log) if "1" in parts else []
     lines = [
         f"bench_complete_planner.py --parts {args.parts} --modes {args.modes}"
+        + f" --large-assign {args.large_assign} --large-modes {args.large_modes}"
         + (f" --method {args.method}" if args.method else "")
         + f": {args.scenes} random scenes per kind "
         f"of roles, {args.large} 100-drone scenes, {time.perf_counter() - t0:.0f} s with {args.workers} workers"

@@ -394,8 +394,9 @@ def _straight_flights(c: _AttemptContext, goal_index, assign) -> _Straight:
 
 
 def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None = None) -> _Attempt:
-    """Straight flights with start times (`straight`: already tried); where no ordering exists,
-    smooth trajectories or the sequential construction's detours."""
+    """Straight flights with start times (`straight`: already tried), or smooth trajectories where
+    those end late and the smooth ones sooner; where no ordering exists, smooth trajectories or
+    the sequential construction's detours."""
     straight = straight or _straight_flights(c, goal_index, assign)
     if straight.attempt is not None:
         return _smooth_if_shorter(c, straight.attempt)
@@ -410,9 +411,10 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
 
 
 def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt) -> _Attempt:
-    """Straight flights that order, or where they end later than SMOOTH_IF_ABOVE times the bound
-    (crossing flights that the delays fly one after another, typical of fixed roles), smooth
-    trajectories if those end sooner (bench/results/complete_planner_smooth_shorter.txt)."""
+    """`straight` (flights that order), or smooth trajectories in their place where the straight
+    flights end later than SMOOTH_IF_ABOVE times their slowest flight and the smooth ones end
+    sooner (crossing flights that the delays fly one after another, typical of fixed roles;
+    bench/results/complete_planner_smooth_shorter.txt)."""
     problem = c.problem
     if not c.detours or c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
         return straight  # without detours every drone flies its straight line (the paper's planner)
