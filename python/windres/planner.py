@@ -399,7 +399,7 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
     the sequential construction's detours."""
     straight = straight or _straight_flights(c, goal_index, assign)
     if straight.attempt is not None:
-        return _smooth_if_shorter(c, straight.attempt)
+        return _smooth_if_shorter(c, straight.attempt, goal_index)
     if not c.detours:
         raise RuntimeError(f"{straight.no_ordering}, or allow detours (detours are off)")
     if c.exact_interval <= 0:
@@ -410,27 +410,28 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
     return _detoured_attempt(c, straight.formation, goal_index, assign)
 
 
-def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt) -> _Attempt:
-    """`straight` (flights that order), or smooth trajectories in their place where the straight
-    flights end later than SMOOTH_IF_ABOVE times their slowest flight and the smooth ones end
-    sooner (crossing flights that the delays fly one after another, typical of fixed roles;
-    bench/results/complete_planner_smooth_shorter.txt)."""
+def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt, goal_index) -> _Attempt:
+    """`straight` (flights that order, perhaps after goal swapping), or smooth trajectories to the
+    assignment's goals `goal_index` where the straight flights end later than SMOOTH_IF_ABOVE times
+    that assignment's slowest flight and the smooth ones end sooner (crossing flights that the
+    delays fly one after another, typical of fixed roles; goal swapping that trades delays for a
+    slower flight; bench/results/complete_planner_smooth_shorter.txt)."""
     problem = c.problem
     if not c.detours or c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
         return straight  # without detours every drone flies its straight line (the paper's planner)
-    goals = problem.goals[straight.goal_index]
+    goals = problem.goals[goal_index]
     bound = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
     if straight.makespan <= SMOOTH_IF_ABOVE * bound:
         return straight
-    modes = c.bound.modes_for([int(g) for g in straight.goal_index])
-    check = lambda pieces: c.smooth_valid(straight.goal_index, pieces)  # noqa: E731
+    modes = c.bound.modes_for([int(g) for g in goal_index])
+    check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
     smooth = plan_smooth(
         problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan, progress=c.step
     )
     if smooth is None or smooth.makespan >= straight.makespan:
         return straight
     smooth.straight_makespan = straight.makespan
-    return _Attempt(straight.formation, None, straight.goal_index, straight.assign, swaps=straight.swaps, smooth=smooth)
+    return _Attempt(straight.formation, None, goal_index, straight.assign, smooth=smooth)
 
 
 def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:

@@ -556,3 +556,24 @@ def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_l
     smooth = windres.plan(problem)
     assert smooth.extra["planner"]["smooth"] is not None
     assert plan.makespan < 0.9 * smooth.makespan
+
+
+def test_smooth_trajectories_to_the_bottleneck_goals_replace_swapped_straight_flights_that_end_late():
+    """bench_complete_planner.py's room seed 121 (14 interchangeable drones): goal swapping orders
+    the straight flights by trading their delays for a slower flight, 1.34x the bottleneck bound;
+    smooth trajectories to the bottleneck assignment's goals end within 1.05x."""
+    rng = np.random.default_rng(121)
+    n = int(rng.integers(5, 41))
+    low, high = (0.0, 0.0, 0.3), (5.0, 5.0, 3.0)
+    starts, goals = random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35)
+    problem = windres.Problem(starts, goals, arena=(0, 0, 0, 5, 5, 3))
+    limits = problem.profile.limits
+    best = bottleneck_assignment(starts, goals, limits)
+    bound = float(flight_times(starts, goals, np.arange(n), best, limits).max())
+    straight = windres.plan(problem, smooth=False)
+    assert straight.extra["planner"]["swaps_kept"] > 0 and straight.makespan > 1.3 * bound
+    plan = windres.plan(problem)
+    assert plan.extra["planner"]["smooth"]["straight_makespan"] == pytest.approx(straight.makespan)
+    np.testing.assert_array_equal(plan.goal_index, best)
+    assert plan.makespan <= 1.05 * bound and "swaps_tried" not in plan.extra["planner"]
+    assert windres.validate(plan, sample_dt=0.002).valid
