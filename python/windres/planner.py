@@ -411,27 +411,38 @@ def _attempt(c: _AttemptContext, goal_index, assign, straight: _Straight | None 
 
 
 def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt, goal_index) -> _Attempt:
-    """`straight` (flights that order, perhaps after goal swapping), or smooth trajectories to the
-    assignment's goals `goal_index` where the straight flights end later than SMOOTH_IF_ABOVE times
-    that assignment's slowest flight and the smooth ones end sooner (crossing flights that the
-    delays fly one after another, typical of fixed roles; goal swapping that trades delays for a
-    slower flight; bench/results/complete_planner_smooth_shorter.txt)."""
+    """`straight` (flights that order, perhaps after goal swapping from `goal_index`), or smooth
+    trajectories where the straight flights end later than SMOOTH_IF_ABOVE times the slowest
+    straight flight and the smooth ones end sooner (crossing flights that the delays fly one after
+    another, typical of fixed roles; goal swapping that trades delays for a slower flight;
+    bench/results/complete_planner_smooth_shorter.txt). The smooth ones fly to `goal_index`, or to
+    the swapped goals where their slowest flight is faster: smooth trajectories end near it."""
     problem = c.problem
     if not c.detours or c.smooth_valid is None or problem.n > SMOOTH_MAX_DRONES:
         return straight  # without detours every drone flies its straight line (the paper's planner)
-    goals = problem.goals[goal_index]
-    bound = float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits)))
+    index, bound = goal_index, _slowest_flight(problem, goal_index)
+    swapped = _slowest_flight(problem, straight.goal_index)
+    if swapped < bound:
+        index, bound = straight.goal_index, swapped
     if straight.makespan <= SMOOTH_IF_ABOVE * bound:
         return straight
-    modes = c.bound.modes_for([int(g) for g in goal_index])
-    check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
+    goals = problem.goals[index]
+    modes = c.bound.modes_for([int(g) for g in index])
+    check = lambda pieces: c.smooth_valid(index, pieces)  # noqa: E731
     smooth = plan_smooth(
         problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan, progress=c.step
     )
     if smooth is None or smooth.makespan >= straight.makespan:
         return straight
     smooth.straight_makespan = straight.makespan
-    return _Attempt(straight.formation, None, goal_index, straight.assign, smooth=smooth)
+    swaps = straight.swaps if index is straight.goal_index else None
+    return _Attempt(straight.formation, None, index, straight.assign, swaps=swaps, smooth=smooth)
+
+
+def _slowest_flight(problem: Problem, goal_index) -> float:
+    return float(
+        np.max(_core.straight_line_durations(problem.starts, problem.goals[goal_index], problem.profile.limits))
+    )
 
 
 def _straight_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt:
