@@ -229,15 +229,9 @@ def stacked_aware_assignment(starts, goals, limits, upper_starts, upper_goals, h
     arrives first) counts `hold` seconds longer, ties broken by the least sum of squared distances;
     `upper_starts`, `upper_goals`: (n,) bool. Upper goals go to drones whose flights leave time
     to rest on them while the drones beneath arrive (dense; for the planner's last resort)."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import maximum_bipartite_matching
-
+    n = len(starts)
     times = _flight_time_matrix(starts, goals, limits)
     times += hold * (np.asarray(upper_starts, float)[:, None] + np.asarray(upper_goals, float)[None, :])
-    levels = np.unique(times)
-    low, high = 0, len(levels) - 1  # the least level whose flights hold a perfect matching
-    while low < high:
-        mid = (low + high) // 2
-        matched = maximum_bipartite_matching(csr_matrix(times <= levels[mid]), perm_type="column")
-        low, high = (low, mid) if np.all(matched >= 0) else (mid + 1, high)
-    return _least_squares_among(starts, goals, times <= levels[low])
+    rows, cols = (a.ravel().astype(np.int32) for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+    threshold = _core.bottleneck_matching(n, rows, cols, times.ravel()).threshold  # every pair an edge
+    return _least_squares_among(starts, goals, times <= threshold)
