@@ -185,7 +185,7 @@ def plan(
         derived_flights.hold(result, formation)  # windres.validate reuses its footprints while the plan is unchanged
     t3 = time.perf_counter()
     result.extra["planner"] = {
-        "lower_bound": float(np.max(_core.straight_line_durations(problem.starts, goals, problem.profile.limits))),
+        "lower_bound": _slowest_flight(problem, goal_index),
         "evaluations": schedule.evaluations if schedule is not None else 0,
         "k_max": k_max,
         "restarts": restarts,
@@ -362,9 +362,7 @@ def _straight_near_the_bound(c: _AttemptContext, goal_index, hungarian, tried: d
     bound (no detoured plan can be much shorter; the show bench's 1,000 drones: at the bound), or
     None to plan as usual. Each assignment's straight flights are left in `tried`, by name."""
     problem = c.problem
-    bound = float(
-        np.max(_core.straight_line_durations(problem.starts, problem.goals[goal_index], problem.profile.limits))
-    )
+    bound = _slowest_flight(problem, goal_index)
     for name in ("bottleneck", "hungarian"):
         index = goal_index if name == "bottleneck" else hungarian()
         tried[name] = _straight_flights(c, index, name)
@@ -426,17 +424,22 @@ def _smooth_if_shorter(c: _AttemptContext, straight: _Attempt, goal_index) -> _A
         index, bound = straight.goal_index, swapped
     if straight.makespan <= SMOOTH_IF_ABOVE * bound:
         return straight
-    goals = problem.goals[index]
-    modes = c.bound.modes_for([int(g) for g in index])
-    check = lambda pieces: c.smooth_valid(index, pieces)  # noqa: E731
-    smooth = plan_smooth(
-        problem, goals, modes, room_of(problem), c.seed, check, shorter_than=straight.makespan, progress=c.step
-    )
+    smooth = _smooth_to(c, index, shorter_than=straight.makespan)
     if smooth is None or smooth.makespan >= straight.makespan:
         return straight
     smooth.straight_makespan = straight.makespan
     swaps = straight.swaps if index is straight.goal_index else None
     return _Attempt(straight.formation, None, index, straight.assign, swaps=swaps, smooth=smooth)
+
+
+def _smooth_to(c: _AttemptContext, goal_index, shorter_than: float = np.inf):
+    """Smooth trajectories to the goals of `goal_index` (each pair in its own mode), under
+    `shorter_than` s, or None (smooth_detours.plan_smooth)."""
+    problem = c.problem
+    modes = c.bound.modes_for([int(g) for g in goal_index])
+    check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
+    room = room_of(problem)
+    return plan_smooth(problem, problem.goals[goal_index], modes, room, c.seed, check, shorter_than, c.step)
 
 
 def _slowest_flight(problem: Problem, goal_index) -> float:
@@ -458,13 +461,12 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
     """Smooth trajectories (up to SMOOTH_MAX_DRONES), else the pose-clear detours and, up to
     COMPARE_MAX_DRONES or where those fail, the sequential construction: the shorter plan."""
     problem = c.problem
-    goals = problem.goals[goal_index]
-    modes = c.bound.modes_for([int(g) for g in goal_index])
     if c.smooth_valid is not None and problem.n <= SMOOTH_MAX_DRONES:
-        check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
-        smooth = plan_smooth(problem, goals, modes, room_of(problem), c.seed, check, progress=c.step)
+        smooth = _smooth_to(c, goal_index)
         if smooth is not None:
             return _Attempt(formation, None, goal_index, assign, smooth=smooth)
+    goals = problem.goals[goal_index]
+    modes = c.bound.modes_for([int(g) for g in goal_index])
     sample_dt = formation.check_interval(c.exact_interval)
     c.step("rest-to-rest detours")
     candidates = []
