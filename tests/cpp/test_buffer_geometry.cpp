@@ -1,6 +1,9 @@
 // Exact buffer geometry: analytic swept cylinders, swept polytopes, FCL cross-check.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "test_support.hpp"
 #include "windres/geometry/buffer_geometry.hpp"
 
@@ -96,6 +99,45 @@ TEST(BufferShape, FclAgreesWithAnalyticOnSafetyBuffers) {
   }
   EXPECT_GT(hits, 100);
   EXPECT_GT(misses, 100);
+}
+
+TEST(BufferShape, CylinderVerdictsAgreeWithFclOnWindBuffers) {
+  // overlaps() settles most safety-vs-wind pairs by the cylinders inside and around FCL's
+  // polytopes; it must say what FCL says, also where the drones are near each other and moving.
+  const DroneProfile profile = fixtures::test_profile();
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> across(-0.6, 0.6), below(-1.4, 0.4), v(-1.0, 1.0);
+  int hits = 0, misses = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d upper(0.0, 0.0, 2.0), lower(across(rng), across(rng), 2.0 + below(rng));
+    const Eigen::Vector3d vu = k % 3 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(v(rng), v(rng), 0.5 * v(rng));
+    const Eigen::Vector3d vl(v(rng), v(rng), 0.5 * v(rng));
+    const BufferShape wind = BufferShape::wind(profile, upper, vu), safety = BufferShape::safety(profile, lower, vl);
+    const bool fcl = safety.overlaps_fcl(wind);
+    EXPECT_EQ(safety.overlaps(wind), fcl) << "case " << k;
+    EXPECT_EQ(wind.overlaps(safety), fcl) << "case " << k;
+    fcl ? ++hits : ++misses;
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(misses, 300);
+  // Beside each part's widest ring, towards a corner of both 32-gons (they reach past the circles there).
+  const Eigen::Vector3d upper(0.0, 0.0, 2.0),
+      corner(std::cos(std::numbers::pi / 16), std::sin(std::numbers::pi / 16), 0);
+  const BufferShape wind = BufferShape::wind(profile, upper, Eigen::Vector3d::Zero());
+  const double r_safety = BufferShape::safety(profile, upper, Eigen::Vector3d::Zero()).parts()[0].shape.r_top;
+  int grazing = 0;
+  for (const SweptFrustum& part : wind.parts()) {
+    const double z = part.shape.r_bottom >= part.shape.r_top ? part.shape.z_bottom : part.shape.z_top;
+    for (int i = 0; i <= 40; ++i) {
+      const double across = (0.99 + 0.0005 * i) * (part.shape.max_radius() + r_safety);
+      const Eigen::Vector3d lower = upper + across * corner + Eigen::Vector3d(0, 0, z);
+      const BufferShape safety = BufferShape::safety(profile, lower, Eigen::Vector3d::Zero());
+      const bool fcl = safety.overlaps_fcl(wind);
+      EXPECT_EQ(safety.overlaps(wind), fcl) << "beside the ring at z " << z << ", " << across << " m across";
+      grazing += fcl && across > part.shape.max_radius() + r_safety;
+    }
+  }
+  EXPECT_GT(grazing, 0) << "no case where only the polygons overlap";
 }
 
 TEST(BufferShape, WindBufferBelowNotBeside) {

@@ -194,6 +194,26 @@ const std::vector<std::shared_ptr<fcl::CollisionObject<double>>>& BufferShape::f
   return objects_;
 }
 
+namespace {
+
+// The part as a vertical cylinder of `radius` over its heights, swept along the same segment.
+SweptFrustum as_cylinder(const SweptFrustum& part, double radius) {
+  SweptFrustum c = part;
+  c.shape.r_bottom = c.shape.r_top = radius;
+  return c;
+}
+
+// Does some part of xs meet some part of ys, each replaced by its cylinder `radius(part)`?
+template <class Radius>
+bool cylinders_meet(const std::vector<SweptFrustum>& xs, const std::vector<SweptFrustum>& ys, Radius radius) {
+  for (const auto& x : xs)
+    for (const auto& y : ys)
+      if (swept_cylinders_overlap(as_cylinder(x, radius(x)), as_cylinder(y, radius(y)))) return true;
+  return false;
+}
+
+}  // namespace
+
 bool BufferShape::overlaps(const BufferShape& other) const {
   if (!bounds_.intersects(other.bounds_)) return false;
   if (cylinders_only_ && other.cylinders_only_) {
@@ -202,6 +222,14 @@ bool BufferShape::overlaps(const BufferShape& other) const {
         if (swept_cylinders_overlap(x, y)) return true;
     return false;
   }
+  // Each polytope lies between its part's inscribed cylinder and the cylinder around its rings'
+  // polygons (all swept alike): where those decide, building FCL's convex objects (most of a
+  // validation's time) is not needed.
+  const double grow = 1.0 / std::cos(std::numbers::pi / std::min(sides_, other.sides_));
+  if (!cylinders_meet(parts_, other.parts_, [&](const SweptFrustum& p) { return p.shape.max_radius() * grow; }))
+    return false;
+  const auto inner = [](const SweptFrustum& p) { return std::min(p.shape.r_bottom, p.shape.r_top); };
+  if (cylinders_meet(parts_, other.parts_, inner)) return true;
   return overlaps_fcl(other);
 }
 
