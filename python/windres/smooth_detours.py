@@ -61,12 +61,14 @@ def plan_smooth(
         programme = SmoothTrajectories(
             problem.profile, problem.starts, goals, slowest * factor, full, list(modes.relaxed), room, seed, warm=warm
         )
-        solution = programme.solve()
+        # The exact check is asked of the programme's clear iterates as they come (it takes a
+        # fraction of a sweep), so a horizon ends at the first one valid.
+        solution = programme.solve(accept=lambda plan: check(_pieces(plan)))
         if solution is None:
             outcome = "no convergence"
         else:
-            pieces = [[Piece(d, c) for d, c in solution.piece_coefficients(i)] for i in range(problem.n)]
-            outcome = "valid" if check(pieces) else "exact check failed"
+            pieces = _pieces(solution)
+            outcome = "valid" if solution.accepted or check(pieces) else "exact check failed"
         tried.append((factor, outcome if warm is None else f"{outcome} (refined)"))
         return (solution, pieces) if outcome == "valid" else None
 
@@ -92,6 +94,11 @@ def plan_smooth(
             found, valid = shorter, middle
     solution, pieces = found
     return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
+
+
+def _pieces(solution) -> list:
+    """Per drone, the smooth plan's pieces."""
+    return [[Piece(d, c) for d, c in solution.piece_coefficients(i)] for i in range(len(solution.positions))]
 
 
 def _strayed(solution, starts, goals) -> list[int]:

@@ -92,6 +92,7 @@ class SmoothPlan:
     positions: np.ndarray  # (n, K+1, 3) at the knots
     velocities: np.ndarray  # (n, K+1, 3)
     sweeps: int
+    accepted: bool = False  # passed the `accept` check given to SmoothTrajectories.solve
 
     @property
     def pieces(self) -> int:
@@ -578,13 +579,15 @@ class SmoothTrajectories:
         lows = np.concatenate([low, low[moving]])
         return samples, weights, kappas, lows
 
-    def solve(self, sweeps=SWEEPS):
+    def solve(self, sweeps=SWEEPS, accept=None):
         """Sweep the drones (longest flights first) until every pair is clear at every sample;
         after the first sweep only the drones of pairs not yet clear by the margin are solved
-        again. Ends when every pair clears the samples by ACCEPT of the margin, or else, on no
-        progress over STALL_SWEEPS sweeps or after `sweeps` sweeps, with the clearest iterate if
-        it clears every sample at all (the exact check then decides). None when this horizon
-        allows none: a sweep that fails, or no iterate clear at every sample."""
+        again. Ends when every pair clears the samples by ACCEPT of the margin; or when
+        `accept(plan)` (e.g. the exact check) passes an iterate clear at every sample and clearer
+        than any before it (marked `accepted`); or else, on no progress over STALL_SWEEPS sweeps
+        or after `sweeps` sweeps, with the clearest iterate if it clears every sample at all (the
+        exact check then decides). None when this horizon allows none: a sweep that fails, or no
+        iterate clear at every sample."""
         a = self.initial()
         order = np.argsort(-np.linalg.norm(self.goals - self.starts, axis=1), kind="stable")
         active = np.ones(self.n, bool)
@@ -603,6 +606,10 @@ class SmoothTrajectories:
                 return self._plan(a, sweep)
             if worst <= clearest[0]:
                 clearest = (worst, a.copy(), sweep)
+                plan = self._plan(a, sweep)
+                if accept is not None and accept(plan):
+                    plan.accepted = True
+                    return plan
             if len(history) > STALL_SWEEPS and self._stalled(history):
                 break
             active = shortfall[:, 0] > -self.margin

@@ -131,3 +131,28 @@ def test_a_horizon_stalls_when_its_worst_shortfall_stops_shrinking_also_once_it_
     assert not programme._stalled([0.05, 0.04, 0.03, 0.02, 0.01])
     assert programme._stalled([0.0008, 0.0007, 0.0007, 0.0007, 0.0007])
     assert programme._stalled([-0.0176, -0.0174, -0.0174, -0.0175, -0.0174])  # never ended before
+
+
+def _twelve_crossing(seed: int = 8):
+    rng = np.random.default_rng(seed)
+    low, high = (0.5, 0.5, 1.0), (3.5, 3.5, 2.0)
+    return random_formation(12, rng, low, high, 0.4), random_formation(12, rng, low, high, 0.4)
+
+
+def test_an_iterate_the_exact_check_accepts_ends_the_horizon():
+    starts, goals = _twelve_crossing()
+    asked = []
+    accepted = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve(
+        accept=lambda plan: asked.append(plan.sweeps) or True
+    )
+    assert asked == [2] and accepted.accepted and accepted.sweeps == 2
+    plain = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve()
+    assert not plain.accepted and plain.sweeps == 3  # sweeps on until every pair clears by ACCEPT of the margin
+
+
+def test_iterates_the_check_refuses_leave_the_outcome_as_without_it():
+    starts, goals = _twelve_crossing()
+    refused = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve(accept=lambda plan: False)
+    plain = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve()
+    assert not refused.accepted and refused.sweeps == plain.sweeps
+    np.testing.assert_array_equal(refused.accelerations, plain.accelerations)
