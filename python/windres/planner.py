@@ -490,10 +490,11 @@ def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, lis
     (none in partial mode, which needs no relaxing; full mode refuses them)."""
     if mode == "partial":
         return [], []
-    at_start = wind_bound_pairs(problem.starts, clearance, "start")
-    at_goal = wind_bound_pairs(problem.goals, clearance, "goal")
+    tight = mode == "auto"  # full mode plans what the poses allow, however tight
+    at_start = wind_bound_pairs(problem.starts, clearance, "start", tight)
+    at_goal = wind_bound_pairs(problem.goals, clearance, "goal", tight)
     if mode == "full" and (at_start or at_goal):
-        where, (lower, upper, stranded) = ("start", at_start[0]) if at_start else ("goal row", at_goal[0])
+        where, (lower, upper, stranded, _) = ("start", at_start[0]) if at_start else ("goal row", at_goal[0])
         points = problem.starts if at_start else problem.goals
         count = len(at_start) + len(at_goal)
         raise RuntimeError(

@@ -145,6 +145,34 @@ def test_poses_no_schedule_keeps_apart_relax_only_their_pairs_in_auto_mode_and_f
         assert not windres.validate(plan, "full").valid  # the relaxed pairs do meet wind buffers
 
 
+def _stacked_goals_with_room(room: float):
+    """Two drones flying to goals one above the other, the lower one `room` (m) below the upper
+    one's wind buffer at rest (by exact geometry)."""
+    s = np.array([[1.0, 1.0, 1.0], [4.0, 4.0, 2.0]])
+    problem = windres.Problem(s, s + [[0.0, 0.0, 0.0], [0.0, 0.0, 0.1]], arena=ROOM)
+    clearance = clearance_of(problem.profile, grid_spec(0.1, 0.1), 0.02)
+    lower = np.array([2.5, 2.5, 1.0])
+    inside, outside = 0.0, 2.0  # heights of the upper drone above the lower one
+    for _ in range(40):
+        middle = 0.5 * (inside + outside)
+        clash = clearance.hover_clash(lower, lower + [0.0, 0.0, middle], _core.Compatibility.FULL)
+        inside, outside = (middle, outside) if clash else (inside, middle)
+    return s, np.array([lower, lower + [0.0, 0.0, outside + room]]), clearance
+
+
+def test_auto_mode_relaxes_a_pair_its_poses_leave_under_a_centimetre_of_room_and_full_mode_does_not():
+    from windres.relaxation import POSE_ROOM, wind_bound_pairs
+
+    s, g, clearance = _stacked_goals_with_room(0.3 * POSE_ROOM)
+    assert wind_bound_pairs(g, clearance, "goal") == []  # clear at rest: full mode holds it to full
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    assert [r["drones"] for r in plan.relaxed] == [[0, 1]]
+    assert "drone 0 hovers within 1 cm of drone 1's wind buffer at the goal" in plan.relaxed[0]["reason"]
+    assert windres.validate(plan).valid
+    s, g, _ = _stacked_goals_with_room(3 * POSE_ROOM)
+    assert windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity").relaxed == []
+
+
 def test_the_upper_of_a_close_goal_pair_arrives_first():
     # The upper goal 0.76 m above and 0.2 m beside the lower one: the upper drone cannot arrive beside
     # the lower one without blowing on it; the lower one can arrive under the upper one. The lower
@@ -175,9 +203,14 @@ def test_close_goal_pairs_no_longer_leave_the_construction_without_an_order():
     assert_flyable(plan)
 
 
-def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_matching_plans():
+def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_matching_plans(monkeypatch):
     # bench/bench_complete_planner.py, interchangeable drones, seed 183: the bottleneck assignment's
-    # tie-break and the Hungarian assignment leave three drones no clear path to their goals.
+    # tie-break and the Hungarian assignment leave three drones no clear path to their goals, where
+    # auto mode does not relax the pairs its poses leave under a centimetre of room (as it did not
+    # before relaxation.POSE_ROOM; relaxing those gives the tie-broken assignment room).
+    from windres import relaxation
+
+    monkeypatch.setattr(relaxation, "POSE_ROOM", 0.0)
     rng = np.random.default_rng(183)
     n = int(rng.integers(5, 41))
     s, g = (random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35) for _ in range(2))
@@ -539,8 +572,9 @@ def test_an_unknown_method_is_refused_with_the_choices():
 
 def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_lines_are_kept(monkeypatch):
     """bench_complete_planner.py's room scene 43: the bottleneck assignment's straight flights have
-    no ordering and fly smooth trajectories at 1.3x their bound; the Hungarian assignment's straight
-    flights order and end sooner."""
+    no ordering and fly smooth trajectories (3.63 s; 1.3x their bound before auto mode relaxed the
+    pairs its poses leave under a centimetre); the Hungarian assignment's straight flights order
+    and end sooner (3.61 s)."""
     rng = np.random.default_rng(43)
     n = int(rng.integers(5, 41))
     s = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
@@ -555,7 +589,7 @@ def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_l
     monkeypatch.setattr(planner, "_shorter_straight", lambda c, smooth, index: smooth)
     smooth = windres.plan(problem)
     assert smooth.extra["planner"]["smooth"] is not None
-    assert plan.makespan < 0.9 * smooth.makespan
+    assert plan.makespan < smooth.makespan
 
 
 def test_smooth_trajectories_to_the_bottleneck_goals_replace_swapped_straight_flights_that_end_late():
