@@ -306,7 +306,8 @@ def _last_resort(c: _AttemptContext, tried: list) -> list:
     the bottleneck search's matching before its tie-break, a third assignment within the bound (the
     200-scene bench's seed 183: the first two leave three drones no clear path, it plans); then an
     assignment that gives the upper poses of stacked pairs to drones whose flights leave time to
-    rest on them (the dense 100-drone bench's seed 11: every other assignment closes five goals in;
+    rest on them (the dense 100-drone bench's seed 11 before auto mode relaxed the pairs with under a
+    centimetre of room: every other assignment closed five goals in;
     a dense assignment, up to HUNGARIAN_ALTERNATIVE_MAX drones)."""
     problem = c.problem
     limits = problem.profile.limits

@@ -226,8 +226,9 @@ def test_when_the_tie_broken_assignments_leave_no_room_the_untied_bottleneck_mat
 def test_when_every_assignment_within_the_bound_leaves_no_room_the_stacked_aware_one_is_tried(
     monkeypatch, tmp_path, capsys
 ):
-    # The dense 100-drone bench's seed 11 (minutes to plan): the tie-broken, Hungarian and untied
-    # assignments close goals in; here those three are made to fail the same way.
+    # The dense 100-drone bench's seed 11 before relaxation.POSE_ROOM (minutes to plan): the
+    # tie-broken, Hungarian and untied assignments closed goals in; here those three are made to
+    # fail the same way.
     import windres.planner as planner
 
     s, g = parked_on_path()
