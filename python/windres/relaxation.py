@@ -99,13 +99,18 @@ def wind_bound_pairs(points: np.ndarray, clearance, where: str, tight: bool = Fa
 
 def _tight(lower: np.ndarray, upper: np.ndarray, clearance) -> bool:
     """Whether the lower pose POSE_ROOM higher, or POSE_ROOM nearer the upper one's axis, is in the
-    upper drone's wind buffer."""
+    upper drone's wind buffer (a clash under full compatibility that partial compatibility, the
+    safety buffers alone, does not see)."""
     towards = upper[:2] - lower[:2]
     across = float(np.linalg.norm(towards))
     shifts = [np.array([0.0, 0.0, POSE_ROOM])]
     if across > 1e-9:
         shifts.append(np.append(POSE_ROOM * towards / across, 0.0))
-    return any(clearance.hover_clash(lower + shift, upper, _core.Compatibility.FULL) for shift in shifts)
+    return any(
+        clearance.hover_clash(lower + shift, upper, _core.Compatibility.FULL)
+        and not clearance.hover_clash(lower + shift, upper, _core.Compatibility.PARTIAL)
+        for shift in shifts
+    )
 
 
 def relaxed_pairs(at_start: list, at_goal_rows: list, goal_index: np.ndarray) -> list[RelaxedPair]:
