@@ -68,7 +68,8 @@ def plan_smooth(
             outcome = "no convergence"
         else:
             pieces = _pieces(solution)
-            outcome = "valid" if solution.accepted or check(pieces) else "exact check failed"
+            valid = solution.accepted if solution.accepted is not None else check(pieces)
+            outcome = "valid" if valid else "exact check failed"
         tried.append((factor, outcome if warm is None else f"{outcome} (refined)"))
         return (solution, pieces) if outcome == "valid" else None
 

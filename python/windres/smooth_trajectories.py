@@ -92,7 +92,8 @@ class SmoothPlan:
     positions: np.ndarray  # (n, K+1, 3) at the knots
     velocities: np.ndarray  # (n, K+1, 3)
     sweeps: int
-    accepted: bool = False  # passed the `accept` check given to SmoothTrajectories.solve
+    # The verdict of the `accept` check given to SmoothTrajectories.solve; None where none was asked.
+    accepted: bool | None = None
 
     @property
     def pieces(self) -> int:
@@ -584,14 +585,15 @@ class SmoothTrajectories:
         after the first sweep only the drones of pairs not yet clear by the margin are solved
         again. Ends when every pair clears the samples by ACCEPT of the margin; or when
         `accept(plan)` (e.g. the exact check) passes an iterate clear at every sample and clearer
-        than any before it (marked `accepted`); or else, on no progress over STALL_SWEEPS sweeps
-        or after `sweeps` sweeps, with the clearest iterate if it clears every sample at all (the
-        exact check then decides). None when this horizon allows none: a sweep that fails, or no
-        iterate clear at every sample."""
+        than any before it (its verdict kept in `accepted`); or else, on no progress over
+        STALL_SWEEPS sweeps or after `sweeps` sweeps, with the clearest iterate if it clears every
+        sample at all (the exact check then decides, where `accept` has not already refused it).
+        None when this horizon allows none: a sweep that fails, or no iterate clear at every
+        sample."""
         a = self.initial()
         order = np.argsort(-np.linalg.norm(self.goals - self.starts, axis=1), kind="stable")
         active = np.ones(self.n, bool)
-        history, clearest = [], (0.0, None, 0)
+        history, clearest = [], (0.0, None)
         for sweep in range(1, sweeps + 1):
             swept = self._sweep(a, order[active[order]])
             if swept is None:
@@ -605,15 +607,16 @@ class SmoothTrajectories:
             if shortfall[:, 1].max() <= 0.0:  # clear at every sample, with some margin to spare
                 return self._plan(a, sweep)
             if worst <= clearest[0]:
-                clearest = (worst, a.copy(), sweep)
-                plan = self._plan(a, sweep)
-                if accept is not None and accept(plan):
-                    plan.accepted = True
-                    return plan
+                plan = self._plan(a.copy(), sweep)
+                if accept is not None:
+                    plan.accepted = bool(accept(plan))
+                    if plan.accepted:
+                        return plan
+                clearest = (worst, plan)
             if len(history) > STALL_SWEEPS and self._stalled(history):
                 break
             active = shortfall[:, 0] > -self.margin
-        return None if clearest[1] is None else self._plan(clearest[1], clearest[2])
+        return clearest[1]
 
     def _sweep(self, a, drones):
         """Solve each of `drones` in turn against the others' latest trajectories (updates a);
