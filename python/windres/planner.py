@@ -45,6 +45,14 @@ NEAR_BOUND = 0.02
 # Straight flights that order but end later than this many times their slowest flight are flown
 # as smooth trajectories where those end sooner (the refinement of smooth horizons stops near 1.04x).
 SMOOTH_IF_ABOVE = 1.05
+# The smooth programme flies the upper drone of a stacked pair to its goal first and holds it there
+# while the one beneath arrives; a bottleneck assignment that gives an upper goal to a drone with
+# one of the slowest flights leaves it no time to, and the programme stalls on that pair (the
+# pair short on most dense horizons that gave no plan, bench/results/smooth_horizons_dense15.txt).
+# So where no ordering exists, smooth trajectories fly the stacked-aware assignment with this
+# hold (s) first: 30 dense 100-drone scenes 1.183x the bottleneck bound in 0.81x the planning time
+# (1.204x before), bench/results/complete_planner_dense30_stacked.txt.
+STACKED_SMOOTH_HOLD = 0.35
 
 
 def plan(
@@ -290,13 +298,16 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
         ):
             if not np.array_equal(hungarian(), index):
                 candidates.append(("hungarian", hungarian()))
-    if not attempts and assign == "bottleneck":
+    last_resort = not attempts and assign == "bottleneck"
+    if last_resort:
         attempts += _last_resort(context, [index for _, index in candidates])
     if not attempts:
         raise errors[0]
     best = min(attempts, key=lambda a: a.makespan)
     hungarian_planned = any(name == "hungarian" for name, _ in candidates)
-    if best.smooth is not None and best.assign == "bottleneck" and not hungarian_planned:
+    # the bottleneck assignment's smooth trajectories, to its own goals or the stacked-aware ones
+    smooth_bottleneck = best.smooth is not None and best.assign in ("bottleneck", "stacked-aware") and not last_resort
+    if smooth_bottleneck and not hungarian_planned:
         return _shorter_straight(context, best, hungarian())
     return best
 
@@ -328,10 +339,20 @@ def _last_resort(c: _AttemptContext, tried: list) -> list:
     return []
 
 
-def _stacked_aware(c: _AttemptContext) -> np.ndarray:
-    """assignment.stacked_aware_assignment with the smooth programme's stacking rule and hold; the
-    pairs relaxed at each end are not stacked (no hold in partial mode)."""
-    from windres.smooth_trajectories import PAIR_MARGIN, POSE_HOLD, separations, stacked_pairs
+def _stacked_aware(c: _AttemptContext, hold: float | None = None) -> np.ndarray:
+    """assignment.stacked_aware_assignment with the smooth programme's stacking rule and (unless
+    given) its hold; the pairs relaxed at each end are not stacked (no hold in partial mode)."""
+    from windres.smooth_trajectories import POSE_HOLD
+
+    problem = c.problem
+    hold = 0.0 if c.base == _core.Compatibility.PARTIAL else POSE_HOLD if hold is None else hold
+    return stacked_aware_assignment(problem.starts, problem.goals, problem.profile.limits, *_stacked_uppers(c), hold)
+
+
+def _stacked_uppers(c: _AttemptContext) -> list:
+    """(n,) bool per end: the start poses (drones) and the goal poses (goal rows) that are the upper
+    one of a pair stacked by the smooth programme's rule, where the mode does not relax the pair."""
+    from windres.smooth_trajectories import PAIR_MARGIN, separations, stacked_pairs
 
     problem = c.problem
     _, full = separations(problem.profile)
@@ -341,8 +362,18 @@ def _stacked_aware(c: _AttemptContext) -> np.ndarray:
         for lower, upper in pairs:
             excluded[lower, upper] = excluded[upper, lower] = True
         uppers.append(stacked_pairs(poses, full, PAIR_MARGIN, excluded).any(axis=1))
-    hold = 0.0 if c.base == _core.Compatibility.PARTIAL else POSE_HOLD
-    return stacked_aware_assignment(problem.starts, problem.goals, problem.profile.limits, *uppers, hold)
+    return uppers
+
+
+def _smooth_goals(c: _AttemptContext, goal_index, assign):
+    """(assignment name, goal index) that smooth trajectories are tried to in turn: for the
+    bottleneck assignment of poses with stacked pairs (not in partial mode), the stacked-aware one
+    with STACKED_SMOOTH_HOLD first; then `goal_index` itself."""
+    if assign == "bottleneck" and c.base != _core.Compatibility.PARTIAL and any(u.any() for u in _stacked_uppers(c)):
+        index = _stacked_aware(c, STACKED_SMOOTH_HOLD)
+        if not np.array_equal(index, goal_index):
+            yield "stacked-aware", index
+    yield assign, goal_index
 
 
 def _shorter_straight(c: _AttemptContext, smooth: _Attempt, index) -> _Attempt:
@@ -463,9 +494,10 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
     COMPARE_MAX_DRONES or where those fail, the sequential construction: the shorter plan."""
     problem = c.problem
     if c.smooth_valid is not None and problem.n <= SMOOTH_MAX_DRONES:
-        smooth = _smooth_to(c, goal_index)
-        if smooth is not None:
-            return _Attempt(formation, None, goal_index, assign, smooth=smooth)
+        for name, index in _smooth_goals(c, goal_index, assign):
+            smooth = _smooth_to(c, index)
+            if smooth is not None:
+                return _Attempt(formation, None, index, name, smooth=smooth)
     goals = problem.goals[goal_index]
     modes = c.bound.modes_for([int(g) for g in goal_index])
     sample_dt = formation.check_interval(c.exact_interval)

@@ -282,6 +282,53 @@ def test_the_stacked_aware_assignment_is_the_least_makespan_of_held_flights():
     assert held[np.arange(n), plain].max() >= best  # the plain one does not see the holds
 
 
+def _upper_goal_to_the_slowest_flight():
+    """Goal 0 is 0.80 m above goal 1 (stacked: its drone must arrive first and hold). Drone 2's
+    4.0 s flight is the bottleneck; within it the least squared distances give goal 0 to drone 0,
+    whose 3.8 s flight leaves it no time to hold, and goal 1 to drone 1 beside it."""
+    starts = np.array([[0.2, 1.0, 1.6], [3.5, 1.02, 0.8], [0.5, 4.5, 1.2]])
+    goals = np.array([[3.0, 1.0, 1.6], [3.0, 1.02, 0.8], [3.5, 4.5, 1.2]])
+    return windres.Problem(starts, goals, arena=ROOM)
+
+
+def test_smooth_trajectories_first_fly_the_assignment_that_leaves_upper_goals_time_to_hold():
+    from types import SimpleNamespace
+
+    import windres.planner as planner
+
+    problem = _upper_goal_to_the_slowest_flight()
+    plain = bottleneck_assignment(problem.starts, problem.goals, problem.profile.limits)
+    np.testing.assert_array_equal(plain, [0, 1, 2])
+    context = SimpleNamespace(problem=problem, base=_core.Compatibility.FULL, pose_pairs=([], []))
+    tried = list(planner._smooth_goals(context, plain, "bottleneck"))
+    assert [name for name, _ in tried] == ["stacked-aware", "bottleneck"]
+    np.testing.assert_array_equal(tried[0][1], [1, 0, 2])  # the upper goal to the drone beside it
+    assert [name for name, _ in planner._smooth_goals(context, plain, "identity")] == ["identity"]
+    partial = SimpleNamespace(problem=problem, base=_core.Compatibility.PARTIAL, pose_pairs=([], []))
+    assert [name for name, _ in planner._smooth_goals(partial, plain, "bottleneck")] == ["bottleneck"]
+    apart = windres.Problem(problem.starts, problem.goals + [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
+    unstacked = SimpleNamespace(problem=apart, base=_core.Compatibility.FULL, pose_pairs=([], []))
+    assert [name for name, _ in planner._smooth_goals(unstacked, plain, "bottleneck")] == ["bottleneck"]
+
+
+def test_a_dense_hundred_drones_fly_shorter_to_the_stacked_aware_goals(monkeypatch):
+    """bench_complete_planner.py's dense 100-drone scene 4: smooth trajectories to the bottleneck
+    goals end 1.17x the bottleneck bound, those to the stacked-aware goals 1.07x."""
+    import windres.planner as planner
+
+    rng = np.random.default_rng(1004)
+    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
+    starts, goals = random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+    problem = windres.Problem(starts, goals)
+    plan = windres.plan(problem)
+    assert plan.extra["planner"]["assignment_used"] == "stacked-aware"
+    assert windres.validate(plan, sample_dt=0.005).valid
+    monkeypatch.setattr(planner, "_smooth_goals", lambda c, index, assign: iter([(assign, index)]))
+    bottleneck = windres.plan(problem)
+    assert bottleneck.extra["planner"]["assignment_used"] == "bottleneck"
+    assert plan.makespan < bottleneck.makespan
+
+
 def _pose_clear(problem, goals):
     from windres.detours import room_of
     from windres.grid_resolution import resolve
