@@ -24,7 +24,7 @@ from windres.options import (
 from windres.pose_clear_detours import plan_pose_clear
 from windres.problem import Problem
 from windres.relaxation import RelaxedPair, relaxed_pairs, wind_bound_pairs
-from windres.smooth_detours import CHECK_DT, plan_smooth
+from windres.smooth_detours import plan_smooth
 from windres.timed_plan import TimedPlan, pieces_of
 from windres.validation import planned_flights, validate
 
@@ -143,11 +143,11 @@ def plan(
     stage_begins(PLAN_STAGES[1])
     t0 = time.perf_counter()
 
-    def smooth_plan_valid(index, pieces) -> bool:
+    def smooth_plan_valid(index, pieces, sample_dt) -> bool:
         trial = _timed_plan(problem, problem.goals[index], grid, exact_interval, mode, method, assign, seed, index)
         trial.pieces = pieces
         trial.relaxed = [p.to_json() for p in relaxed_pairs(at_start, at_goal, index)]
-        return validate(trial, sample_dt=CHECK_DT).valid
+        return validate(trial, sample_dt=sample_dt).valid
 
     context = _AttemptContext(
         problem,
@@ -259,7 +259,7 @@ class _AttemptContext:
     detours: bool
     exact_interval: float
     threads: int
-    smooth_valid: object  # (goal_index, pieces) -> bool, or None: no smooth trajectories
+    smooth_valid: object  # (goal_index, pieces, sample_dt) -> bool, or None: no smooth trajectories
     clearance: object  # StaticClearance of the construction's finest check (detours need exact_interval > 0)
     base: object  # Compatibility of the mode
     pose_pairs: tuple  # (lower, upper) pairs relaxed at the starts (drones) and at the goals (goal rows)
@@ -469,7 +469,7 @@ def _smooth_to(c: _AttemptContext, goal_index, shorter_than: float = np.inf):
     `shorter_than` s, or None (smooth_detours.plan_smooth)."""
     problem = c.problem
     modes = c.bound.modes_for([int(g) for g in goal_index])
-    check = lambda pieces: c.smooth_valid(goal_index, pieces)  # noqa: E731
+    check = lambda pieces, sample_dt: c.smooth_valid(goal_index, pieces, sample_dt)  # noqa: E731
     room = room_of(problem)
     return plan_smooth(problem, problem.goals[goal_index], modes, room, c.seed, check, shorter_than, c.step)
 

@@ -27,6 +27,11 @@ UNDER_PLAN = 0.98
 DETOUR_TOLERANCE = 0.05
 # Sampling period of the exact check a smooth plan must pass (windres.validate's for such plans).
 CHECK_DT = 0.01
+# The plan returned also passes it every millisecond (the benches' criterion): a clash shorter than
+# CHECK_DT can fall between its samples (the dense 100-drone bench's seed 1: drone 53 in drone 71's
+# wind near t = 2.00 s, clear at every 10 ms sample). Where it does not, the next longer valid
+# horizon's plan is checked so, and returned if it passes.
+FINAL_CHECK_DT = 0.001
 
 
 @dataclass
@@ -47,8 +52,9 @@ def plan_smooth(
     problem, goals, modes, room, seed: int, check, shorter_than: float = np.inf, progress=None
 ) -> SmoothFlights | None:
     """Smooth trajectories for every drone, or None when no horizon tried gives one the exact
-    check passes. `check(pieces)` returns True when the plan with these pieces is valid; only
-    horizons under `shorter_than` (s) are tried; `progress` is told each horizon as it begins."""
+    check passes. `check(pieces, sample_dt)` returns True when the plan with these pieces is valid
+    under the exact check at that sampling period; only horizons under `shorter_than` (s) are
+    tried; `progress` is told each horizon as it begins."""
     from windres.smooth_trajectories import LIMIT_SHARE, SmoothTrajectories  # the solver, only when needed
 
     full = modes.base == _core.Compatibility.FULL
@@ -63,12 +69,12 @@ def plan_smooth(
         )
         # The exact check is asked of the programme's clear iterates as they come (it takes a
         # fraction of a sweep), so a horizon ends at the first one valid.
-        solution = programme.solve(accept=lambda plan: check(_pieces(plan)))
+        solution = programme.solve(accept=lambda plan: check(_pieces(plan), CHECK_DT))
         if solution is None:
             outcome = "no convergence"
         else:
             pieces = _pieces(solution)
-            valid = solution.accepted if solution.accepted is not None else check(pieces)
+            valid = solution.accepted if solution.accepted is not None else check(pieces, CHECK_DT)
             outcome = "valid" if valid else "exact check failed"
         tried.append((factor, outcome if warm is None else f"{outcome} (refined)"))
         return (solution, pieces) if outcome == "valid" else None
@@ -83,7 +89,7 @@ def plan_smooth(
         failed = factor
     if found is None:
         return None
-    valid = factor
+    valid, kept = factor, [(factor, found)]
     for _ in range(REFINE_STEPS):
         if valid - failed < REFINE_TOLERANCE * valid:
             break
@@ -93,8 +99,12 @@ def plan_smooth(
             failed = middle
         else:
             found, valid = shorter, middle
-    solution, pieces = found
-    return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
+            kept.append((middle, found))
+    for factor, (solution, pieces) in reversed(kept):  # the shortest first
+        if check(pieces, FINAL_CHECK_DT):
+            return SmoothFlights(pieces, solution.horizon, _strayed(solution, problem.starts, goals), tried)
+        tried.append((factor, f"exact check failed at {1000 * FINAL_CHECK_DT:g} ms"))
+    return None
 
 
 def _pieces(solution) -> list:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 from itertools import permutations
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -78,6 +79,30 @@ def test_the_first_valid_horizon_is_refined_from_its_own_trajectories():
     assert refined and min(refined) < first, tried
     assert plan.makespan == pytest.approx(min(refined) * info["lower_bound"])
     assert_flyable(plan)
+
+
+def test_a_smooth_plan_the_millisecond_check_refuses_gives_way_to_the_next_longer_valid_horizon(monkeypatch):
+    # The 10 ms check can miss a clash shorter than its period (the dense bench's seed 1 had one);
+    # here the shortest valid horizon is made to fail the final check.
+    import windres.planner as planner
+
+    real, refused = planner.validate, []
+
+    def validate(plan, **kwargs):
+        if kwargs.get("sample_dt") == 0.001 and not refused:
+            refused.append(plan.makespan)
+            return SimpleNamespace(valid=False)
+        return real(plan, **kwargs)
+
+    monkeypatch.setattr(planner, "validate", validate)
+    s, g = line_swap()
+    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity")
+    tried = plan.extra["planner"]["smooth"]["tried"]
+    valid = sorted(factor for factor, outcome in tried if outcome.startswith("valid"))
+    assert len(valid) >= 2 and refused == [pytest.approx(valid[0] * plan.extra["planner"]["lower_bound"])]
+    assert [valid[0], "exact check failed at 1 ms"] in tried
+    assert plan.makespan == pytest.approx(valid[1] * plan.extra["planner"]["lower_bound"])
+    assert_flyable(plan, sample_dt=0.001)
 
 
 @pytest.mark.parametrize("scene, needs", [(line_swap, "parked"), (cycle, "parked"), (parked_on_path, "detoured")])
@@ -292,8 +317,6 @@ def _upper_goal_to_the_slowest_flight():
 
 
 def test_smooth_trajectories_first_fly_the_assignment_that_leaves_upper_goals_time_to_hold():
-    from types import SimpleNamespace
-
     import windres.planner as planner
 
     problem = _upper_goal_to_the_slowest_flight()
