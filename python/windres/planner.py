@@ -50,9 +50,14 @@ SMOOTH_IF_ABOVE = 1.05
 # one of the slowest flights leaves it no time to, and the programme stalls on that pair (the
 # pair short on most dense horizons that gave no plan, bench/results/smooth_horizons_dense15.txt).
 # So where no ordering exists, smooth trajectories fly the stacked-aware assignment with this
-# hold (s) first: 30 dense 100-drone scenes 1.183x the bottleneck bound in 0.81x the planning time
-# (1.204x before), bench/results/complete_planner_dense30_stacked.txt.
+# hold (s) first (with STACKED_KEEP_WITHIN: 30 dense 100-drone scenes 1.204x -> 1.166x the
+# bottleneck bound, 10.1 -> 12.8 s mean planning; bench/results/complete_planner_dense30_stacked.txt).
 STACKED_SMOOTH_HOLD = 0.35
+# A smooth plan to the stacked-aware goals that ends later than this many times the bottleneck
+# goals' slowest straight flight is compared with smooth trajectories to those goals, tried under
+# it (the 200-scene room bench's seed 153: 1.28x the bound to the stacked-aware goals, 1.04x to
+# the bottleneck ones).
+STACKED_KEEP_WITHIN = 1.10
 
 
 def plan(
@@ -339,13 +344,13 @@ def _last_resort(c: _AttemptContext, tried: list) -> list:
     return []
 
 
-def _stacked_aware(c: _AttemptContext, hold: float | None = None) -> np.ndarray:
-    """assignment.stacked_aware_assignment with the smooth programme's stacking rule and (unless
-    given) its hold; the pairs relaxed at each end are not stacked (no hold in partial mode)."""
+def _stacked_aware(c: _AttemptContext) -> np.ndarray:
+    """assignment.stacked_aware_assignment with the smooth programme's stacking rule and hold; the
+    pairs relaxed at each end are not stacked (no hold in partial mode)."""
     from windres.smooth_trajectories import POSE_HOLD
 
     problem = c.problem
-    hold = 0.0 if c.base == _core.Compatibility.PARTIAL else POSE_HOLD if hold is None else hold
+    hold = 0.0 if c.base == _core.Compatibility.PARTIAL else POSE_HOLD
     return stacked_aware_assignment(problem.starts, problem.goals, problem.profile.limits, *_stacked_uppers(c), hold)
 
 
@@ -369,8 +374,12 @@ def _smooth_goals(c: _AttemptContext, goal_index, assign):
     """(assignment name, goal index) that smooth trajectories are tried to in turn: for the
     bottleneck assignment of poses with stacked pairs (not in partial mode), the stacked-aware one
     with STACKED_SMOOTH_HOLD first; then `goal_index` itself."""
-    if assign == "bottleneck" and c.base != _core.Compatibility.PARTIAL and any(u.any() for u in _stacked_uppers(c)):
-        index = _stacked_aware(c, STACKED_SMOOTH_HOLD)
+    uppers = _stacked_uppers(c) if assign == "bottleneck" and c.base != _core.Compatibility.PARTIAL else []
+    if any(u.any() for u in uppers):
+        problem = c.problem
+        index = stacked_aware_assignment(
+            problem.starts, problem.goals, problem.profile.limits, *uppers, STACKED_SMOOTH_HOLD
+        )
         if not np.array_equal(index, goal_index):
             yield "stacked-aware", index
     yield assign, goal_index
@@ -494,10 +503,9 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
     COMPARE_MAX_DRONES or where those fail, the sequential construction: the shorter plan."""
     problem = c.problem
     if c.smooth_valid is not None and problem.n <= SMOOTH_MAX_DRONES:
-        for name, index in _smooth_goals(c, goal_index, assign):
-            smooth = _smooth_to(c, index)
-            if smooth is not None:
-                return _Attempt(formation, None, index, name, smooth=smooth)
+        smooth = _smooth_attempt(c, formation, goal_index, assign)
+        if smooth is not None:
+            return smooth
     goals = problem.goals[goal_index]
     modes = c.bound.modes_for([int(g) for g in goal_index])
     sample_dt = formation.check_interval(c.exact_interval)
@@ -516,6 +524,20 @@ def _detoured_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Att
                 raise
     best = min(candidates, key=lambda d: d.schedule.makespan)
     return _Attempt(formation, best.schedule, goal_index, assign, detoured=best)
+
+
+def _smooth_attempt(c: _AttemptContext, formation, goal_index, assign) -> _Attempt | None:
+    """Smooth trajectories to the goals `_smooth_goals` gives, in turn, until a plan ends within
+    STACKED_KEEP_WITHIN of `goal_index`'s slowest straight flight; each later one is tried only
+    under the plan in hand, and the shortest kept (None: no plan)."""
+    best, good = None, STACKED_KEEP_WITHIN * _slowest_flight(c.problem, goal_index)
+    for name, index in _smooth_goals(c, goal_index, assign):
+        smooth = _smooth_to(c, index, np.inf if best is None else best.smooth.makespan)
+        if smooth is not None and (best is None or smooth.makespan < best.smooth.makespan):
+            best = _Attempt(formation, None, index, name, smooth=smooth)
+        if best is not None and best.smooth.makespan <= good:
+            break
+    return best
 
 
 def _pose_bound_pairs(problem: Problem, mode: str, clearance) -> tuple[list, list]:

@@ -352,6 +352,27 @@ def test_a_dense_hundred_drones_fly_shorter_to_the_stacked_aware_goals(monkeypat
     assert plan.makespan < bottleneck.makespan
 
 
+def test_a_stacked_aware_smooth_plan_that_ends_late_is_compared_with_the_bottleneck_goals(monkeypatch):
+    """bench_complete_planner.py's room scene 153 (30 interchangeable drones): smooth trajectories
+    to the stacked-aware goals end 1.28x the bottleneck bound, to the bottleneck goals 1.04x."""
+    import windres.planner as planner
+
+    rng = np.random.default_rng(153)
+    n = int(rng.integers(5, 41))
+    s = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
+    g = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
+    problem = windres.Problem(s, g, arena=ROOM)
+    plan = windres.plan(problem)
+    info = plan.extra["planner"]
+    assert info["assignment_used"] == "bottleneck" and info["smooth"] is not None
+    assert plan.makespan <= 1.10 * info["lower_bound"]
+    assert_flyable(plan, sample_dt=0.001)
+    monkeypatch.setattr(planner, "STACKED_KEEP_WITHIN", np.inf)  # keep whatever the stacked-aware goals give
+    stacked = windres.plan(problem)
+    assert stacked.extra["planner"]["assignment_used"] == "stacked-aware"
+    assert plan.makespan < stacked.makespan
+
+
 def _pose_clear(problem, goals):
     from windres.detours import room_of
     from windres.grid_resolution import resolve
