@@ -43,6 +43,14 @@ def stacked():
     return s, s + [2.0, 2.0, 0.0]
 
 
+def room_scene(seed: int):
+    """bench_complete_planner.py's random room transition of this seed: 5-40 drones, 0.35 m apart."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(5, 41))
+    low, high = (0.0, 0.0, 0.3), (5.0, 5.0, 3.0)
+    return random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35)
+
+
 def assert_flyable(plan, sample_dt=0.002):
     """Valid on the grid and under exact geometry sampled every sample_dt, in the plan's own mode."""
     assert windres.validate(plan).valid
@@ -220,10 +228,7 @@ def test_the_upper_of_a_close_goal_pair_arrives_first():
 def test_close_goal_pairs_no_longer_leave_the_construction_without_an_order():
     # A random scene (bench/bench_complete_planner.py, fixed roles, seed 43) that the construction
     # refused while it did not know which of two close goals must be taken first.
-    rng = np.random.default_rng(43)
-    n = int(rng.integers(5, 41))
-    s, g = (random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35) for _ in range(2))
-    plan = windres.plan(windres.Problem(s, g, arena=ROOM), assign="identity", smooth=False)
+    plan = windres.plan(windres.Problem(*room_scene(43), arena=ROOM), assign="identity", smooth=False)
     assert plan.extra["planner"]["detoured_drones"], "the scene must need what it tests"
     assert_flyable(plan)
 
@@ -357,11 +362,7 @@ def test_a_stacked_aware_smooth_plan_that_ends_late_is_compared_with_the_bottlen
     to the stacked-aware goals end 1.28x the bottleneck bound, to the bottleneck goals 1.04x."""
     import windres.planner as planner
 
-    rng = np.random.default_rng(153)
-    n = int(rng.integers(5, 41))
-    s = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
-    g = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
-    problem = windres.Problem(s, g, arena=ROOM)
+    problem = windres.Problem(*room_scene(153), arena=ROOM)
     plan = windres.plan(problem)
     info = plan.extra["planner"]
     assert info["assignment_used"] == "bottleneck" and info["smooth"] is not None
@@ -667,11 +668,7 @@ def test_where_the_bottleneck_lines_need_smooth_trajectories_shorter_hungarian_l
     no ordering and fly smooth trajectories (3.63 s; 1.3x their bound before auto mode relaxed the
     pairs its poses leave under a centimetre); the Hungarian assignment's straight flights order
     and end sooner (3.61 s)."""
-    rng = np.random.default_rng(43)
-    n = int(rng.integers(5, 41))
-    s = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
-    g = random_formation(n, rng, (0.0, 0.0, 0.3), (5.0, 5.0, 3.0), 0.35)
-    problem = windres.Problem(s, g, arena=ROOM)
+    problem = windres.Problem(*room_scene(43), arena=ROOM)
     plan = windres.plan(problem)
     info = plan.extra["planner"]
     assert info["assignment_used"] == "hungarian" and info["smooth"] is None and not info["detoured_drones"]
@@ -688,14 +685,11 @@ def test_smooth_trajectories_to_the_bottleneck_goals_replace_swapped_straight_fl
     """bench_complete_planner.py's room seed 121 (14 interchangeable drones): goal swapping orders
     the straight flights by trading their delays for a slower flight, 1.34x the bottleneck bound;
     smooth trajectories to the bottleneck assignment's goals end within 1.05x."""
-    rng = np.random.default_rng(121)
-    n = int(rng.integers(5, 41))
-    low, high = (0.0, 0.0, 0.3), (5.0, 5.0, 3.0)
-    starts, goals = random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35)
+    starts, goals = room_scene(121)
     problem = windres.Problem(starts, goals, arena=(0, 0, 0, 5, 5, 3))
     limits = problem.profile.limits
     best = bottleneck_assignment(starts, goals, limits)
-    bound = float(flight_times(starts, goals, np.arange(n), best, limits).max())
+    bound = float(flight_times(starts, goals, np.arange(len(starts)), best, limits).max())
     straight = windres.plan(problem, smooth=False)
     assert straight.extra["planner"]["swaps_kept"] > 0 and straight.makespan > 1.3 * bound
     plan = windres.plan(problem)
