@@ -51,7 +51,7 @@ SMOOTH_IF_ABOVE = 1.05
 # pair short on most dense horizons that gave no plan, bench/results/smooth_horizons_dense15.txt).
 # So where no ordering exists, smooth trajectories fly the stacked-aware assignment with this
 # hold (s) first (with STACKED_KEEP_WITHIN: 30 dense 100-drone scenes 1.204x -> 1.166x the
-# bottleneck bound, 10.1 -> 12.8 s mean planning; bench/results/complete_planner_dense30_stacked.txt).
+# bottleneck bound, at more planning time; bench/results/complete_planner_dense30_stacked.txt).
 STACKED_SMOOTH_HOLD = 0.35
 # A smooth plan to the stacked-aware goals that ends later than this many times the bottleneck
 # goals' slowest straight flight is compared with smooth trajectories to those goals, tried under

@@ -341,7 +341,7 @@ def test_smooth_trajectories_first_fly_the_assignment_that_leaves_upper_goals_ti
 
 def test_a_dense_hundred_drones_fly_shorter_to_the_stacked_aware_goals(monkeypatch):
     """bench_complete_planner.py's dense 100-drone scene 4: smooth trajectories to the bottleneck
-    goals end 1.17x the bottleneck bound, those to the stacked-aware goals 1.07x."""
+    goals end 1.17x the bottleneck bound, those to the stacked-aware goals 1.04x."""
     import windres.planner as planner
 
     rng = np.random.default_rng(1004)
