@@ -310,8 +310,11 @@ def _assigned_attempt(context: _AttemptContext, goal_index, assign) -> _Attempt:
         raise errors[0]
     best = min(attempts, key=lambda a: a.makespan)
     hungarian_planned = any(name == "hungarian" for name, _ in candidates)
-    # the bottleneck assignment's smooth trajectories, to its own goals or the stacked-aware ones
-    smooth_bottleneck = best.smooth is not None and best.assign in ("bottleneck", "stacked-aware") and not last_resort
+    # the bottleneck assignment's smooth trajectories: to its goals, or to the stacked-aware ones
+    # that its smooth attempt tries first (not the last resort's stacked-aware assignment)
+    smooth_bottleneck = best.smooth is not None and (
+        best.assign == "bottleneck" or (best.assign == "stacked-aware" and not last_resort)
+    )
     if smooth_bottleneck and not hungarian_planned:
         return _shorter_straight(context, best, hungarian())
     return best
