@@ -93,11 +93,10 @@ def _worst_pair(programme, a) -> dict:
     """The pair furthest short at iterate a: drones, sample time, shortfall, and its poses."""
     pos, vel = programme.states(a)
     kappa = programme._stopping_scale(vel)
-    speed = np.linalg.norm(vel, axis=-1)
     worst = (0.0, None)
     for i in range(programme.n):
-        near = programme._near_drones(i, pos, pos + kappa[..., None] * vel, speed, kappa)
-        gaps = programme._pair_gaps(i, pos, vel, kappa, near=near).gap
+        near = programme.pairs.near_drones(i, pos, vel, kappa)
+        gaps = programme.pairs.gaps(i, pos, vel, kappa, near)
         if gaps.size and gaps.min() < worst[0]:
             s, j = np.unravel_index(np.argmin(gaps), gaps.shape)
             worst = (float(gaps[s, j]), (i, int(near[j]), float(programme.kin.times[s])))

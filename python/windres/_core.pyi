@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__ = ['BottleneckMatching', 'BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'bottleneck_matching', 'compute_footprint', 'exchange_goals', 'find_path', 'fit_wind_shape', 'maximum_matching', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
+__all__ = ['BottleneckMatching', 'BufferKind', 'BufferShape', 'Compatibility', 'DelayMatrix', 'DownwashModel', 'DownwashParams', 'DroneProfile', 'Footprint', 'Formation', 'Frustum', 'GoalSwapOptions', 'GoalSwapResult', 'GridSpec', 'GrowingCylinder', 'Leg', 'MotionLimits', 'NeighborMode', 'OctreeReservationGrid', 'PairModes', 'PolynomialTrajectory', 'PoseBoundPairs', 'ReservationGrid', 'ReservationKind', 'ReservationResult', 'ReservationStatus', 'RotorGeometry', 'RunResult', 'Schedule', 'ScheduleOptions', 'SequentialLegs', 'SimConfig', 'SimDrone', 'SmoothPairs', 'StaticClearance', 'StoppingDistanceTable', 'StraightLineMotion', 'TrackingGains', 'ValidationReport', 'VerticalSolid', 'Violation', 'WaypointPath', 'WindReadings', 'bottleneck_matching', 'compute_footprint', 'exchange_goals', 'find_path', 'fit_wind_shape', 'maximum_matching', 'optimize_by_goal_swapping', 'schedule_from_order', 'sequential_legs', 'sim_drone_from_profile', 'sim_run_plan', 'sim_run_reactive', 'sim_run_references', 'sim_threads_for', 'standard_detours', 'straight_line_durations', 'swept_cylinder_overlaps_box', 'validate_continuous']
 class BottleneckMatching:
     @staticmethod
     def _pybind11_conduit_v1_(*args, **kwargs):
@@ -257,6 +257,10 @@ class DroneProfile:
         ...
     def stopping_distance(self, velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> float:
         ...
+    def stopping_distances(self, velocities: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        stopping_distance of each row of an (N, 3) array of velocities
+        """
     def wind_scale(self, speed: typing.SupportsFloat | typing.SupportsIndex) -> float:
         ...
     def wind_shape(self, speed: typing.SupportsFloat | typing.SupportsIndex) -> VerticalSolid:
@@ -436,6 +440,15 @@ class GridSpec:
         ...
     @property
     def dt(self) -> float:
+        ...
+class GrowingCylinder:
+    """
+    A vertical cylinder (radius, half height) growing with speed
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    def __init__(self, radius: typing.SupportsFloat | typing.SupportsIndex, half_height: typing.SupportsFloat | typing.SupportsIndex, radius_per_speed: typing.SupportsFloat | typing.SupportsIndex = 0.0, half_height_per_speed: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
 class Leg:
     @staticmethod
@@ -1050,6 +1063,29 @@ class SimDrone:
     @wind_growth_per_speed.setter
     def wind_growth_per_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class SmoothPairs:
+    """
+    The smooth programme's pair gaps and rows for one horizon
+    """
+    @staticmethod
+    def _pybind11_conduit_v1_(*args, **kwargs):
+        ...
+    def __init__(self, partial: GrowingCylinder, full: GrowingCylinder, level_band: typing.SupportsFloat | typing.SupportsIndex, margin: typing.SupportsFloat | typing.SupportsIndex, near: typing.SupportsFloat | typing.SupportsIndex, prune_slack: typing.SupportsFloat | typing.SupportsIndex, accept: typing.SupportsFloat | typing.SupportsIndex, cap_radius: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], cap_half: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin_radius: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin_half: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], both: typing.Annotated[numpy.typing.ArrayLike, numpy.bool], relaxed: typing.Annotated[numpy.typing.ArrayLike, numpy.bool]) -> None:
+        ...
+    def gaps(self, i: typing.SupportsInt | typing.SupportsIndex, positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocities: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], kappas: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], others: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Drone i's gap to each of others at every sample, (samples, len(others))
+        """
+    def near_drones(self, i: typing.SupportsInt | typing.SupportsIndex, positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocities: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], kappas: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> list[int]:
+        ...
+    def rows(self, i: typing.SupportsInt | typing.SupportsIndex, positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocities: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], kappas: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.int64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        Drone i's rows (samples, weights (m, 3), kappas, lows): weights . (p + kappa v) >= low
+        """
+    def shortfalls(self, positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocities: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], kappas: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (drones, 2): each drone's largest shortfall beyond clear and beyond accept of the margin
+        """
 class StaticClearance:
     """
     Clearance checks against drones hovering where they are

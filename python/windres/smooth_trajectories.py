@@ -3,9 +3,10 @@
 piecewise-quadratic trajectories over one common horizon. Each drone in turn solves a small convex
 quadratic programme (Clarabel, an interior-point solver) against the others' latest trajectories,
 every pair kept apart by a separating plane taken from the previous iterate (incremental
-sequential convex programming), until a sweep over all drones leaves every pair clear. The
-profile's speed and acceleration limits hold by construction; the result is checked with exact
-geometry before it is used."""
+sequential convex programming), until a sweep over all drones leaves every pair clear; the
+pairs' gaps and planes come from the core (windres/motion/smooth_pairs.hpp). The profile's speed
+and acceleration limits hold by construction; the result is checked with exact geometry before it
+is used."""
 
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from windres import _core
 
 # The Crazyflie holds 31 polynomial pieces per trajectory (docs/plan-format.md).
 MAX_PIECES = 30
+PIECE_SECONDS = 0.2  # the pieces' length where the horizon allows (s)
 # Pair constraints are imposed at samples this far apart; `margin` covers the buffers' relative
 # motion between two samples (two drones at 1 m/s close 0.05 m in half a sample).
 SAMPLE_DT = 0.05
@@ -112,27 +114,6 @@ class SmoothPlan:
         return out
 
 
-@dataclass
-class _Gaps:
-    """Drone i against the J drones that may come near it, (S, J) each: the gap it keeps (m;
-    < 0: short), and per direction (horizontal, vertical) the gaps to the capped and to the whole
-    cylinder, what each needs, the other drone's far end along it, and the pair's margin; where
-    the pair must keep both caps or the whole cylinder; the separating directions (unit normal
-    (S, J, 2), sign of the height difference)."""
-
-    gap: np.ndarray
-    along: tuple
-    whole: tuple
-    needed: tuple
-    needed_whole: tuple
-    within_caps: np.ndarray
-    both: np.ndarray
-    normal: np.ndarray
-    sign: np.ndarray
-    far: tuple
-    margins: tuple
-
-
 class _Kinematics:
     """The samples of one horizon (each in a piece k at local time tau) and the maps from one
     drone's piece accelerations to its sampled positions (from rest at its start) and velocities:
@@ -158,55 +139,77 @@ class _Kinematics:
         return start + self.pos @ a, self.vel @ a
 
 
+class _HorizonRows:
+    """The rows every drone's programme of one horizon shares, as COO triplets (rows, columns,
+    values) with their right-hand sides: the exact double-integrator equations, and per knot
+    velocity then per piece acceleration its vertical limit as two bounds (`rows @ x >= value`)
+    and its horizontal one as a second-order cone ||(x, y)|| <= top (rows: top - 0, -x, -y)."""
+
+    def __init__(self, kin: _Kinematics, limits):
+        K, h = kin.K, kin.h
+        k, ax = np.divmod(np.arange(3 * K), 3)
+        p, v, a = 3 * k + ax, 3 * (K + 1) + 3 * k + ax, 6 * (K + 1) + 3 * k + ax
+        # Per piece and axis: p_k+1 - p_k - h v_k - h^2/2 a_k = 0, then v_k+1 - v_k - h a_k = 0.
+        self.n_dynamics = 6 * K
+        self.dynamics = (
+            np.concatenate([np.repeat(2 * np.arange(3 * K), 4), np.repeat(2 * np.arange(3 * K) + 1, 3)]),
+            np.concatenate([np.stack([p + 3, p, v, a], axis=1).ravel(), np.stack([v + 3, v, a], axis=1).ravel()]),
+            np.concatenate([np.tile([1.0, -1.0, -h, -0.5 * h * h], 3 * K), np.tile([1.0, -1.0, -h], 3 * K)]),
+        )
+        x_column = np.concatenate([3 * (K + 1) + 3 * np.arange(K + 1), 6 * (K + 1) + 3 * np.arange(K)])
+        self.n_cones = c = len(x_column)
+        top_h = np.concatenate([np.full(K + 1, limits.v_horizontal), np.full(K, limits.a_horizontal)]) * LIMIT_SHARE
+        top_v = np.concatenate([np.full(K + 1, limits.v_vertical), np.full(K, limits.a_vertical)]) * LIMIT_SHARE
+        self.vertical = (np.arange(2 * c), np.repeat(x_column + 2, 2), np.tile([1.0, -1.0], c)), np.repeat(-top_v, 2)
+        self.cones = (
+            (np.concatenate([3 * np.arange(c) + 1, 3 * np.arange(c) + 2]), np.concatenate([x_column, x_column + 1]),
+             np.ones(2 * c)),
+            np.stack([top_h, np.zeros(c), np.zeros(c)], axis=1).ravel(),
+        )  # fmt: skip
+
+
 class _DroneProgramme:
     """One drone's quadratic programme. Variables: knot positions p (K+1, 3), knot velocities
     v (K+1, 3), piece accelerations a (K, 3), then one slack per pair row; every constraint
     touches a few of them (sparse and banded, so each solve is quick)."""
 
-    def __init__(self, kin: _Kinematics, limits, start, goal, room, holds=(0.0, 0.0)):
+    def __init__(self, kin: _Kinematics, shared: _HorizonRows, start, goal, room, holds=(0.0, 0.0)):
         self.kin = kin
         K, h = kin.K, kin.h
         self.P_at, self.V_at, self.A_at = 0, 3 * (K + 1), 6 * (K + 1)
         self.n_var = 9 * K + 6
-        self.eq = _Triplets()
-        for k in range(K):
-            for ax in range(3):
-                self.eq.row(
-                    {self.p(k + 1, ax): 1, self.p(k, ax): -1, self.v(k, ax): -h, self.a(k, ax): -0.5 * h * h}, 0
-                )
-                self.eq.row({self.v(k + 1, ax): 1, self.v(k, ax): -1, self.a(k, ax): -h}, 0)
+        self.n_cones = shared.n_cones
         # At rest on its start until holds[0] and on its goal from holds[1] before the end.
-        for k in range(K + 1):
-            pose = start if k * h <= holds[0] + 1e-9 else goal if (K - k) * h <= holds[1] + 1e-9 else None
-            for ax in range(3) if pose is not None else ():
-                self.eq.row({self.p(k, ax): 1}, pose[ax])
-                self.eq.row({self.v(k, ax): 1}, 0)
-        self.ge = _Triplets()  # rows @ x >= value
-        # Horizontal limits as second-order cones ||(x, y)|| <= top (rows: top - 0, -x, -y), vertical as bounds.
-        self.cones = _Triplets()
-        for var, count, top_h, top_v in (
-            (self.v, K + 1, limits.v_horizontal, limits.v_vertical),
-            (self.a, K, limits.a_horizontal, limits.a_vertical),
-        ):
-            for k in range(count):
-                self.cones.row({}, top_h * LIMIT_SHARE)
-                self.cones.row({var(k, 0): 1}, 0.0)
-                self.cones.row({var(k, 1): 1}, 0.0)
-                self.ge.row({var(k, 2): 1}, -top_v * LIMIT_SHARE)
-                self.ge.row({var(k, 2): -1}, -top_v * LIMIT_SHARE)
-        self.n_cones = 2 * K + 1
+        knots = np.arange(K + 1)
+        on_start = knots * h <= holds[0] + 1e-9
+        held = np.flatnonzero(on_start | ((K - knots) * h <= holds[1] + 1e-9))
+        poses = np.where(on_start[held, None], start, goal)
+        first_pose_row = shared.n_dynamics
+        pose_rows = first_pose_row + np.arange(6 * len(held))
+        at_knot = 3 * held[:, None] + np.arange(3)
+        columns = np.stack([self.P_at + at_knot, self.V_at + at_knot], axis=2)
+        eq = [shared.dynamics, (pose_rows, columns.ravel(), np.ones(len(pose_rows)))]
+        eq_b = np.concatenate([np.zeros(first_pose_row), np.stack([poses, np.zeros_like(poses)], 2).ravel()])
+        (v_rows, v_cols, v_vals), v_low = shared.vertical
+        ge, ge_b = [(v_rows, v_cols, v_vals)], [v_low]
         if room is not None:
             # A pose on the room's wall keeps its own side of the margin.
             low = np.minimum(np.asarray(room[0]) + ROOM_MARGIN, np.minimum(start, goal))
             high = np.maximum(np.asarray(room[1]) - ROOM_MARGIN, np.maximum(start, goal))
-            for k in range(K + 1):
-                for ax in range(3):
-                    self.ge.row({self.p(k, ax): 1}, low[ax])
-                    self.ge.row({self.p(k, ax): -1}, -high[ax])
+            p_cols = self.P_at + np.arange(3 * (K + 1))
+            ge.append((len(v_low) + np.arange(6 * (K + 1)), np.repeat(p_cols, 2), np.tile([1.0, -1.0], 3 * (K + 1))))
+            ge_b.append(np.stack([np.tile(low, K + 1), -np.tile(high, K + 1)], 1).ravel())
+        n_eq = len(eq_b)
+        # The equality rows, then the bounds as G rows of `G x + s = h` (negated), then the cones.
+        self._fixed = (
+            tuple(np.concatenate(parts) for parts in zip(*eq, *[(r + n_eq, c, -v) for r, c, v in ge])),
+            np.concatenate([eq_b, -np.concatenate(ge_b)]),
+            n_eq,
+            *shared.cones,
+        )
         diag = np.zeros(self.n_var)
         diag[self.A_at :] = h
         self.energy = diag
-        self._fixed = None  # the equality and limit rows as matrices, built on first solve
 
     def p(self, k, ax):
         return self.P_at + 3 * k + ax
@@ -242,23 +245,6 @@ class _DroneProgramme:
         rows = np.repeat(np.arange(m), cols.shape[1])
         return (rows, cols.ravel(), vals.ravel()), np.asarray(lows, float)
 
-    def _fixed_parts(self):
-        """The equality and limit rows (as G rows of `G x + s = h`) and the cone rows, as COO."""
-        if self._fixed is None:
-            eq_A, eq_b = self.eq.matrix(self.n_var)
-            ge_A, ge_b = self.ge.matrix(self.n_var)
-            top = sp.vstack([eq_A, -ge_A]).tocoo()
-            cone_A, cone_b = self.cones.matrix(self.n_var)
-            cone = cone_A.tocoo()
-            self._fixed = (
-                (top.row, top.col, top.data),
-                np.concatenate([eq_b, -ge_b]),
-                len(eq_b),
-                (cone.row, cone.col, cone.data),
-                cone_b,
-            )
-        return self._fixed
-
     def solve(self, x_prev, pairs):
         """Least squared acceleration near x_prev, each pair row softened by its own slack at a
         high cost (an exact penalty: no slack is used when the rows can all hold; one slack per
@@ -268,7 +254,7 @@ class _DroneProgramme:
         m = g = len(p_low)
         slack_of_row = np.arange(m)
         n = self.n_var + g
-        (t_rows, t_cols, t_vals), t_h, n_eq, (c_rows, c_cols, c_vals), c_h = self._fixed_parts()
+        (t_rows, t_cols, t_vals), t_h, n_eq, (c_rows, c_cols, c_vals), c_h = self._fixed
         top = len(t_h)
         rows = np.concatenate([t_rows, top + p_rows, top + np.arange(m), top + m + np.arange(g), top + m + g + c_rows])
         cols = np.concatenate([t_cols, p_cols, self.n_var + slack_of_row, self.n_var + np.arange(g), c_cols])
@@ -317,24 +303,6 @@ def _near_cap(distance, at_rest):
     return np.where(distance >= at_rest, np.maximum(at_rest, distance - POSE_MARGIN), distance - POSE_MARGIN)
 
 
-class _Triplets:
-    """Sparse rows built one at a time (dict column -> value) with one right-hand side each."""
-
-    def __init__(self):
-        self.r, self.c, self.v, self.b = [], [], [], []
-
-    def row(self, entries: dict, value: float) -> None:
-        n = len(self.b)
-        for col, val in entries.items():
-            self.r.append(n)
-            self.c.append(col)
-            self.v.append(float(val))
-        self.b.append(float(value))
-
-    def matrix(self, cols: int):
-        return sp.csr_matrix((self.v, (self.r, self.c)), shape=(len(self.b), cols)), np.array(self.b)
-
-
 class SmoothTrajectories:
     """One horizon's incremental sequential convex programme for n drones (starts, goals (n, 3)),
     a Separation per pair (full, or partial for the `relaxed` pairs; all partial if not full).
@@ -348,7 +316,7 @@ class SmoothTrajectories:
         self.n = len(self.starts)
         self.horizon = float(horizon)
         # `warm`: a plan over another horizon to start from, its pieces stretched to this one
-        pieces = warm.pieces if warm is not None else int(min(MAX_PIECES, max(4, np.ceil(horizon / 0.2))))
+        pieces = warm.pieces if warm is not None else int(min(MAX_PIECES, max(4, np.ceil(horizon / PIECE_SECONDS))))
         self.kin = _Kinematics(self.horizon, pieces)
         self.warm_accelerations = None if warm is None else warm.accelerations * (warm.horizon / self.horizon) ** 2
         self.partial, self.full = separations(profile)
@@ -360,11 +328,12 @@ class SmoothTrajectories:
         # Closer in height than this, either drone's safety buffer may be in the other's wind.
         top = _top_speed(profile.limits)
         self.level_band = profile.wind_shape(top).z_max + profile.safety_shape.z_max + margin
+        self.pairs = self._pair_geometry()
         self.holds = self._stacked_holds()
         self.seed = seed
+        shared = _HorizonRows(self.kin, profile.limits)
         self.programmes = [
-            _DroneProgramme(self.kin, profile.limits, self.starts[i], self.goals[i], room, self.holds[i])
-            for i in range(self.n)
+            _DroneProgramme(self.kin, shared, self.starts[i], self.goals[i], room, self.holds[i]) for i in range(self.n)
         ]
         self.verbose = False
 
@@ -408,8 +377,8 @@ class SmoothTrajectories:
         """Stopping distance per unit of velocity (s): the stopping point is p + kappa v."""
         speed = np.linalg.norm(vel, axis=-1)
         kappa = np.zeros(speed.shape)
-        for idx in zip(*np.nonzero(speed > 1e-6)):
-            kappa[idx] = self.profile.stopping_distance(vel[idx]) / speed[idx]
+        moving = speed > 1e-6
+        kappa[moving] = self.profile.stopping_distances(vel[moving]) / speed[moving]
         return kappa * 1.1
 
     def _pose_caps(self):
@@ -470,115 +439,25 @@ class SmoothTrajectories:
         scale = np.minimum(1.0, spare / np.maximum(holds.sum(axis=1), 1e-9))
         return [tuple(row) for row in holds * scale[:, None]]
 
-    def _needed(self, i, near, speed_i, speed, rise):
-        """(S, J) each: the radius and half height drone i and each of the `near` drones (J) must
-        keep within the pose caps, and without them; `rise`: how far drone i is above each of
-        them. The wind buffer grows with its own drone's speed and blows down: both grow with the
-        upper drone's speed (a drone may move beneath one that hovers), the radius with the faster
-        one's where the two are level enough for either to be in the other's wind. The caps bound
-        only the part at rest: a pair whose poses are closer than the cylinders still needs the
-        growth while its upper drone moves (so it arrives first, or leaves last, and hovers)."""
-        relaxed = self.relaxed[i, near][None, :]
-        upper = np.where(rise >= 0, speed_i[:, None], speed)
-        level = np.abs(rise) < self.level_band
-        fast = np.where(level, np.maximum(speed_i[:, None], speed), upper)
-        capped, full = [], []
-        for axis, caps, pace in ((0, self.cap_r[i, near].T, fast), (1, self.cap_h[i, near].T, upper)):
-            at_rest = np.where(relaxed, self.partial.at(0.0)[axis], self.full.at(0.0)[axis])
-            moving = np.where(relaxed, self.partial.at(pace)[axis], self.full.at(pace)[axis])
-            capped.append(np.minimum(at_rest, caps) + (moving - at_rest))
-            full.append(moving)
-        return capped[0], capped[1], full[0], full[1]
-
-    def _near_drones(self, i, pos, stop, speed, kappa) -> np.ndarray:
-        """The drones that may come within NEAR of drone i at some sample: the others' gaps are
-        at least the distance between the stopping segments' midpoints, less their half lengths
-        and the largest cylinder at the pair's speed (each such pair would give no row and clear
-        every sample; about half the pairs on the dense 100-drone scenes)."""
-        centre = 0.5 * (pos[:, i, None, :] + stop[:, i, None, :]) - 0.5 * (pos + stop)
-        length = kappa * speed
-        reach = 0.5 * (length[:, i, None] + length)
-        speed = np.maximum(speed[:, i, None], speed)
-        radius = np.maximum(self.partial.radius, self.full.at(speed)[0])
-        half = np.maximum(self.partial.half_height, self.full.at(speed)[1])
-        lower = np.maximum(np.hypot(centre[..., 0], centre[..., 1]) - radius, np.abs(centre[..., 2]) - half) - reach
-        near = np.any(lower < NEAR + self.margin + PRUNE_SLACK, axis=0)
-        near[i] = False
-        return np.flatnonzero(near)
-
-    def _pair_gaps(self, i, pos, vel, kappa, near=None) -> _Gaps:
-        """How far drone i clears the `near` drones (by default those `_near_drones` finds) at
-        every sample, with the current trajectories. A pair is clear along one direction, the one
-        it is clearer along; near poses that the cylinders do not clear (`self.both`), clear of
-        the whole cylinder along one direction, or else within both caps."""
-        speed = np.linalg.norm(vel, axis=-1)
-        stop = pos + kappa[..., None] * vel
-        if near is None:
-            near = self._near_drones(i, pos, stop, speed, kappa)
-        ends_i = (pos[:, i, None, :], stop[:, i, None, :])
-        pos, stop = pos[:, near], stop[:, near]
-        centre = 0.5 * (ends_i[0] + ends_i[1]) - 0.5 * (pos + stop)
-        radius, half, radius_full, half_full = self._needed(i, near, speed[:, i], speed[:, near], centre[..., 2])
-        dxy = np.linalg.norm(centre[..., :2], axis=-1)
-        normal = np.where(dxy[..., None] > 1e-9, centre[..., :2] / np.maximum(dxy, 1e-9)[..., None], [1.0, 0.0])
-        sign = np.where(centre[..., 2] >= 0, 1.0, -1.0)
-        # Projections of j's two ends on the separating directions: i's ends must clear the larger.
-        project = lambda e: np.einsum("sja,sja->sj", normal, np.broadcast_to(e, pos.shape)[..., :2])  # noqa: E731
-        far_h = np.maximum(project(pos), project(stop))
-        far_v = np.maximum(sign * pos[..., 2], sign * stop[..., 2])
-        span_h = np.minimum(project(ends_i[0]), project(ends_i[1])) - far_h
-        span_v = np.minimum(sign * ends_i[0][..., 2], sign * ends_i[1][..., 2]) - far_v
-        gap_h, gap_v = span_h - radius, span_v - half
-        full_h, full_v = span_h - radius_full, span_v - half_full
-        both = self.both[i, near].T
-        within_caps = both & (np.maximum(full_h, full_v) < np.minimum(gap_h, gap_v))
-        gap = np.where(
-            within_caps,
-            np.minimum(gap_h, gap_v),
-            np.where(both, np.maximum(full_h, full_v), np.maximum(gap_h, gap_v)),
+    def _pair_geometry(self) -> _core.SmoothPairs:
+        """The core's gaps and rows of every pair at this horizon's samples (core smooth_pairs.hpp).
+        A pair is clear along one direction, the one it is clearer along; near poses that the
+        cylinders do not clear (`self.both`), clear of the whole cylinder along one direction, or
+        else within both caps. The wind buffer grows with its own drone's speed and blows down:
+        both sizes grow with the upper drone's speed (a drone may move beneath one that hovers),
+        the radius with the faster one's where the two are level enough for either to be in the
+        other's wind. The caps bound only the part at rest: a pair whose poses are closer than
+        the cylinders still needs the growth while its upper drone moves (so it arrives first, or
+        leaves last, and hovers). Pairs that cannot come within NEAR are left out by a lower bound
+        on their gap (the stopping segments' midpoints apart, less their half lengths and the
+        largest cylinder at the pair's speed; about half the pairs on the dense 100-drone scenes)."""
+        cylinder = lambda sep: _core.GrowingCylinder(  # noqa: E731
+            sep.radius, sep.half_height, sep.radius_per_speed, sep.half_height_per_speed
         )
-        return _Gaps(
-            gap, (gap_h, gap_v), (full_h, full_v), (radius, half), (radius_full, half_full), within_caps, both,
-            normal, sign, (far_h, far_v), (self.margins[0][i, near].T, self.margins[1][i, near].T),
+        return _core.SmoothPairs(
+            cylinder(self.partial), cylinder(self.full), self.level_band, self.margin, NEAR, PRUNE_SLACK, ACCEPT,
+            self.cap_r, self.cap_h, self.margins[0], self.margins[1], self.both, self.relaxed,
         )  # fmt: skip
-
-    def _shortfalls(self, gaps: _Gaps) -> tuple[float, float]:
-        """The largest shortfalls (m) of drone i's pairs: beyond clear, and beyond ACCEPT of the
-        margin (<= 0: clear, with that much to spare)."""
-        (gap_h, gap_v), (margin_h, margin_v) = gaps.along, gaps.margins
-        spare = ACCEPT * np.where(gap_v - margin_v > gap_h - margin_h, margin_v, margin_h)
-        return float(np.max(-gaps.gap, initial=-np.inf)), float(np.max(spare - gaps.gap, initial=-np.inf))
-
-    def _pair_terms(self, i, gaps: _Gaps, vel, kappa):
-        """Drone i's pair constraints against every other drone's current trajectory (sample,
-        axis weights, kappa of i's end, right-hand side), each with its pair's margin, for the
-        pairs closer than NEAR beyond it: one row along the direction the pair is clearer along,
-        one along each where it is within both caps, the whole cylinder's where it must clear that."""
-        s_idx, j_idx = np.nonzero(gaps.gap < NEAR + self.margin)
-        twice = gaps.within_caps[s_idx, j_idx]
-        whole = gaps.both[s_idx, j_idx] & ~twice
-        at = lambda pair: tuple(a[s_idx, j_idx] for a in pair)  # noqa: E731
-        (gap_h, gap_v), (full_h, full_v) = at(gaps.along), at(gaps.whole)
-        vertical = np.where(whole, full_v, gap_v) > np.where(whole, full_h, gap_h)
-        # A pair within both caps gets a second row, along the other direction.
-        rows = np.concatenate([np.arange(len(s_idx)), np.nonzero(twice)[0]])
-        vertical = np.concatenate([vertical, ~vertical[twice]])
-        s_idx, j_idx, whole = s_idx[rows], j_idx[rows], whole[rows]
-        (radius, half), (radius_full, half_full) = at(gaps.needed), at(gaps.needed_whole)
-        (far_h, far_v), (margin_h, margin_v) = at(gaps.far), at(gaps.margins)
-        need_h, need_v = np.where(whole, radius_full, radius), np.where(whole, half_full, half)
-        low = np.where(vertical, need_v + far_v + margin_v, need_h + far_h + margin_h)
-        w = np.zeros((len(s_idx), 3))
-        w[:, :2] = np.where(vertical[:, None], 0.0, gaps.normal[s_idx, j_idx])
-        w[:, 2] = np.where(vertical, gaps.sign[s_idx, j_idx], 0.0)
-        # Both ends of i's stopping segment (one when it is nearly at rest).
-        kap = kappa[s_idx, i]
-        moving = kap * np.linalg.norm(vel[s_idx, i], axis=-1) > 0.005
-        samples = np.concatenate([s_idx, s_idx[moving]])
-        weights = np.concatenate([w, w[moving]])
-        kappas = np.concatenate([np.zeros(len(s_idx)), kap[moving]])
-        lows = np.concatenate([low, low[moving]])
-        return samples, weights, kappas, lows
 
     def solve(self, sweeps=SWEEPS, accept=None):
         """Sweep the drones (longest flights first) until every pair is clear at every sample;
@@ -599,7 +478,7 @@ class SmoothTrajectories:
             if swept is None:
                 return None
             pos, vel, kappa = swept
-            shortfall = np.array([self._shortfalls(self._pair_gaps(i, pos, vel, kappa)) for i in range(self.n)])
+            shortfall = self.pairs.shortfalls(pos, vel, kappa)
             worst = float(shortfall[:, 0].max())
             history.append(worst)
             if self.verbose:
@@ -636,7 +515,7 @@ class SmoothTrajectories:
     def _solve_drone(self, i, a_i, pos, vel, kappa):
         """Drone i's programme against the others' latest trajectories (None if it fails)."""
         programme = self.programmes[i]
-        terms = self._pair_terms(i, self._pair_gaps(i, pos, vel, kappa), vel, kappa)
+        terms = self.pairs.rows(i, pos, vel, kappa)
         return programme.solve(programme.pack(self.starts[i], a_i), programme.pair_rows(*terms))[0]
 
     def _stalled(self, history) -> bool:

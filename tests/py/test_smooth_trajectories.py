@@ -65,18 +65,52 @@ def test_a_horizon_too_short_for_the_limits_gives_no_plan():
     assert SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 2.0, full=True, room=ROOM).solve() is None
 
 
+def _held(programme, positions, velocities):
+    """Every sample of the programme at these positions and velocities (no stopping segments)."""
+    samples = len(programme.kin.times)
+    pos = np.broadcast_to(np.asarray(positions, float), (samples, programme.n, 3)).copy()
+    vel = np.broadcast_to(np.asarray(velocities, float), (samples, programme.n, 3)).copy()
+    return pos, vel, np.zeros((samples, programme.n))
+
+
 def test_beneath_a_hovering_drone_the_separation_does_not_grow_with_the_lower_ones_speed():
     starts = np.array([[1.0, 2.5, 0.8], [3.0, 2.5, 1.8]])
     programme = SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 4.0, full=True, room=ROOM)
     _, full = separations(PROFILE)
-    speeds, both = np.array([1.0]), np.arange(2)
-    rise = np.array([[0.0, -1.0]])  # drone 0 one metre below drone 1
-    hovering = programme._needed(0, both, speeds, np.array([[1.0, 0.0]]), rise)
-    moving = programme._needed(0, both, speeds, np.array([[1.0, 1.0]]), rise)
-    assert hovering[3][0, 1] == pytest.approx(full.at(0.0)[1])  # the upper one's wind at rest
-    assert moving[3][0, 1] == pytest.approx(full.at(1.0)[1])
-    level = programme._needed(0, both, speeds, np.array([[1.0, 0.0]]), np.array([[0.0, 0.0]]))
-    assert level[2][0, 1] == pytest.approx(full.at(1.0)[0])  # level: either may be in the other's wind
+    below = [[1.0, 2.5, 0.8], [1.0, 2.5, 1.8]]  # drone 0 one metre below drone 1
+    hovering = programme.pairs.gaps(0, *_held(programme, below, [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]), [1])
+    moving = programme.pairs.gaps(0, *_held(programme, below, [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]), [1])
+    assert hovering[0, 0] == pytest.approx(1.0 - full.at(0.0)[1])  # the upper one's wind at rest
+    assert moving[0, 0] == pytest.approx(1.0 - full.at(1.0)[1])
+    level = [[1.0, 2.5, 0.8], [3.0, 2.5, 0.8]]
+    gap = programme.pairs.gaps(0, *_held(programme, level, [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]), [1])
+    assert gap[0, 0] == pytest.approx(2.0 - full.at(1.0)[0])  # level: either may be in the other's wind
+
+
+def test_a_pair_closer_than_near_gets_a_row_per_end_of_the_moving_drones_stopping_segment():
+    starts = np.array([[1.0, 2.5, 1.5], [3.0, 2.5, 1.5]])
+    programme = SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 4.0, full=True, room=ROOM)
+    _, full = separations(PROFILE)
+    apart = full.at(0.0)[0] + 0.1  # within NEAR of the cylinder at rest
+    pos, vel, kappa = _held(programme, [[1.0, 2.5, 1.5], [1.0 + apart, 2.5, 1.5]], [[0.5, 0, 0], [0, 0, 0]])
+    kappa[:, 0] = 0.2  # drone 0 stops 0.1 m ahead, towards drone 1
+    samples, weights, kappas, lows = programme.pairs.rows(0, pos, vel, kappa)
+    at_rest = programme.pairs.rows(0, pos, np.zeros_like(vel), kappa)
+    assert len(at_rest[0]) == len(kappa)  # one row per sample where the pair is within NEAR
+    assert len(samples) == 2 * len(kappa) and sorted(kappas[len(kappa) :]) == [0.2] * len(kappa)
+    np.testing.assert_allclose(weights, [[-1.0, 0.0, 0.0]] * len(samples))  # horizontal, away from drone 1
+    # -x >= radius - x1 + margin: drone 0 (and its stopping point) stays that far short of drone 1.
+    np.testing.assert_allclose(lows, full.at(0.5)[0] - (1.0 + apart) + programme.margin)
+    shortfall = programme.pairs.shortfalls(pos, vel, kappa)
+    assert shortfall[0, 0] == pytest.approx(full.at(0.5)[0] - (apart - 0.1))  # its stopping point is short
+
+
+def test_the_pair_geometry_refuses_arrays_of_another_shape():
+    starts = np.array([[1.0, 2.5, 1.5], [3.0, 2.5, 1.5]])
+    programme = SmoothTrajectories(PROFILE, starts, starts[::-1].copy(), 4.0, full=True, room=ROOM)
+    pos, vel, kappa = _held(programme, starts, np.zeros((2, 3)))
+    with pytest.raises(ValueError, match=r"positions must have shape \(\d+, 2, 3\)"):
+        programme.pairs.rows(0, pos[:, :1], vel, kappa)
 
 
 def test_the_drones_left_out_of_a_pair_check_clear_every_sample_by_more_than_near():
@@ -89,12 +123,11 @@ def test_the_drones_left_out_of_a_pair_check_clear_every_sample_by_more_than_nea
     a = programme.initial()
     pos, vel = programme.states(a)
     kappa = programme._stopping_scale(vel)
-    speed, stop = np.linalg.norm(vel, axis=-1), pos + kappa[..., None] * vel
     left_out = 0
     for i in range(programme.n):
         others = np.array([j for j in range(programme.n) if j != i])
-        gaps = programme._pair_gaps(i, pos, vel, kappa, near=others).gap
-        kept = programme._near_drones(i, pos, stop, speed, kappa)
+        gaps = programme.pairs.gaps(i, pos, vel, kappa, others)
+        kept = programme.pairs.near_drones(i, pos, vel, kappa)
         for column in np.flatnonzero(~np.isin(others, kept)):
             left_out += 1
             assert gaps[:, column].min() >= NEAR + programme.margin, (i, others[column])

@@ -109,7 +109,17 @@ void bind_geometry(py::module_& m) {
       .def("wind_shape", &DroneProfile::wind_shape, py::arg("speed"))
       .def("wind_scale", &DroneProfile::wind_scale, py::arg("speed"))
       .def("stopping_distance", py::overload_cast<const Eigen::Vector3d&>(&DroneProfile::stopping_distance, py::const_),
-           py::arg("velocity"));
+           py::arg("velocity"))
+      .def(
+          "stopping_distances",
+          [](const DroneProfile& profile,
+             const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& velocities) {
+            Eigen::VectorXd out(velocities.rows());
+            for (Eigen::Index k = 0; k < velocities.rows(); ++k)
+              out[k] = profile.stopping_distance(Eigen::Vector3d(velocities.row(k).transpose()));
+            return out;
+          },
+          py::arg("velocities"), "stopping_distance of each row of an (N, 3) array of velocities");
 }
 
 }  // namespace windres::bindings

@@ -8,4 +8,5 @@ void bind_motion(pybind11::module_& m);
 void bind_grid(pybind11::module_& m);
 void bind_schedule(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
+void bind_smooth_pairs(pybind11::module_& m);
 }  // namespace windres::bindings

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_core, m) {
   windres::bindings::bind_grid(m);
   windres::bindings::bind_schedule(m);
   windres::bindings::bind_sim(m);
+  windres::bindings::bind_smooth_pairs(m);
 }
