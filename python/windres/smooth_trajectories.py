@@ -267,6 +267,9 @@ class _DroneProgramme:
         cones += [clarabel.SecondOrderConeT(3)] * self.n_cones
         settings = clarabel.DefaultSettings()
         settings.verbose = False
+        # Its refinement of each linear solve buys nothing here: the same makespans in less time
+        # (bench/results/plan_builds_solver_refinement.txt).
+        settings.iterative_refinement_enable = False
         solution = clarabel.DefaultSolver(P, q, G, h, cones, settings).solve()
         if str(solution.status) not in ("Solved", "AlmostSolved"):
             return None, np.inf
