@@ -211,15 +211,6 @@ class _DroneProgramme:
         diag[self.A_at :] = h
         self.energy = diag
 
-    def p(self, k, ax):
-        return self.P_at + 3 * k + ax
-
-    def v(self, k, ax):
-        return self.V_at + 3 * k + ax
-
-    def a(self, k, ax):
-        return self.A_at + 3 * k + ax
-
     def pack(self, start, acc):
         """The variables of accelerations acc (K, 3) flown from rest at start."""
         kin = self.kin
