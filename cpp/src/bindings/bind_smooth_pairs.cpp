@@ -2,6 +2,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
 #include <string>
 #include <tuple>
 
@@ -109,7 +110,7 @@ void bind_smooth_pairs(py::module_& m) {
           [](const SmoothPairs& p, int i, const Array& pos, const Array& vel, const Array& kappa) {
             const PairRows r = p.rows(i, sampled(p, pos, vel, kappa));
             const auto m = static_cast<py::ssize_t>(r.lows.size());
-            py::array_t<long> samples(m);
+            py::array_t<std::int64_t> samples(m);
             std::copy(r.samples.begin(), r.samples.end(), samples.mutable_data());
             Array weights({m, py::ssize_t{3}}), kappas(m), lows(m);
             std::copy(r.weights.begin(), r.weights.end(), weights.mutable_data());
