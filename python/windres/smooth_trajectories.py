@@ -318,11 +318,7 @@ class SmoothTrajectories:
         for i, j in relaxed:
             self.relaxed[i, j] = self.relaxed[j, i] = True
         self.margin = margin
-        self.cap_r, self.cap_h = self._pose_caps()
-        # Closer in height than this, either drone's safety buffer may be in the other's wind.
-        top = _top_speed(profile.limits)
-        self.level_band = profile.wind_shape(top).z_max + profile.safety_shape.z_max + margin
-        self.pairs = self._pair_geometry()
+        self.pairs = self._pair_geometry(*self._pose_caps())
         self.holds = self._stacked_holds()
         self.seed = seed
         shared = _HorizonRows(self.kin, profile.limits)
@@ -376,18 +372,18 @@ class SmoothTrajectories:
         return kappa * 1.1
 
     def _pose_caps(self):
-        """(n, n, S) caps on the radius and half height each pair must keep: near the ends no
-        more than its own start and goal poses give (for POSE_HOLD s, then growing at
-        CAP_GROWTH), the margin taken off, as the poses cannot keep more. Within POSE_HOLD of
-        such poses both caps hold at once (`self.both`): the poses are clear by the exact shapes,
-        not by the cylinders, so the drones may not close in along either (a drone sliding under
-        another at the same height would); there each cap keeps what the cylinder needs at rest
-        where the pose gives it, with a margin of half what is left (`self.margins`). Such pairs
-        are judged by the exact check."""
+        """(n, n, S) each: the caps on the radius and half height each pair must keep, whether it
+        must keep both, and its margins along each. Near the ends a pair keeps no more than its
+        own start and goal poses give (for POSE_HOLD s, then growing at CAP_GROWTH), the margin
+        taken off, as the poses cannot keep more. Within POSE_HOLD of such poses both caps hold at
+        once: the poses are clear by the exact shapes, not by the cylinders, so the drones may not
+        close in along either (a drone sliding under another at the same height would); there each
+        cap keeps what the cylinder needs at rest where the pose gives it, with a margin of half
+        what is left. Such pairs are judged by the exact check."""
         n, t = self.n, self.kin.times
         cap_r = np.full((n, n, len(t)), np.inf)
         cap_h = np.full((n, n, len(t)), np.inf)
-        self.both = np.zeros((n, n, len(t)), bool)
+        both = np.zeros((n, n, len(t)), bool)
         near_caps = [np.full(cap_r.shape, np.inf), np.full(cap_h.shape, np.inf)]
         margins = [np.full(cap_r.shape, self.margin), np.full(cap_h.shape, self.margin)]
         at_rest = [np.where(self.relaxed, *[sep.at(0.0)[axis] for sep in (self.partial, self.full)]) for axis in (0, 1)]
@@ -411,14 +407,13 @@ class SmoothTrajectories:
                 by_half[..., None], np.minimum(cap_h, (up - self.margin)[..., None] + 0.5 * CAP_GROWTH * grow), cap_h
             )
             near = inside[..., None] & (since <= POSE_HOLD)
-            self.both |= near
+            both |= near
             for axis, distance in ((0, across), (1, up)):
                 cap = _near_cap(distance, at_rest[axis])
                 near_caps[axis] = np.where(near, np.minimum(near_caps[axis], cap[..., None]), near_caps[axis])
                 spare = 0.5 * (distance - cap)  # half of what the poses leave: a drone can still arrive
                 margins[axis] = np.where(near, np.minimum(margins[axis], spare[..., None]), margins[axis])
-        self.margins = margins  # per pair and sample, of the radius and of the half height
-        return np.where(self.both, near_caps[0], cap_r), np.where(self.both, near_caps[1], cap_h)
+        return np.where(both, near_caps[0], cap_r), np.where(both, near_caps[1], cap_h), both, margins
 
     def _stacked_holds(self) -> list[tuple[float, float]]:
         """Per drone (s at rest on its start, s at rest on its goal): the upper drone of a stacked
@@ -433,24 +428,28 @@ class SmoothTrajectories:
         scale = np.minimum(1.0, spare / np.maximum(holds.sum(axis=1), 1e-9))
         return [tuple(row) for row in holds * scale[:, None]]
 
-    def _pair_geometry(self) -> _core.SmoothPairs:
-        """The core's gaps and rows of every pair at this horizon's samples (core smooth_pairs.hpp).
-        A pair is clear along one direction, the one it is clearer along; near poses that the
-        cylinders do not clear (`self.both`), clear of the whole cylinder along one direction, or
-        else within both caps. The wind buffer grows with its own drone's speed and blows down:
-        both sizes grow with the upper drone's speed (a drone may move beneath one that hovers),
-        the radius with the faster one's where the two are level enough for either to be in the
-        other's wind. The caps bound only the part at rest: a pair whose poses are closer than
-        the cylinders still needs the growth while its upper drone moves (so it arrives first, or
-        leaves last, and hovers). Pairs that cannot come within NEAR are left out by a lower bound
-        on their gap (the stopping segments' midpoints apart, less their half lengths and the
-        largest cylinder at the pair's speed; about half the pairs on the dense 100-drone scenes)."""
+    def _pair_geometry(self, cap_r, cap_h, both, margins) -> _core.SmoothPairs:
+        """The core's gaps and rows of every pair at this horizon's samples (core smooth_pairs.hpp),
+        with the pose caps (`_pose_caps`). A pair is clear along one direction, the one it is
+        clearer along; near poses that the cylinders do not clear (`both`), clear of the whole
+        cylinder along one direction, or else within both caps. The wind buffer grows with its own
+        drone's speed and blows down: both sizes grow with the upper drone's speed (a drone may move
+        beneath one that hovers), the radius with the faster one's where the two are level enough
+        for either to be in the other's wind. The caps bound only the part at rest: a pair whose
+        poses are closer than the cylinders still needs the growth while its upper drone moves (so
+        it arrives first, or leaves last, and hovers). Pairs that cannot come within NEAR are left
+        out by a lower bound on their gap (the stopping segments' midpoints apart, less their half
+        lengths and the largest cylinder at the pair's speed; about half the pairs on the dense
+        100-drone scenes)."""
         cylinder = lambda sep: _core.GrowingCylinder(  # noqa: E731
             sep.radius, sep.half_height, sep.radius_per_speed, sep.half_height_per_speed
         )
+        # Closer in height than this, either drone's safety buffer may be in the other's wind.
+        profile = self.profile
+        level_band = profile.wind_shape(_top_speed(profile.limits)).z_max + profile.safety_shape.z_max + self.margin
         return _core.SmoothPairs(
-            cylinder(self.partial), cylinder(self.full), self.level_band, self.margin, NEAR, PRUNE_SLACK, ACCEPT,
-            self.cap_r, self.cap_h, self.margins[0], self.margins[1], self.both, self.relaxed,
+            cylinder(self.partial), cylinder(self.full), level_band, self.margin, NEAR, PRUNE_SLACK, ACCEPT,
+            cap_r, cap_h, margins[0], margins[1], both, self.relaxed,
         )  # fmt: skip
 
     def solve(self, sweeps=SWEEPS, accept=None):
