@@ -33,6 +33,11 @@ SLACK_COST = 1e4
 ROOM_MARGIN = 0.01
 SWEEPS = 30
 ACCEPT = 0.5  # share of the margin every pair must clear at every sample (the exact check then decides)
+# An iterate no more than this short of clear (m) at its worst sample is offered to the exact check
+# too: the cylinders bound the exact buffers, which are often still apart where a cylinder is a
+# little short (30 dense 100-drone scenes: 1.166x -> 1.137x the bottleneck bound,
+# bench/results/complete_planner_dense30_offer_short.txt).
+OFFER_SHORT = 0.02
 STALL_SWEEPS = 4  # a horizon is given up when its worst shortfall has not shrunk 10 % in this many sweeps
 POSE_HOLD = 0.5
 # After POSE_HOLD the caps grow at this pace (m/s; the half height at half of it). A drone's
@@ -456,16 +461,16 @@ class SmoothTrajectories:
         """Sweep the drones (longest flights first) until every pair is clear at every sample;
         after the first sweep only the drones of pairs not yet clear by the margin are solved
         again. Ends when every pair clears the samples by ACCEPT of the margin; or when
-        `accept(plan)` (e.g. the exact check) passes an iterate clear at every sample and clearer
-        than any before it (its verdict kept in `accepted`); or else, on no progress over
-        STALL_SWEEPS sweeps or after `sweeps` sweeps, with the clearest iterate if it clears every
-        sample at all (the exact check then decides, where `accept` has not already refused it).
-        None when this horizon allows none: a sweep that fails, or no iterate clear at every
-        sample."""
+        `accept(plan)` (e.g. the exact check) passes an iterate within OFFER_SHORT of clear at
+        every sample and clearer than any before it (its verdict kept in `accepted`); or else, on
+        no progress over STALL_SWEEPS sweeps or after `sweeps` sweeps, with the clearest iterate
+        if it is within OFFER_SHORT of clear at all (the exact check then decides, where `accept`
+        has not already refused it). None when this horizon allows none: a sweep that fails, or
+        no iterate that near."""
         a = self.initial()
         order = np.argsort(-np.linalg.norm(self.goals - self.starts, axis=1), kind="stable")
         active = np.ones(self.n, bool)
-        history, clearest = [], (0.0, None)
+        history, clearest = [], (OFFER_SHORT, None)
         for sweep in range(1, sweeps + 1):
             swept = self._sweep(a, order[active[order]])
             if swept is None:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import windres
+from windres import smooth_trajectories
 from windres.formations import random_formation
 from windres.smooth_trajectories import MAX_PIECES, NEAR, SmoothTrajectories, separations
 
@@ -181,6 +182,21 @@ def test_an_iterate_the_exact_check_accepts_ends_the_horizon():
     assert asked == [2] and accepted.accepted and accepted.sweeps == 2
     plain = SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve()
     assert not plain.accepted and plain.sweeps == 3  # sweeps on until every pair clears by ACCEPT of the margin
+
+
+def test_an_iterate_a_little_short_of_clear_is_offered_to_the_exact_check(monkeypatch):
+    starts, goals = _twelve_crossing()  # worst shortfall 14.65 cm after the first sweep, clear after the second
+
+    def asked_at(offer_short):
+        monkeypatch.setattr(smooth_trajectories, "OFFER_SHORT", offer_short)
+        asked = []
+        SmoothTrajectories(PROFILE, starts, goals, 4.0, full=True, room=ROOM).solve(
+            accept=lambda plan: asked.append(plan.sweeps) or True
+        )
+        return asked
+
+    assert asked_at(0.15) == [1]  # within OFFER_SHORT: the exact check decides
+    assert asked_at(0.14) == [2]  # further short: not asked
 
 
 def test_iterates_the_check_refuses_leave_the_outcome_as_without_it():
