@@ -56,8 +56,10 @@ STACKED_SMOOTH_HOLD = 0.35
 # A smooth plan to the stacked-aware goals that ends later than this many times the bottleneck
 # goals' slowest straight flight is compared with smooth trajectories to those goals, tried under
 # it (the 200-scene room bench's seed 153: 1.28x the bound to the stacked-aware goals, 1.04x to
-# the bottleneck ones).
-STACKED_KEEP_WITHIN = 1.10
+# the bottleneck ones). 1.05 rather than 1.10 since iterates a little short of clear go to the
+# exact check: thirty dense scenes 1.137x -> 1.133x, three shorter and none longer, the 200 room
+# scenes two shorter (bench/results/complete_planner_dense30_keep_within.txt); 1.0 gave the same plans.
+STACKED_KEEP_WITHIN = 1.05
 
 
 def plan(
