@@ -49,10 +49,14 @@ SMOOTH_IF_ABOVE = 1.05
 # while the one beneath arrives; a bottleneck assignment that gives an upper goal to a drone with
 # one of the slowest flights leaves it no time to, and the programme stalls on that pair (the
 # pair short on most dense horizons that gave no plan, bench/results/smooth_horizons_dense15.txt).
-# So where no ordering exists, smooth trajectories fly the stacked-aware assignment with this
-# hold (s) first (with STACKED_KEEP_WITHIN: 30 dense 100-drone scenes 1.204x -> 1.166x the
-# bottleneck bound, at more planning time; bench/results/complete_planner_dense30_stacked.txt).
-STACKED_SMOOTH_HOLD = 0.35
+# So where no ordering exists, smooth trajectories fly the stacked-aware assignment with these
+# holds (s) first, in turn (with STACKED_KEEP_WITHIN: 30 dense 100-drone scenes 1.204x -> 1.166x
+# the bottleneck bound with 0.35 s alone, at more planning time,
+# bench/results/complete_planner_dense30_stacked.txt). Which hold gives the shorter plan varies
+# from scene to scene (0.25 s alone: eleven of thirty shorter, eight longer), so the second is
+# tried under the first one's plan: 1.133x -> 1.120x, none longer, 1.34x the planning time
+# (bench/results/complete_planner_dense30_two_holds.txt).
+STACKED_SMOOTH_HOLDS = (0.35, 0.25)
 # A smooth plan to the stacked-aware goals that ends later than this many times the bottleneck
 # goals' slowest straight flight is compared with smooth trajectories to those goals, tried under
 # it (the 200-scene room bench's seed 153: 1.28x the bound to the stacked-aware goals, 1.04x to
@@ -378,15 +382,16 @@ def _stacked_uppers(c: _AttemptContext) -> list:
 def _smooth_goals(c: _AttemptContext, goal_index, assign):
     """(assignment name, goal index) that smooth trajectories are tried to in turn: for the
     bottleneck assignment of poses with stacked pairs (not in partial mode), the stacked-aware one
-    with STACKED_SMOOTH_HOLD first; then `goal_index` itself."""
+    with each of STACKED_SMOOTH_HOLDS first (each assignment once); then `goal_index` itself."""
     uppers = _stacked_uppers(c) if assign == "bottleneck" and c.base != _core.Compatibility.PARTIAL else []
     if any(u.any() for u in uppers):
         problem = c.problem
-        index = stacked_aware_assignment(
-            problem.starts, problem.goals, problem.profile.limits, *uppers, STACKED_SMOOTH_HOLD
-        )
-        if not np.array_equal(index, goal_index):
-            yield "stacked-aware", index
+        seen = [goal_index]
+        for hold in STACKED_SMOOTH_HOLDS:
+            index = stacked_aware_assignment(problem.starts, problem.goals, problem.profile.limits, *uppers, hold)
+            if not any(np.array_equal(index, other) for other in seen):
+                seen.append(index)
+                yield "stacked-aware", index
     yield assign, goal_index
 
 
