@@ -67,8 +67,8 @@ def plan_smooth(
         programme = SmoothTrajectories(
             problem.profile, problem.starts, goals, slowest * factor, full, list(modes.relaxed), room, seed, warm=warm
         )
-        # The exact check is asked of the programme's clear iterates as they come (it takes a
-        # fraction of a sweep), so a horizon ends at the first one valid.
+        # The exact check is asked of the programme's iterates within OFFER_SHORT of clear as they
+        # come (it takes a fraction of a sweep), so a horizon ends at the first one valid.
         solution = programme.solve(accept=lambda plan: check(_pieces(plan), CHECK_DT))
         if solution is None:
             outcome = "no convergence"
