@@ -71,6 +71,8 @@ def plan_and_check(starts, goals, arena, sample_dt=0.001, **options) -> dict:
         # where straight flights ordered but smooth trajectories ended sooner: the straight flights' makespan
         "straight_makespan": (info.get("smooth") or {}).get("straight_makespan"),
         "assignment_used": info.get("assignment_used"),
+        # smooth trajectories: each horizon tried, (multiple of the flown goals' slowest flight, outcome)
+        "horizons_tried": (info.get("smooth") or {}).get("tried"),
     }
 
 
@@ -103,6 +105,7 @@ def _against_bottleneck_bound(out: dict, starts, goals) -> None:
 
     limits = windres.load_profile("crazyflie21").limits
     best = bottleneck_assignment(starts, goals, limits)
+    out["flown_bound"] = out["bound"]  # the flown assignment's slowest straight flight
     out["bound"] = float(flight_times(starts, goals, np.arange(len(starts)), best, limits).max())
     out["ratio"] = out["makespan"] / out["bound"]
 
