@@ -51,6 +51,13 @@ def room_scene(seed: int):
     return random_formation(n, rng, low, high, 0.35), random_formation(n, rng, low, high, 0.35)
 
 
+def dense_scene(seed: int):
+    """bench_complete_planner.py's random 100-drone transition of this seed in the 4.8 x 4.8 x 2.4 m box."""
+    rng = np.random.default_rng(1000 + seed)
+    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
+    return random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
+
+
 def assert_flyable(plan, sample_dt=0.002):
     """Valid on the grid and under exact geometry sampled every sample_dt, in the plan's own mode."""
     assert windres.validate(plan).valid
@@ -342,7 +349,7 @@ def test_smooth_trajectories_first_fly_the_assignment_that_leaves_upper_goals_ti
 def test_each_stacked_aware_hold_gives_smooth_trajectories_its_own_goals_before_the_bottleneck_ones():
     import windres.planner as planner
 
-    starts, goals = _dense_scene(1)
+    starts, goals = dense_scene(1)
     problem = windres.Problem(starts, goals)
     plain = bottleneck_assignment(starts, goals, problem.profile.limits)
     context = SimpleNamespace(problem=problem, base=_core.Compatibility.FULL, pose_pairs=([], []))
@@ -355,19 +362,12 @@ def test_each_stacked_aware_hold_gives_smooth_trajectories_its_own_goals_before_
     assert not np.array_equal(tried[0][1], tried[1][1])  # the holds give this scene two assignments
 
 
-def _dense_scene(seed):
-    """bench_complete_planner.py's dense 100-drone scene `seed`."""
-    rng = np.random.default_rng(1000 + seed)
-    low, high = (0.2, 0.2, 0.3), (4.8, 4.8, 2.4)
-    return random_formation(100, rng, low, high, 0.35), random_formation(100, rng, low, high, 0.35)
-
-
 def test_a_dense_hundred_drones_fly_shorter_to_the_stacked_aware_goals(monkeypatch):
     """bench_complete_planner.py's dense 100-drone scene 4: smooth trajectories to the bottleneck
     goals end 1.17x the bottleneck bound, those to the stacked-aware goals 1.04x."""
     import windres.planner as planner
 
-    problem = windres.Problem(*_dense_scene(4))
+    problem = windres.Problem(*dense_scene(4))
     plan = windres.plan(problem)
     assert plan.extra["planner"]["assignment_used"] == "stacked-aware"
     assert windres.validate(plan, sample_dt=0.005).valid
@@ -639,7 +639,7 @@ def test_a_dense_random_hundred_drones_fly_smooth_trajectories_close_to_the_boun
     """bench_complete_planner.py's dense 100-drone scene 0: straight lines have no ordering, and
     goal pairs stacked just clear of each other's wind made every smooth horizon fail before (the
     construction then took 2.45x the bound)."""
-    starts, goals = _dense_scene(0)
+    starts, goals = dense_scene(0)
     plan = windres.plan(windres.Problem(starts, goals))
     info = plan.extra["planner"]
     assert info["smooth"] is not None
@@ -650,7 +650,7 @@ def test_a_dense_random_hundred_drones_fly_smooth_trajectories_close_to_the_boun
 def test_interchangeable_drones_swap_goals_by_default_and_fixed_roles_keep_theirs(tmp_path, run_cli):
     """bench_complete_planner.py's dense 100-drone scene 2 in partial mode: Algorithm 1 alone ends
     1.27x the bottleneck bound; the default swaps goals and ends within 1.10x."""
-    starts, goals = _dense_scene(2)
+    starts, goals = dense_scene(2)
     problem = windres.Problem(starts, goals)
     limits = problem.profile.limits
     best = bottleneck_assignment(starts, goals, limits)
